@@ -1,0 +1,46 @@
+// Solver uniforms, the hashed grid and the NaN guard, shared by every solver pass.
+// The constants (WORKGROUP_SIZE, PRIME_*) come from the prelude that Rust generates.
+
+struct SimParams {
+    gravity: vec4<f32>,
+    box_min: vec4<f32>,
+    box_max: vec4<f32>,
+    dt: f32,
+    h: f32,
+    inv_h: f32,
+    h2: f32,
+    mass: f32,
+    rest_density: f32,
+    stiffness: f32,
+    near_stiffness: f32,
+    xsph: f32,
+    damping: f32,
+    max_speed: f32,
+    density_coeff: f32,
+    near_coeff: f32,
+    density_grad_coeff: f32,
+    near_grad_coeff: f32,
+    poly6_coeff: f32,
+    particle_count: u32,
+    table_size: u32,
+    _pad0: u32,
+    _pad1: u32,
+}
+
+@group(0) @binding(0) var<uniform> params: SimParams;
+
+// Multiplying by 1/h (not dividing) keeps cells bit-identical to the CPU twin's.
+fn cell_of(p: vec3<f32>) -> vec3<i32> {
+    return vec3<i32>(floor(p * params.inv_h));
+}
+
+fn cell_key(c: vec3<i32>) -> u32 {
+    let u = bitcast<vec3<u32>>(c);
+    return (u.x * PRIME_X + u.y * PRIME_Y + u.z * PRIME_Z) % params.table_size;
+}
+
+// Checked on the bits: a compiler may fold `x != x` away under fast-math rules.
+fn is_finite3(v: vec3<f32>) -> bool {
+    let e = bitcast<vec3<u32>>(v) & vec3<u32>(0x7f800000u);
+    return all(e != vec3<u32>(0x7f800000u));
+}

@@ -1,0 +1,21 @@
+// Gravity into velocity, predicted position x* = x + v·dt, and the cell key of x*.
+
+@group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
+@group(0) @binding(2) var<storage, read_write> vel: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read_write> pred_out: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read_write> keys: array<u32>;
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= params.particle_count) {
+        return;
+    }
+    let x = pos[i];
+    let v = vel[i].xyz + params.gravity.xyz * params.dt;
+    vel[i] = vec4<f32>(v, 0.0);
+    let p = x.xyz + v * params.dt;
+    // w carries the particle id as an exact float through every reorder.
+    pred_out[i] = vec4<f32>(p, x.w);
+    keys[i] = cell_key(cell_of(p));
+}

@@ -1,0 +1,58 @@
+// Pressure P = k(ρ − ρ0) and near-pressure P_near = k_near ρ_near, shared symmetrically
+// between each pair so momentum is conserved:
+//   a_i = −(1/ρ_i) Σ_j (m/ρ_j) [ (P_i+P_j)/2 ∇W(r_ij) + (Pn_i+Pn_j)/2 ∇W_near(r_ij) ]
+
+@group(0) @binding(3) var<storage, read> density: array<vec2<f32>>;
+@group(0) @binding(4) var<storage, read> vel_in: array<vec4<f32>>;
+@group(0) @binding(5) var<storage, read_write> vel_out: array<vec4<f32>>;
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= params.particle_count) {
+        return;
+    }
+    let xi = pred[i];
+    let pi = xi.xyz;
+    let ci = cell_of(pi);
+    let rho_i = density[i];
+    let p_i = params.stiffness * (rho_i.x - params.rest_density);
+    let pn_i = params.near_stiffness * rho_i.y;
+    var acc = vec3<f32>(0.0);
+    for (var dz = -1; dz <= 1; dz++) {
+        for (var dy = -1; dy <= 1; dy++) {
+            for (var dx = -1; dx <= 1; dx++) {
+                let c = ci + vec3<i32>(dx, dy, dz);
+                let range = key_range(c);
+                for (var j = range.x; j < range.y; j++) {
+                    if (j == i) {
+                        continue;
+                    }
+                    let xj = pred[j];
+                    let d = pi - xj.xyz;
+                    let r2 = dot(d, d);
+                    if (r2 >= params.h2 || !in_cell(xj.xyz, c)) {
+                        continue;
+                    }
+                    let r = sqrt(r2);
+                    // Coincident particles get an arbitrary but antisymmetric direction
+                    // (ordered by id) so the pair still separates.
+                    var dir = vec3<f32>(0.0, select(-1.0, 1.0, xi.w > xj.w), 0.0);
+                    if (r > 1e-6 * params.h) {
+                        dir = d / r;
+                    }
+                    let q = 1.0 - r * params.inv_h;
+                    let rho_j = density[j];
+                    let p_j = params.stiffness * (rho_j.x - params.rest_density);
+                    let pn_j = params.near_stiffness * rho_j.y;
+                    let slope = params.density_grad_coeff * q;
+                    let near_slope = params.near_grad_coeff * q * q;
+                    let shared_p = 0.5 * (p_i + p_j) * slope + 0.5 * (pn_i + pn_j) * near_slope;
+                    acc -= (params.mass / rho_j.x) * shared_p * dir;
+                }
+            }
+        }
+    }
+    acc /= rho_i.x;
+    vel_out[i] = vec4<f32>(vel_in[i].xyz + acc * params.dt, 0.0);
+}

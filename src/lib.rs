@@ -1,0 +1,7 @@
+//! Tidepool: real-time SPH fluid on WebGPU. The same WGSL solver runs in the browser (wasm)
+//! and natively on any wgpu adapter; a CPU twin in plain Rust checks it.
+
+pub mod gpu;
+pub mod scene;
+pub mod shaders;
+pub mod sim;

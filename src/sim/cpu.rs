@@ -1,0 +1,310 @@
+//! The CPU twin: the same substep as the GPU passes, in plain Rust, with the same hash,
+//! kernels, sort and order of floating-point operations. It is the oracle for the GPU tests
+//! and the reference for the physics tests. Particle loops run on rayon's pool (on the web
+//! without threads, rayon runs them on the calling thread).
+
+use super::error::SimError;
+use super::grid::{cell_key, cell_of};
+use super::layout::SimParams;
+use super::params::{Params, StepPlan};
+use super::setup::{check_container, check_params, check_state};
+use super::state::{particle_mass, Aabb, InitialState, Particle, ParticleState};
+use glam::{IVec3, Vec3};
+use rayon::prelude::*;
+
+pub struct CpuSolver {
+    params: Params,
+    container: Aabb,
+    spacing: f32,
+    mass: f32,
+    ids: Vec<u32>,
+    pos: Vec<Vec3>,
+    vel: Vec<Vec3>,
+    density: Vec<[f32; 2]>,
+    recovered: u32,
+    time: f64,
+    last_plan: StepPlan,
+}
+
+/// The neighbour structure one substep builds: `offsets[k]..offsets[k + 1]` are the sorted
+/// slots of key `k`.
+pub struct Neighbours<'a> {
+    pub u: &'a SimParams,
+    pub offsets: &'a [u32],
+    pub pred: &'a [Vec3],
+}
+
+impl Neighbours<'_> {
+    /// Calls `f(j, x_j − x_i, r²)` for every particle within `h` of `x_i`, itself included,
+    /// in the GPU's loop order.
+    pub fn for_each(&self, pi: Vec3, mut f: impl FnMut(usize, Vec3, f32)) {
+        let ci = cell_of(pi, self.u.inv_h);
+        for dz in -1..=1 {
+            for dy in -1..=1 {
+                for dx in -1..=1 {
+                    let c = ci + IVec3::new(dx, dy, dz);
+                    let k = cell_key(c, self.u.table_size) as usize;
+                    for j in self.offsets[k] as usize..self.offsets[k + 1] as usize {
+                        let pj = self.pred[j];
+                        let d = pj - pi;
+                        let r2 = d.dot(d);
+                        if r2 >= self.u.h2 || cell_of(pj, self.u.inv_h) != c {
+                            continue;
+                        }
+                        f(j, d, r2);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Stable counting sort of keys `< table_size`: returns `(order, offsets)`.
+pub fn counting_sort(keys: &[u32], table_size: u32) -> (Vec<u32>, Vec<u32>) {
+    let mut offsets = vec![0u32; table_size as usize + 1];
+    for &k in keys {
+        offsets[k as usize] += 1;
+    }
+    let mut sum = 0;
+    for o in offsets.iter_mut() {
+        let c = *o;
+        *o = sum;
+        sum += c;
+    }
+    let mut next = offsets.clone();
+    let mut order = vec![0u32; keys.len()];
+    for (i, &k) in keys.iter().enumerate() {
+        order[next[k as usize] as usize] = i as u32;
+        next[k as usize] += 1;
+    }
+    (order, offsets)
+}
+
+fn is_finite(v: Vec3) -> bool {
+    v.is_finite()
+}
+
+impl CpuSolver {
+    pub fn new(state: &InitialState, params: &Params) -> Result<Self, SimError> {
+        check_state(state, params)?;
+        let n = state.len();
+        Ok(Self {
+            params: params.clone(),
+            container: state.container,
+            spacing: state.spacing,
+            mass: particle_mass(params.rest_density, state.spacing, params.smoothing_radius),
+            ids: (0..n as u32).collect(),
+            pos: state.positions.clone(),
+            vel: state.velocities.clone(),
+            density: vec![[0.0; 2]; n],
+            recovered: 0,
+            time: 0.0,
+            last_plan: StepPlan {
+                substeps: 0,
+                dt: 0.0,
+                slowed: false,
+            },
+        })
+    }
+
+    pub fn particle_count(&self) -> u32 {
+        self.pos.len() as u32
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    pub fn mass(&self) -> f32 {
+        self.mass
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    pub fn last_plan(&self) -> StepPlan {
+        self.last_plan
+    }
+
+    pub fn set_params(&mut self, params: &Params) -> Result<(), SimError> {
+        check_params(params, self.spacing)?;
+        self.mass = particle_mass(params.rest_density, self.spacing, params.smoothing_radius);
+        self.params = params.clone();
+        Ok(())
+    }
+
+    pub fn set_container(&mut self, container: Aabb) -> Result<(), SimError> {
+        check_container(&container)?;
+        self.container = container;
+        Ok(())
+    }
+
+    pub fn step(&mut self, frame_seconds: f32) -> StepPlan {
+        let plan = self.params.plan(frame_seconds);
+        for _ in 0..plan.substeps {
+            self.substep_unchecked(plan.dt);
+        }
+        self.last_plan = plan;
+        plan
+    }
+
+    /// One substep of `dt` seconds (clamped to `0..=max_dt`), like [`super::Solver::substep`].
+    pub fn substep(&mut self, dt: f32) {
+        let dt = if dt.is_finite() { dt.clamp(0.0, self.params.max_dt()) } else { 0.0 };
+        self.substep_unchecked(dt);
+    }
+
+    fn substep_unchecked(&mut self, dt: f32) {
+        let n = self.pos.len();
+        let u = SimParams::new(&self.params, self.mass, &self.container, n as u32, n as u32, dt);
+        let g = Vec3::new(u.gravity[0], u.gravity[1], u.gravity[2]);
+
+        // predict
+        let mut keys = Vec::with_capacity(n);
+        let mut pred = Vec::with_capacity(n);
+        for i in 0..n {
+            let v = self.vel[i] + g * dt;
+            self.vel[i] = v;
+            let p = self.pos[i] + v * dt;
+            pred.push(p);
+            keys.push(cell_key(cell_of(p, u.inv_h), u.table_size));
+        }
+
+        // sort and reorder
+        let (order, offsets) = counting_sort(&keys, u.table_size);
+        let pred: Vec<Vec3> = order.iter().map(|&s| pred[s as usize]).collect();
+        let vpred: Vec<Vec3> = order.iter().map(|&s| self.vel[s as usize]).collect();
+        self.ids = order.iter().map(|&s| self.ids[s as usize]).collect();
+        let nb = Neighbours {
+            u: &u,
+            offsets: &offsets,
+            pred: &pred,
+        };
+
+        self.density = (0..n).into_par_iter().map(|i| density_at(&nb, i)).collect();
+        let vpressure: Vec<Vec3> = (0..n)
+            .into_par_iter()
+            .map(|i| pressure_at(&nb, &self.density, &self.ids, &vpred, i))
+            .collect();
+        let moved: Vec<(Vec3, Vec3, bool)> = (0..n)
+            .into_par_iter()
+            .map(|i| integrate_at(&nb, &self.density, &vpressure, &vpred, i))
+            .collect();
+        self.recovered += moved.iter().filter(|m| m.2).count() as u32;
+        self.pos = moved.iter().map(|m| m.0).collect();
+        self.vel = moved.iter().map(|m| m.1).collect();
+        self.time += f64::from(dt);
+    }
+
+    pub fn state(&self) -> ParticleState {
+        ParticleState {
+            particles: (0..self.pos.len())
+                .map(|i| Particle {
+                    id: self.ids[i],
+                    position: self.pos[i],
+                    velocity: self.vel[i],
+                    density: self.density[i][0],
+                    near_density: self.density[i][1],
+                })
+                .collect(),
+            recovered: self.recovered,
+        }
+    }
+}
+
+fn density_at(nb: &Neighbours, i: usize) -> [f32; 2] {
+    let (mut sum, mut near) = (0.0f32, 0.0f32);
+    nb.for_each(nb.pred[i], |_, _, r2| {
+        let q = 1.0 - r2.sqrt() * nb.u.inv_h;
+        let q2 = q * q;
+        sum += q2;
+        near += q2 * q;
+    });
+    [
+        nb.u.mass * nb.u.density_coeff * sum,
+        nb.u.mass * nb.u.near_coeff * near,
+    ]
+}
+
+fn pressure_at(nb: &Neighbours, density: &[[f32; 2]], ids: &[u32], vel: &[Vec3], i: usize) -> Vec3 {
+    let u = nb.u;
+    let rho_i = density[i];
+    let p_i = u.stiffness * (rho_i[0] - u.rest_density);
+    let pn_i = u.near_stiffness * rho_i[1];
+    let mut acc = Vec3::ZERO;
+    nb.for_each(nb.pred[i], |j, d, r2| {
+        if j == i {
+            return;
+        }
+        let d = -d;
+        let r = r2.sqrt();
+        let dir = if r > 1e-6 * u.h {
+            d / r
+        } else {
+            Vec3::new(0.0, if ids[i] > ids[j] { 1.0 } else { -1.0 }, 0.0)
+        };
+        let q = 1.0 - r * u.inv_h;
+        let rho_j = density[j];
+        let p_j = u.stiffness * (rho_j[0] - u.rest_density);
+        let pn_j = u.near_stiffness * rho_j[1];
+        let slope = u.density_grad_coeff * q;
+        let near_slope = u.near_grad_coeff * q * q;
+        let shared = 0.5 * (p_i + p_j) * slope + 0.5 * (pn_i + pn_j) * near_slope;
+        acc -= (u.mass / rho_j[0]) * shared * dir;
+    });
+    acc /= rho_i[0];
+    vel[i] + acc * u.dt
+}
+
+/// New position, new velocity, and whether the particle had to be recovered from a
+/// non-finite state.
+fn integrate_at(
+    nb: &Neighbours,
+    density: &[[f32; 2]],
+    vpressure: &[Vec3],
+    vpred: &[Vec3],
+    i: usize,
+) -> (Vec3, Vec3, bool) {
+    let u = nb.u;
+    let pi = nb.pred[i];
+    let ui = vpressure[i];
+    let mut blend = Vec3::ZERO;
+    nb.for_each(pi, |j, _, r2| {
+        let w = u.h2 - r2;
+        blend += (u.mass / density[j][0]) * (vpressure[j] - ui) * (w * w * w);
+    });
+    let mut v = ui + u.xsph * u.poly6_coeff * blend;
+    let speed = v.length();
+    if speed > u.max_speed {
+        v *= u.max_speed / speed;
+    }
+    let mut x = pi + (v - vpred[i]) * u.dt;
+    let lo = Vec3::from_slice(&u.box_min[..3]);
+    let hi = Vec3::from_slice(&u.box_max[..3]);
+    let mut recovered = false;
+    if !is_finite(v) || !is_finite(x) {
+        recovered = true;
+        v = Vec3::ZERO;
+        x = if is_finite(pi) { pi } else { 0.5 * (lo + hi) };
+    }
+    for a in 0..3 {
+        if (x[a] < lo[a] && v[a] < 0.0) || (x[a] > hi[a] && v[a] > 0.0) {
+            v[a] *= -u.damping;
+        }
+    }
+    (x.clamp(lo, hi), v, recovered)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counting_sort_is_stable_and_complete() {
+        let keys = [3, 1, 3, 0, 1, 3];
+        let (order, offsets) = counting_sort(&keys, 5);
+        assert_eq!(order, vec![3, 1, 4, 0, 2, 5]);
+        assert_eq!(offsets, vec![0, 1, 3, 3, 6, 6]);
+    }
+}

@@ -1,0 +1,138 @@
+//! Uniform structs shared with WGSL. Each is `#[repr(C)]` + bytemuck on this side; the
+//! `gpu_layout_matches_wgsl` test compares every field's offset and size with what naga
+//! reflects from the WGSL declaration of the same name.
+
+use super::kernels::KernelCoefficients;
+use super::params::Params;
+use super::state::Aabb;
+
+/// A struct whose field layout must equal the WGSL struct of the same name.
+pub trait GpuLayout {
+    const WGSL_NAME: &'static str;
+    /// `(field, byte offset, byte size)` in declaration order.
+    fn fields() -> Vec<(&'static str, usize, usize)>;
+}
+
+macro_rules! gpu_struct {
+    ($(#[$m:meta])* pub struct $name:ident { $($(#[$fm:meta])* pub $field:ident : $ty:ty,)* }) => {
+        $(#[$m])*
+        #[repr(C)]
+        #[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+        pub struct $name { $($(#[$fm])* pub $field: $ty,)* }
+
+        impl GpuLayout for $name {
+            const WGSL_NAME: &'static str = stringify!($name);
+            fn fields() -> Vec<(&'static str, usize, usize)> {
+                vec![$((
+                    stringify!($field),
+                    core::mem::offset_of!($name, $field),
+                    core::mem::size_of::<$ty>(),
+                ),)*]
+            }
+        }
+    };
+}
+
+gpu_struct! {
+    /// Per-frame constants of every solver pass.
+    pub struct SimParams {
+        /// xyz: m/s²; w unused.
+        pub gravity: [f32; 4],
+        pub box_min: [f32; 4],
+        pub box_max: [f32; 4],
+        pub dt: f32,
+        pub h: f32,
+        pub inv_h: f32,
+        pub h2: f32,
+        pub mass: f32,
+        pub rest_density: f32,
+        pub stiffness: f32,
+        pub near_stiffness: f32,
+        /// XSPH blend per substep, `viscosity · dt` clamped to [0, 1].
+        pub xsph: f32,
+        pub damping: f32,
+        pub max_speed: f32,
+        pub density_coeff: f32,
+        pub near_coeff: f32,
+        pub density_grad_coeff: f32,
+        pub near_grad_coeff: f32,
+        pub poly6_coeff: f32,
+        pub particle_count: u32,
+        pub table_size: u32,
+        pub _pad0: u32,
+        pub _pad1: u32,
+    }
+}
+
+gpu_struct! {
+    /// Sizes for the sort passes, which run without the solver (the sort tests use them alone).
+    pub struct SortParams {
+        pub count: u32,
+        pub table_size: u32,
+        /// Bitonic sort length: `count` rounded up to a power of two.
+        pub padded: u32,
+        pub _pad0: u32,
+    }
+}
+
+gpu_struct! {
+    /// One level of the multi-level exclusive scan.
+    pub struct ScanParams {
+        pub len: u32,
+        pub _pad0: u32,
+        pub _pad1: u32,
+        pub _pad2: u32,
+    }
+}
+
+gpu_struct! {
+    /// One compare-exchange stage of the bitonic network.
+    pub struct BitonicParams {
+        /// Size of the bitonic sequences being merged.
+        pub k: u32,
+        /// Distance between compared elements.
+        pub j: u32,
+        pub padded: u32,
+        pub _pad0: u32,
+    }
+}
+
+impl SimParams {
+    /// Uniforms for one substep of `dt` seconds. `mass` is the particle mass in kg.
+    pub fn new(
+        params: &Params,
+        mass: f32,
+        container: &Aabb,
+        particle_count: u32,
+        table_size: u32,
+        dt: f32,
+    ) -> Self {
+        let k = KernelCoefficients::new(params.smoothing_radius);
+        let g = params.gravity;
+        Self {
+            gravity: [g[0], g[1], g[2], 0.0],
+            box_min: container.min.extend(0.0).to_array(),
+            box_max: container.max.extend(0.0).to_array(),
+            dt,
+            h: k.h,
+            inv_h: k.inv_h,
+            h2: k.h2,
+            mass,
+            rest_density: params.rest_density,
+            stiffness: params.stiffness,
+            near_stiffness: params.near_stiffness,
+            xsph: (params.viscosity * dt).clamp(0.0, 1.0),
+            damping: params.damping,
+            max_speed: params.max_speed,
+            density_coeff: k.density,
+            near_coeff: k.near,
+            density_grad_coeff: k.density_grad,
+            near_grad_coeff: k.near_grad,
+            poly6_coeff: k.poly6,
+            particle_count,
+            table_size,
+            _pad0: 0,
+            _pad1: 0,
+        }
+    }
+}

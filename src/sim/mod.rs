@@ -1,0 +1,23 @@
+//! The SPH solver: parameters, hashed grid, GPU sort and passes, and the CPU twin.
+
+pub mod constants;
+pub mod cpu;
+mod error;
+pub mod gpu_util;
+pub mod grid;
+pub mod kernels;
+pub mod layout;
+pub mod params;
+mod setup;
+mod solver;
+pub mod sort;
+pub mod state;
+pub mod timing;
+
+pub use cpu::CpuSolver;
+pub use error::SimError;
+pub use params::{ParamError, Params, SortMethod, StepPlan};
+pub use setup::{check_container, H_OVER_SPACING, MAX_COORDINATE, MAX_PARTICLES};
+pub use solver::Solver;
+pub use state::{Aabb, InitialState, Particle, ParticleState};
+pub use timing::PassTimings;

@@ -1,0 +1,69 @@
+//! Checks shared by the GPU solver and the CPU twin before they accept a state, container or
+//! parameter set, so both refuse exactly the same inputs.
+
+use super::error::SimError;
+use super::params::Params;
+use super::state::{Aabb, InitialState};
+
+/// Largest coordinate magnitude a container may reach, m. Far enough for any scene, near
+/// enough that f32 positions keep sub-millimetre precision and cell indices fit in i32.
+pub const MAX_COORDINATE: f32 = 1e5;
+/// Most particles one solver accepts, whatever the device.
+pub const MAX_PARTICLES: usize = 1 << 23;
+/// Allowed smoothing radius to particle spacing ratio: below it particles barely see
+/// neighbours, above it each one has hundreds and the solver crawls.
+pub const H_OVER_SPACING: (f32, f32) = (1.2, 4.0);
+
+pub fn check_container(c: &Aabb) -> Result<(), SimError> {
+    let finite = c.min.is_finite() && c.max.is_finite();
+    if !finite || c.min.abs().max_element() > MAX_COORDINATE || c.max.abs().max_element() > MAX_COORDINATE {
+        return Err(SimError::State(format!(
+            "the container must lie within ±{MAX_COORDINATE} m on every axis"
+        )));
+    }
+    if c.size().min_element() <= 0.0 {
+        return Err(SimError::State(
+            "the container's max corner must exceed its min corner on every axis".into(),
+        ));
+    }
+    Ok(())
+}
+
+pub fn check_params(params: &Params, spacing: f32) -> Result<(), SimError> {
+    params.validate()?;
+    let ratio = params.smoothing_radius / spacing;
+    let (lo, hi) = H_OVER_SPACING;
+    if !(lo..=hi).contains(&ratio) {
+        return Err(SimError::State(format!(
+            "smoothing radius {} m is {ratio:.2}× the particle spacing {spacing} m; it must be \
+             between {lo}× and {hi}×",
+            params.smoothing_radius
+        )));
+    }
+    Ok(())
+}
+
+pub fn check_state(state: &InitialState, params: &Params) -> Result<(), SimError> {
+    if state.is_empty() {
+        return Err(SimError::State("the scene contains no fluid particles".into()));
+    }
+    if state.len() > MAX_PARTICLES {
+        return Err(SimError::TooManyParticles {
+            requested: state.len(),
+            max: MAX_PARTICLES,
+        });
+    }
+    if state.velocities.len() != state.len() {
+        return Err(SimError::State(
+            "positions and velocities differ in length".into(),
+        ));
+    }
+    if !(state.spacing.is_finite() && state.spacing > 0.0) {
+        return Err(SimError::State("particle spacing must be a positive number".into()));
+    }
+    check_container(&state.container)?;
+    if state.positions.iter().any(|p| !p.is_finite()) || state.velocities.iter().any(|v| !v.is_finite()) {
+        return Err(SimError::State("a particle position or velocity is not finite".into()));
+    }
+    check_params(params, state.spacing)
+}

@@ -1,0 +1,349 @@
+//! The GPU solver: buffers, pipelines, and one frame of substeps as a chain of compute passes.
+//!
+//! State lives in two ping-pong sets of `vec4` buffers, `pos[c]` and `vel[c]`. A substep that
+//! starts from set `c` uses the other set as scratch and leaves its result there:
+//!
+//! | pass      | reads                          | writes                          |
+//! |-----------|--------------------------------|---------------------------------|
+//! | predict   | pos[c], vel[c]                 | vel[c] (+g·dt), pos[1−c] = x*, keys |
+//! | sort      | keys                           | order, offsets                  |
+//! | reorder   | order, pos[1−c], vel[c]        | pos[c] = sorted x*, vel[1−c] = sorted v* |
+//! | density   | pos[c], offsets                | density                         |
+//! | pressure  | pos[c], density, vel[1−c]      | vel[c] = v* + a·dt              |
+//! | integrate | pos[c], density, vel[c]        | vel[1−c], pos[1−c]              |
+
+use super::constants::{VEC4_BYTES, WORKGROUP_SIZE};
+use super::error::SimError;
+use super::gpu_util::{bind, dispatch, groups, pipeline, read_buffer, storage};
+use super::layout::SimParams;
+use super::params::{Params, SortMethod, StepPlan, MAX_SUBSTEPS};
+use super::setup::{check_container, check_params, check_state};
+use super::sort::GpuSort;
+use super::state::{particle_mass, Aabb, InitialState, Particle, ParticleState};
+use super::timing::{GpuTimer, PassTimings, Stage};
+use crate::gpu::GpuContext;
+use crate::shaders;
+use glam::{Vec3, Vec4};
+
+pub struct Solver {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    params: Params,
+    container: Aabb,
+    spacing: f32,
+    mass: f32,
+    count: u32,
+    pos: [wgpu::Buffer; 2],
+    vel: [wgpu::Buffer; 2],
+    density: wgpu::Buffer,
+    recovered: wgpu::Buffer,
+    uniforms: wgpu::Buffer,
+    sort: GpuSort,
+    passes: Passes,
+    /// Which ping-pong set holds the current state.
+    cur: usize,
+    timer: Option<GpuTimer>,
+    profiling: bool,
+    last_plan: StepPlan,
+    time: f64,
+}
+
+/// Pipelines with one bind group per ping-pong parity.
+struct Passes {
+    predict: (wgpu::ComputePipeline, [wgpu::BindGroup; 2]),
+    reorder: (wgpu::ComputePipeline, [wgpu::BindGroup; 2]),
+    density: (wgpu::ComputePipeline, [wgpu::BindGroup; 2]),
+    pressure: (wgpu::ComputePipeline, [wgpu::BindGroup; 2]),
+    integrate: (wgpu::ComputePipeline, [wgpu::BindGroup; 2]),
+}
+
+fn vec4s(v: &[Vec3], w: impl Fn(usize) -> f32) -> Vec<Vec4> {
+    v.iter().enumerate().map(|(i, p)| p.extend(w(i))).collect()
+}
+
+impl Solver {
+    pub fn new(ctx: &GpuContext, state: &InitialState, params: &Params) -> Result<Self, SimError> {
+        check_state(state, params)?;
+        let device = ctx.device.clone();
+        let queue = ctx.queue.clone();
+        let limits = device.limits();
+        let max = (limits.max_storage_buffer_binding_size as u64 / (2 * VEC4_BYTES)) as usize;
+        if state.len() > max {
+            return Err(SimError::TooManyParticles {
+                requested: state.len(),
+                max,
+            });
+        }
+        let count = state.len() as u32;
+        let bytes = u64::from(count) * VEC4_BYTES;
+        let pos = [storage(&device, "pos 0", bytes), storage(&device, "pos 1", bytes)];
+        let vel = [storage(&device, "vel 0", bytes), storage(&device, "vel 1", bytes)];
+        // The id rides in pos.w as an exact float (ids < 2²⁴ by MAX_PARTICLES).
+        queue.write_buffer(&pos[0], 0, bytemuck::cast_slice(&vec4s(&state.positions, |i| i as f32)));
+        queue.write_buffer(&vel[0], 0, bytemuck::cast_slice(&vec4s(&state.velocities, |_| 0.0)));
+        let density = storage(&device, "density", u64::from(count) * 8);
+        let recovered = storage(&device, "recovered", 4);
+        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("sim params"),
+            size: std::mem::size_of::<SimParams>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut sort = GpuSort::new(&device, count, count);
+        sort.prepare(&device, params.sort);
+        let passes = Passes::new(&device, &uniforms, &pos, &vel, &density, &recovered, &sort);
+        let timer = ctx
+            .timestamps
+            .then(|| GpuTimer::new(&device, &queue, MAX_SUBSTEPS));
+        Ok(Self {
+            mass: particle_mass(params.rest_density, state.spacing, params.smoothing_radius),
+            device,
+            queue,
+            params: params.clone(),
+            container: state.container,
+            spacing: state.spacing,
+            count,
+            pos,
+            vel,
+            density,
+            recovered,
+            uniforms,
+            sort,
+            passes,
+            cur: 0,
+            timer,
+            profiling: false,
+            last_plan: StepPlan {
+                substeps: 0,
+                dt: 0.0,
+                slowed: false,
+            },
+            time: 0.0,
+        })
+    }
+
+    pub fn particle_count(&self) -> u32 {
+        self.count
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    pub fn container(&self) -> Aabb {
+        self.container
+    }
+
+    /// Particle mass, kg.
+    pub fn mass(&self) -> f32 {
+        self.mass
+    }
+
+    /// Simulated seconds since creation.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// The substep plan of the last [`Self::step`].
+    pub fn last_plan(&self) -> StepPlan {
+        self.last_plan
+    }
+
+    /// Replaces all parameters; refused (and nothing changed) if any is invalid.
+    pub fn set_params(&mut self, params: &Params) -> Result<(), SimError> {
+        check_params(params, self.spacing)?;
+        self.sort.prepare(&self.device, params.sort);
+        self.mass = particle_mass(params.rest_density, self.spacing, params.smoothing_radius);
+        self.params = params.clone();
+        Ok(())
+    }
+
+    /// Moves or resizes the container; particles left outside are pushed back in.
+    pub fn set_container(&mut self, container: Aabb) -> Result<(), SimError> {
+        check_container(&container)?;
+        self.container = container;
+        Ok(())
+    }
+
+    pub fn set_sort(&mut self, method: SortMethod) {
+        self.sort.prepare(&self.device, method);
+        self.params.sort = method;
+    }
+
+    /// GPU memory the solver holds per particle, bytes, all buffers included.
+    pub fn bytes_per_particle(&self) -> f64 {
+        4.0 * VEC4_BYTES as f64 + 8.0 + self.sort.bytes_per_item(self.params.sort)
+    }
+
+    /// Whether this adapter can time passes.
+    pub fn has_timestamps(&self) -> bool {
+        self.timer.is_some()
+    }
+
+    /// Records per-pass GPU time on frames where no earlier readback is pending.
+    pub fn set_profiling(&mut self, on: bool) {
+        self.profiling = on && self.timer.is_some();
+    }
+
+    /// The latest complete per-pass timings, if profiling is on and the adapter has timestamps.
+    pub fn timings(&mut self) -> Option<PassTimings> {
+        self.timer.as_mut()?.latest()
+    }
+
+    /// Advances one frame of `frame_seconds` wall time, split into substeps by the CFL plan.
+    pub fn step(&mut self, frame_seconds: f32) -> StepPlan {
+        let plan = self.params.plan(frame_seconds);
+        self.run(plan.substeps, plan.dt);
+        self.last_plan = plan;
+        plan
+    }
+
+    /// Advances exactly one substep of `dt` seconds (clamped to `0..=max_dt`).
+    pub fn substep(&mut self, dt: f32) {
+        let dt = if dt.is_finite() { dt.clamp(0.0, self.params.max_dt()) } else { 0.0 };
+        self.run(1, dt);
+    }
+
+    fn run(&mut self, substeps: u32, dt: f32) {
+        let uniforms = SimParams::new(&self.params, self.mass, &self.container, self.count, self.count, dt);
+        self.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        let timed = self.profiling && self.timer.as_mut().is_some_and(|t| t.can_record());
+        let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("solver frame"),
+        });
+        for s in 0..substeps {
+            self.encode_substep(&mut encoder, timed.then_some(s));
+            self.cur = 1 - self.cur;
+        }
+        if timed {
+            if let Some(t) = self.timer.as_mut() {
+                t.resolve(&mut encoder, substeps);
+            }
+        }
+        self.queue.submit([encoder.finish()]);
+        if timed {
+            if let Some(t) = &self.timer {
+                t.map();
+            }
+        }
+        self.time += f64::from(dt) * f64::from(substeps);
+    }
+
+    fn encode_substep(&self, encoder: &mut wgpu::CommandEncoder, timed: Option<u32>) {
+        let c = self.cur;
+        let n = groups(self.count, WORKGROUP_SIZE);
+        let p = &self.passes;
+        for (s, stage) in Stage::ALL.iter().enumerate() {
+            let timestamp_writes = match (timed, &self.timer) {
+                (Some(sub), Some(t)) => Some(t.writes(sub, s)),
+                _ => None,
+            };
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some(stage.name()),
+                timestamp_writes,
+            });
+            match stage {
+                Stage::Predict => dispatch(&mut pass, &p.predict.0, &p.predict.1[c], n),
+                Stage::Sort => self.sort.encode(&mut pass, self.params.sort),
+                Stage::Reorder => dispatch(&mut pass, &p.reorder.0, &p.reorder.1[c], n),
+                Stage::Density => dispatch(&mut pass, &p.density.0, &p.density.1[c], n),
+                Stage::Pressure => dispatch(&mut pass, &p.pressure.0, &p.pressure.1[c], n),
+                Stage::Integrate => dispatch(&mut pass, &p.integrate.0, &p.integrate.1[c], n),
+            }
+        }
+    }
+
+    /// Buffers the renderer can draw from without copying: current positions (`xyz`, id in
+    /// `w`) and velocities, `vec4<f32>` each, valid after the last submitted step.
+    pub fn current_buffers(&self) -> (&wgpu::Buffer, &wgpu::Buffer) {
+        (&self.pos[self.cur], &self.vel[self.cur])
+    }
+
+    /// Copies the particles back to the CPU (for tests, the CLI and exports; never per frame).
+    pub async fn read_state(&self) -> Result<ParticleState, SimError> {
+        let n = self.count as usize;
+        let pos: Vec<Vec4> = read_buffer(&self.device, &self.queue, &self.pos[self.cur], n)
+            .await
+            .map_err(|_| SimError::Readback)?;
+        let vel: Vec<Vec4> = read_buffer(&self.device, &self.queue, &self.vel[self.cur], n)
+            .await
+            .map_err(|_| SimError::Readback)?;
+        let density: Vec<[f32; 2]> = read_buffer(&self.device, &self.queue, &self.density, n)
+            .await
+            .map_err(|_| SimError::Readback)?;
+        let recovered: Vec<u32> = read_buffer(&self.device, &self.queue, &self.recovered, 1)
+            .await
+            .map_err(|_| SimError::Readback)?;
+        let particles = (0..n)
+            .map(|i| Particle {
+                id: pos[i].w as u32,
+                position: pos[i].truncate(),
+                velocity: vel[i].truncate(),
+                density: density[i][0],
+                near_density: density[i][1],
+            })
+            .collect();
+        Ok(ParticleState {
+            particles,
+            recovered: recovered[0],
+        })
+    }
+
+    /// Blocks until the GPU has finished all submitted work (native only).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn wait_idle(&self) {
+        let _ = self.device.poll(wgpu::PollType::wait_indefinitely());
+    }
+
+    /// The sort buffers, for tests that check the neighbour structure directly.
+    pub fn sort_buffers(&self) -> &GpuSort {
+        &self.sort
+    }
+}
+
+impl Passes {
+    fn new(
+        device: &wgpu::Device,
+        uniforms: &wgpu::Buffer,
+        pos: &[wgpu::Buffer; 2],
+        vel: &[wgpu::Buffer; 2],
+        density: &wgpu::Buffer,
+        recovered: &wgpu::Buffer,
+        sort: &GpuSort,
+    ) -> Self {
+        let build = |source: shaders::ShaderModuleSource, bindings: [Vec<(u32, &wgpu::Buffer)>; 2]| {
+            let module = source.create(device);
+            let p = pipeline(device, &module, "main");
+            let [b0, b1] = bindings;
+            let bgs = [bind(device, &p, &b0), bind(device, &p, &b1)];
+            (p, bgs)
+        };
+        let u = uniforms;
+        Self {
+            predict: build(shaders::PREDICT, [0, 1].map(|c| {
+                vec![(0, u), (1, &pos[c]), (2, &vel[c]), (3, &pos[1 - c]), (4, &sort.keys)]
+            })),
+            reorder: build(shaders::REORDER, [0, 1].map(|c| {
+                vec![(0, u), (1, &sort.order), (2, &pos[1 - c]), (3, &vel[c]), (4, &pos[c]), (5, &vel[1 - c])]
+            })),
+            density: build(shaders::DENSITY, [0, 1].map(|c| {
+                vec![(0, u), (1, &sort.offsets), (2, &pos[c]), (3, density)]
+            })),
+            pressure: build(shaders::PRESSURE, [0, 1].map(|c| {
+                vec![(0, u), (1, &sort.offsets), (2, &pos[c]), (3, density), (4, &vel[1 - c]), (5, &vel[c])]
+            })),
+            integrate: build(shaders::INTEGRATE, [0, 1].map(|c| {
+                vec![
+                    (0, u),
+                    (1, &sort.offsets),
+                    (2, &pos[c]),
+                    (3, density),
+                    (4, &vel[c]),
+                    (5, &vel[1 - c]),
+                    (6, &pos[1 - c]),
+                    (7, recovered),
+                ]
+            })),
+        }
+    }
+}

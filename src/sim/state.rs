@@ -1,0 +1,117 @@
+//! What a simulation starts from and what reading it back returns.
+
+use super::kernels::lattice_density_sum;
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+/// An axis-aligned box, metres.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Aabb {
+    pub min: Vec3,
+    pub max: Vec3,
+}
+
+impl Aabb {
+    pub fn new(min: Vec3, max: Vec3) -> Self {
+        Self { min, max }
+    }
+
+    pub fn size(&self) -> Vec3 {
+        self.max - self.min
+    }
+
+    pub fn volume(&self) -> f32 {
+        let s = self.size().max(Vec3::ZERO);
+        s.x * s.y * s.z
+    }
+
+    pub fn contains(&self, p: Vec3) -> bool {
+        p.cmpge(self.min).all() && p.cmple(self.max).all()
+    }
+
+    pub fn center(&self) -> Vec3 {
+        0.5 * (self.min + self.max)
+    }
+}
+
+/// Particles, container and spacing a solver is created from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InitialState {
+    pub positions: Vec<Vec3>,
+    pub velocities: Vec<Vec3>,
+    pub container: Aabb,
+    /// Lattice spacing the fluid was filled at, m; it fixes each particle's volume (and so
+    /// its mass at a given rest density).
+    pub spacing: f32,
+}
+
+impl InitialState {
+    /// Particles at rest.
+    pub fn at_rest(positions: Vec<Vec3>, container: Aabb, spacing: f32) -> Self {
+        let velocities = vec![Vec3::ZERO; positions.len()];
+        Self {
+            positions,
+            velocities,
+            container,
+            spacing,
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.positions.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.positions.is_empty()
+    }
+}
+
+/// Particle mass, kg, that puts a lattice of `spacing` exactly at `rest_density`.
+pub fn particle_mass(rest_density: f32, spacing: f32, h: f32) -> f32 {
+    rest_density / lattice_density_sum(spacing, h)
+}
+
+/// One particle as read back from a solver.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Particle {
+    /// Stable identity: the particle's index in the [`InitialState`].
+    pub id: u32,
+    pub position: Vec3,
+    pub velocity: Vec3,
+    /// Density and near-density from the last substep, kg/m³.
+    pub density: f32,
+    pub near_density: f32,
+}
+
+/// A solver's particles, in its current (sorted) order.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ParticleState {
+    pub particles: Vec<Particle>,
+    /// Particles whose position or velocity went non-finite and were reset, since creation.
+    pub recovered: u32,
+}
+
+impl ParticleState {
+    /// Particles ordered by id.
+    pub fn by_id(&self) -> Vec<Particle> {
+        let mut v = self.particles.clone();
+        v.sort_by_key(|p| p.id);
+        v
+    }
+
+    pub fn kinetic_energy(&self, mass: f32) -> f64 {
+        self.particles
+            .iter()
+            .map(|p| 0.5 * f64::from(mass) * f64::from(p.velocity.length_squared()))
+            .sum()
+    }
+
+    pub fn mean_density(&self) -> f64 {
+        let n = self.particles.len().max(1) as f64;
+        self.particles
+            .iter()
+            .map(|p| f64::from(p.density))
+            .sum::<f64>()
+            / n
+    }
+}

@@ -1,0 +1,83 @@
+//! Every `.wgsl` file parses and validates under plain WebGPU (no extra capabilities), and the
+//! Rust uniform structs match their WGSL declarations field by field.
+
+use naga::valid::{Capabilities, ValidationFlags, Validator};
+use std::path::{Path, PathBuf};
+use tidepool::shaders::ALL;
+use tidepool::sim::layout::{BitonicParams, GpuLayout, ScanParams, SimParams, SortParams};
+
+fn wgsl_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            wgsl_files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "wgsl") {
+            out.push(path);
+        }
+    }
+}
+
+fn validate(label: &str, source: &str) -> (naga::Module, naga::valid::ModuleInfo) {
+    let module = naga::front::wgsl::parse_str(source)
+        .unwrap_or_else(|e| panic!("{label}: {}", e.emit_to_string(source)));
+    let info = Validator::new(ValidationFlags::all(), Capabilities::empty())
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{label}: {}", e.emit_to_string(source)));
+    (module, info)
+}
+
+#[test]
+fn every_wgsl_file_is_in_a_validated_module() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    let mut files = Vec::new();
+    wgsl_files(&root, &mut files);
+    assert!(!files.is_empty());
+    for file in files {
+        let rel = file.strip_prefix(&root).unwrap().to_str().unwrap().replace('\\', "/");
+        let on_disk = std::fs::read_to_string(&file).unwrap();
+        let used: Vec<_> = ALL
+            .iter()
+            .filter(|m| m.files.iter().any(|(p, text)| *p == rel && *text == on_disk))
+            .collect();
+        assert!(!used.is_empty(), "{rel} is not part of any shader module");
+        for m in used {
+            validate(m.label, &m.source());
+        }
+    }
+}
+
+fn check_layout<T: GpuLayout>() {
+    let size = std::mem::size_of::<T>();
+    let mut found = false;
+    for m in ALL {
+        let source = m.source();
+        let (module, _) = validate(m.label, &source);
+        for (_, ty) in module.types.iter() {
+            if ty.name.as_deref() != Some(T::WGSL_NAME) {
+                continue;
+            }
+            let naga::TypeInner::Struct { members, span } = &ty.inner else {
+                panic!("{} is not a struct in {}", T::WGSL_NAME, m.label);
+            };
+            found = true;
+            assert_eq!(*span as usize, size, "{} size in {}", T::WGSL_NAME, m.label);
+            let rust = T::fields();
+            assert_eq!(members.len(), rust.len(), "{} field count", T::WGSL_NAME);
+            for (i, (member, (name, offset, field_size))) in members.iter().zip(rust).enumerate() {
+                assert_eq!(member.name.as_deref(), Some(name), "{} field {i}", T::WGSL_NAME);
+                assert_eq!(member.offset as usize, offset, "{}.{name} offset", T::WGSL_NAME);
+                let wgsl_size = module.types[member.ty].inner.size(module.to_ctx()) as usize;
+                assert_eq!(wgsl_size, field_size, "{}.{name} size", T::WGSL_NAME);
+            }
+        }
+    }
+    assert!(found, "{} is declared in no shader", T::WGSL_NAME);
+}
+
+#[test]
+fn gpu_layout_matches_wgsl() {
+    check_layout::<SimParams>();
+    check_layout::<SortParams>();
+    check_layout::<ScanParams>();
+    check_layout::<BitonicParams>();
+}
