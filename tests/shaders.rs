@@ -33,11 +33,20 @@ fn every_wgsl_file_is_in_a_validated_module() {
     wgsl_files(&root, &mut files);
     assert!(!files.is_empty());
     for file in files {
-        let rel = file.strip_prefix(&root).unwrap().to_str().unwrap().replace('\\', "/");
+        let rel = file
+            .strip_prefix(&root)
+            .unwrap()
+            .to_str()
+            .unwrap()
+            .replace('\\', "/");
         let on_disk = std::fs::read_to_string(&file).unwrap();
         let used: Vec<_> = ALL
             .iter()
-            .filter(|m| m.files.iter().any(|(p, text)| *p == rel && *text == on_disk))
+            .filter(|m| {
+                m.files
+                    .iter()
+                    .any(|(p, text)| *p == rel && *text == on_disk)
+            })
             .collect();
         assert!(!used.is_empty(), "{rel} is not part of any shader module");
         for m in used {
@@ -64,8 +73,18 @@ fn check_layout<T: GpuLayout>() {
             let rust = T::fields();
             assert_eq!(members.len(), rust.len(), "{} field count", T::WGSL_NAME);
             for (i, (member, (name, offset, field_size))) in members.iter().zip(rust).enumerate() {
-                assert_eq!(member.name.as_deref(), Some(name), "{} field {i}", T::WGSL_NAME);
-                assert_eq!(member.offset as usize, offset, "{}.{name} offset", T::WGSL_NAME);
+                assert_eq!(
+                    member.name.as_deref(),
+                    Some(name),
+                    "{} field {i}",
+                    T::WGSL_NAME
+                );
+                assert_eq!(
+                    member.offset as usize,
+                    offset,
+                    "{}.{name} offset",
+                    T::WGSL_NAME
+                );
                 let wgsl_size = module.types[member.ty].inner.size(module.to_ctx()) as usize;
                 assert_eq!(wgsl_size, field_size, "{}.{name} size", T::WGSL_NAME);
             }

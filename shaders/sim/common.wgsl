@@ -21,10 +21,10 @@ struct SimParams {
     density_grad_coeff: f32,
     near_grad_coeff: f32,
     poly6_coeff: f32,
+    tension: f32,
+    near_rest_density: f32,
     particle_count: u32,
     table_size: u32,
-    _pad0: u32,
-    _pad1: u32,
 }
 
 @group(0) @binding(0) var<uniform> params: SimParams;

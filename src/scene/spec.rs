@@ -1,7 +1,9 @@
 //! The scene description: container, fluid bodies and parameters, in SI units. Versioned and
 //! serde-backed, with a default for every field, so a scene file only names what it changes.
 
-use crate::sim::{check_container, Aabb, InitialState, Params, SimError, MAX_COORDINATE, MAX_PARTICLES};
+use crate::sim::{
+    check_container, Aabb, InitialState, Params, SimError, MAX_COORDINATE, MAX_PARTICLES,
+};
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 

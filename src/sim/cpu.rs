@@ -8,7 +8,7 @@ use super::grid::{cell_key, cell_of};
 use super::layout::SimParams;
 use super::params::{Params, StepPlan};
 use super::setup::{check_container, check_params, check_state};
-use super::state::{particle_mass, Aabb, InitialState, Particle, ParticleState};
+use super::state::{Aabb, Fluid, InitialState, Particle, ParticleState};
 use glam::{IVec3, Vec3};
 use rayon::prelude::*;
 
@@ -16,7 +16,7 @@ pub struct CpuSolver {
     params: Params,
     container: Aabb,
     spacing: f32,
-    mass: f32,
+    fluid: Fluid,
     ids: Vec<u32>,
     pos: Vec<Vec3>,
     vel: Vec<Vec3>,
@@ -92,7 +92,7 @@ impl CpuSolver {
             params: params.clone(),
             container: state.container,
             spacing: state.spacing,
-            mass: particle_mass(params.rest_density, state.spacing, params.smoothing_radius),
+            fluid: Fluid::new(params, state.spacing),
             ids: (0..n as u32).collect(),
             pos: state.positions.clone(),
             vel: state.velocities.clone(),
@@ -116,7 +116,7 @@ impl CpuSolver {
     }
 
     pub fn mass(&self) -> f32 {
-        self.mass
+        self.fluid.mass
     }
 
     pub fn time(&self) -> f64 {
@@ -129,7 +129,7 @@ impl CpuSolver {
 
     pub fn set_params(&mut self, params: &Params) -> Result<(), SimError> {
         check_params(params, self.spacing)?;
-        self.mass = particle_mass(params.rest_density, self.spacing, params.smoothing_radius);
+        self.fluid = Fluid::new(params, self.spacing);
         self.params = params.clone();
         Ok(())
     }
@@ -151,13 +151,24 @@ impl CpuSolver {
 
     /// One substep of `dt` seconds (clamped to `0..=max_dt`), like [`super::Solver::substep`].
     pub fn substep(&mut self, dt: f32) {
-        let dt = if dt.is_finite() { dt.clamp(0.0, self.params.max_dt()) } else { 0.0 };
+        let dt = if dt.is_finite() {
+            dt.clamp(0.0, self.params.max_dt())
+        } else {
+            0.0
+        };
         self.substep_unchecked(dt);
     }
 
     fn substep_unchecked(&mut self, dt: f32) {
         let n = self.pos.len();
-        let u = SimParams::new(&self.params, self.mass, &self.container, n as u32, n as u32, dt);
+        let u = SimParams::new(
+            &self.params,
+            &self.fluid,
+            &self.container,
+            n as u32,
+            n as u32,
+            dt,
+        );
         let g = Vec3::new(u.gravity[0], u.gravity[1], u.gravity[2]);
 
         // predict
@@ -227,11 +238,24 @@ fn density_at(nb: &Neighbours, i: usize) -> [f32; 2] {
     ]
 }
 
+fn pressure_of(u: &SimParams, rho: f32) -> f32 {
+    let p = u.stiffness * (rho - u.rest_density);
+    if p < 0.0 {
+        p * u.tension
+    } else {
+        p
+    }
+}
+
+fn near_pressure_of(u: &SimParams, rho_near: f32) -> f32 {
+    u.near_stiffness * (rho_near - u.near_rest_density).max(0.0)
+}
+
 fn pressure_at(nb: &Neighbours, density: &[[f32; 2]], ids: &[u32], vel: &[Vec3], i: usize) -> Vec3 {
     let u = nb.u;
     let rho_i = density[i];
-    let p_i = u.stiffness * (rho_i[0] - u.rest_density);
-    let pn_i = u.near_stiffness * rho_i[1];
+    let p_i = pressure_of(u, rho_i[0]);
+    let pn_i = near_pressure_of(u, rho_i[1]);
     let mut acc = Vec3::ZERO;
     nb.for_each(nb.pred[i], |j, d, r2| {
         if j == i {
@@ -246,8 +270,8 @@ fn pressure_at(nb: &Neighbours, density: &[[f32; 2]], ids: &[u32], vel: &[Vec3],
         };
         let q = 1.0 - r * u.inv_h;
         let rho_j = density[j];
-        let p_j = u.stiffness * (rho_j[0] - u.rest_density);
-        let pn_j = u.near_stiffness * rho_j[1];
+        let p_j = pressure_of(u, rho_j[0]);
+        let pn_j = near_pressure_of(u, rho_j[1]);
         let slope = u.density_grad_coeff * q;
         let near_slope = u.near_grad_coeff * q * q;
         let shared = 0.5 * (p_i + p_j) * slope + 0.5 * (pn_i + pn_j) * near_slope;

@@ -8,7 +8,10 @@ pub enum SimError {
     /// The initial state or container is unusable; the text says why.
     State(String),
     /// More particles than the device's buffer limits allow.
-    TooManyParticles { requested: usize, max: usize },
+    TooManyParticles {
+        requested: usize,
+        max: usize,
+    },
     /// Reading GPU buffers back failed.
     Readback,
 }

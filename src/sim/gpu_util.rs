@@ -2,7 +2,11 @@
 
 use bytemuck::Pod;
 
-pub fn pipeline(device: &wgpu::Device, module: &wgpu::ShaderModule, entry: &str) -> wgpu::ComputePipeline {
+pub fn pipeline(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+    entry: &str,
+) -> wgpu::ComputePipeline {
     device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
         label: Some(entry),
         layout: None,
@@ -14,7 +18,11 @@ pub fn pipeline(device: &wgpu::Device, module: &wgpu::ShaderModule, entry: &str)
 }
 
 /// A bind group for group 0 of `pipeline`, binding each `(index, buffer)` whole.
-pub fn bind(device: &wgpu::Device, pipeline: &wgpu::ComputePipeline, buffers: &[(u32, &wgpu::Buffer)]) -> wgpu::BindGroup {
+pub fn bind(
+    device: &wgpu::Device,
+    pipeline: &wgpu::ComputePipeline,
+    buffers: &[(u32, &wgpu::Buffer)],
+) -> wgpu::BindGroup {
     let entries: Vec<_> = buffers
         .iter()
         .map(|(binding, buffer)| wgpu::BindGroupEntry {
@@ -33,7 +41,9 @@ pub fn storage(device: &wgpu::Device, label: &str, bytes: u64) -> wgpu::Buffer {
     device.create_buffer(&wgpu::BufferDescriptor {
         label: Some(label),
         size: bytes.max(16),
-        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC,
+        usage: wgpu::BufferUsages::STORAGE
+            | wgpu::BufferUsages::COPY_DST
+            | wgpu::BufferUsages::COPY_SRC,
         mapped_at_creation: false,
     })
 }
@@ -52,7 +62,12 @@ pub fn groups(items: u32, workgroup: u32) -> u32 {
     items.div_ceil(workgroup).max(1)
 }
 
-pub fn dispatch(pass: &mut wgpu::ComputePass<'_>, pipeline: &wgpu::ComputePipeline, group: &wgpu::BindGroup, workgroups: u32) {
+pub fn dispatch(
+    pass: &mut wgpu::ComputePass<'_>,
+    pipeline: &wgpu::ComputePipeline,
+    group: &wgpu::BindGroup,
+    workgroups: u32,
+) {
     pass.set_pipeline(pipeline);
     pass.set_bind_group(0, group, &[]);
     pass.dispatch_workgroups(workgroups, 1, 1);
@@ -60,7 +75,12 @@ pub fn dispatch(pass: &mut wgpu::ComputePass<'_>, pipeline: &wgpu::ComputePipeli
 
 /// Copies `len` elements of `buffer` back to the CPU. Native callers must let the device
 /// poll; on the web the browser drives the mapping.
-pub async fn read_buffer<T: Pod>(device: &wgpu::Device, queue: &wgpu::Queue, buffer: &wgpu::Buffer, len: usize) -> Result<Vec<T>, wgpu::BufferAsyncError> {
+pub async fn read_buffer<T: Pod>(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    buffer: &wgpu::Buffer,
+    len: usize,
+) -> Result<Vec<T>, wgpu::BufferAsyncError> {
     let bytes = (len * std::mem::size_of::<T>()) as u64;
     if bytes == 0 {
         return Ok(Vec::new());
@@ -82,7 +102,9 @@ pub async fn read_buffer<T: Pod>(device: &wgpu::Device, queue: &wgpu::Queue, buf
     let _ = device.poll(wgpu::PollType::wait_indefinitely());
     rx.await.unwrap_or(Err(wgpu::BufferAsyncError))?;
     let data = {
-        let view = staging.get_mapped_range(..).map_err(|_| wgpu::BufferAsyncError)?;
+        let view = staging
+            .get_mapped_range(..)
+            .map_err(|_| wgpu::BufferAsyncError)?;
         bytemuck::pod_collect_to_vec(&view)
     };
     staging.unmap();

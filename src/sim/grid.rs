@@ -33,7 +33,10 @@ mod tests {
             let c = cell_of(p, 25.0);
             assert!(cell_key(c, 1000) < 1000);
         }
-        assert_eq!(cell_of(Vec3::new(-0.01, 0.0, 0.039), 25.0), IVec3::new(-1, 0, 0));
+        assert_eq!(
+            cell_of(Vec3::new(-0.01, 0.0, 0.039), 25.0),
+            IVec3::new(-1, 0, 0)
+        );
     }
 
     #[test]

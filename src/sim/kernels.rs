@@ -72,13 +72,23 @@ impl KernelCoefficients {
 /// block of fluid starts exactly at rest density instead of bouncing to it.
 pub fn lattice_density_sum(spacing: f32, h: f32) -> f32 {
     let k = KernelCoefficients::new(h);
+    lattice_sum(spacing, h, |r| k.density_kernel(r))
+}
+
+/// The same lattice sum for the near-density kernel.
+pub fn lattice_near_sum(spacing: f32, h: f32) -> f32 {
+    let k = KernelCoefficients::new(h);
+    lattice_sum(spacing, h, |r| k.near_kernel(r))
+}
+
+fn lattice_sum(spacing: f32, h: f32, w: impl Fn(f32) -> f32) -> f32 {
     let reach = (h / spacing).ceil() as i32;
     let mut sum = 0.0f64;
     for z in -reach..=reach {
         for y in -reach..=reach {
             for x in -reach..=reach {
                 let r = spacing * ((x * x + y * y + z * z) as f32).sqrt();
-                sum += f64::from(k.density_kernel(r));
+                sum += f64::from(w(r));
             }
         }
     }

@@ -4,7 +4,7 @@
 
 use super::kernels::KernelCoefficients;
 use super::params::Params;
-use super::state::Aabb;
+use super::state::{Aabb, Fluid};
 
 /// A struct whose field layout must equal the WGSL struct of the same name.
 pub trait GpuLayout {
@@ -57,10 +57,11 @@ gpu_struct! {
         pub density_grad_coeff: f32,
         pub near_grad_coeff: f32,
         pub poly6_coeff: f32,
+        /// Fraction of the stiffness that acts below rest density.
+        pub tension: f32,
+        pub near_rest_density: f32,
         pub particle_count: u32,
         pub table_size: u32,
-        pub _pad0: u32,
-        pub _pad1: u32,
     }
 }
 
@@ -98,10 +99,10 @@ gpu_struct! {
 }
 
 impl SimParams {
-    /// Uniforms for one substep of `dt` seconds. `mass` is the particle mass in kg.
+    /// Uniforms for one substep of `dt` seconds.
     pub fn new(
         params: &Params,
-        mass: f32,
+        fluid: &Fluid,
         container: &Aabb,
         particle_count: u32,
         table_size: u32,
@@ -117,7 +118,7 @@ impl SimParams {
             h: k.h,
             inv_h: k.inv_h,
             h2: k.h2,
-            mass,
+            mass: fluid.mass,
             rest_density: params.rest_density,
             stiffness: params.stiffness,
             near_stiffness: params.near_stiffness,
@@ -129,10 +130,10 @@ impl SimParams {
             density_grad_coeff: k.density_grad,
             near_grad_coeff: k.near_grad,
             poly6_coeff: k.poly6,
+            tension: params.tension,
+            near_rest_density: fluid.near_rest_density,
             particle_count,
             table_size,
-            _pad0: 0,
-            _pad1: 0,
         }
     }
 }

@@ -50,7 +50,12 @@ pub struct Params {
     pub rest_density: f32,
     /// Pressure stiffness `k` in `P = k(ρ − ρ0)`, m²/s² (the squared speed of sound).
     pub stiffness: f32,
-    /// Near-pressure stiffness in `P_near = k_near ρ_near`, m²/s².
+    /// Fraction of the stiffness that acts below rest density, 0..1: how hard under-dense
+    /// fluid pulls together. 1 is the symmetric `P = k(ρ − ρ0)` of Clavet et al.; water at
+    /// tank scale has almost no tension, so the default is small.
+    pub tension: f32,
+    /// Near-pressure stiffness in `P_near = k_near·max(ρ_near − ρ_near,0, 0)`, m²/s², where
+    /// `ρ_near,0` is the near-density of the particles' rest lattice.
     pub near_stiffness: f32,
     /// XSPH velocity-smoothing rate, 1/s: each substep blends `rate·dt` of the neighbours'
     /// mean velocity difference into a particle's velocity.
@@ -75,7 +80,8 @@ impl Default for Params {
             smoothing_radius: 0.04,
             rest_density: 1000.0,
             stiffness: 400.0,
-            near_stiffness: 40.0,
+            tension: 0.05,
+            near_stiffness: 10.0,
             viscosity: 2.0,
             damping: 0.3,
             substeps: 4,
@@ -117,10 +123,11 @@ pub struct Range {
 }
 
 pub const GRAVITY_RANGE: Range = range("gravity", -100.0, 100.0, "m/s²");
-pub const RANGES: [Range; 10] = [
+pub const RANGES: [Range; 11] = [
     range("smoothing_radius", 1e-3, 10.0, "m"),
     range("rest_density", 1.0, 1e5, "kg/m³"),
     range("stiffness", 0.0, 1e6, "m²/s²"),
+    range("tension", 0.0, 1.0, ""),
     range("near_stiffness", 0.0, 1e6, "m²/s²"),
     range("viscosity", 0.0, 1e3, "1/s"),
     range("damping", 0.0, 1.0, ""),
@@ -170,11 +177,12 @@ fn check(r: Range, value: f64) -> Result<(), ParamError> {
 
 impl Params {
     /// The named scalar parameters with their current values, in [`RANGES`] order.
-    pub fn scalars(&self) -> [(Range, f64); 10] {
+    pub fn scalars(&self) -> [(Range, f64); 11] {
         let v = [
             self.smoothing_radius as f64,
             self.rest_density as f64,
             self.stiffness as f64,
+            self.tension as f64,
             self.near_stiffness as f64,
             self.viscosity as f64,
             self.damping as f64,
@@ -215,6 +223,7 @@ impl Params {
             "smoothing_radius" => self.smoothing_radius = f,
             "rest_density" => self.rest_density = f,
             "stiffness" => self.stiffness = f,
+            "tension" => self.tension = f,
             "near_stiffness" => self.near_stiffness = f,
             "viscosity" => self.viscosity = f,
             "damping" => self.damping = f,

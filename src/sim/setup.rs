@@ -16,7 +16,10 @@ pub const H_OVER_SPACING: (f32, f32) = (1.2, 4.0);
 
 pub fn check_container(c: &Aabb) -> Result<(), SimError> {
     let finite = c.min.is_finite() && c.max.is_finite();
-    if !finite || c.min.abs().max_element() > MAX_COORDINATE || c.max.abs().max_element() > MAX_COORDINATE {
+    if !finite
+        || c.min.abs().max_element() > MAX_COORDINATE
+        || c.max.abs().max_element() > MAX_COORDINATE
+    {
         return Err(SimError::State(format!(
             "the container must lie within ±{MAX_COORDINATE} m on every axis"
         )));
@@ -45,7 +48,9 @@ pub fn check_params(params: &Params, spacing: f32) -> Result<(), SimError> {
 
 pub fn check_state(state: &InitialState, params: &Params) -> Result<(), SimError> {
     if state.is_empty() {
-        return Err(SimError::State("the scene contains no fluid particles".into()));
+        return Err(SimError::State(
+            "the scene contains no fluid particles".into(),
+        ));
     }
     if state.len() > MAX_PARTICLES {
         return Err(SimError::TooManyParticles {
@@ -59,11 +64,17 @@ pub fn check_state(state: &InitialState, params: &Params) -> Result<(), SimError
         ));
     }
     if !(state.spacing.is_finite() && state.spacing > 0.0) {
-        return Err(SimError::State("particle spacing must be a positive number".into()));
+        return Err(SimError::State(
+            "particle spacing must be a positive number".into(),
+        ));
     }
     check_container(&state.container)?;
-    if state.positions.iter().any(|p| !p.is_finite()) || state.velocities.iter().any(|v| !v.is_finite()) {
-        return Err(SimError::State("a particle position or velocity is not finite".into()));
+    if state.positions.iter().any(|p| !p.is_finite())
+        || state.velocities.iter().any(|v| !v.is_finite())
+    {
+        return Err(SimError::State(
+            "a particle position or velocity is not finite".into(),
+        ));
     }
     check_params(params, state.spacing)
 }

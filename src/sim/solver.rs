@@ -19,7 +19,7 @@ use super::layout::SimParams;
 use super::params::{Params, SortMethod, StepPlan, MAX_SUBSTEPS};
 use super::setup::{check_container, check_params, check_state};
 use super::sort::GpuSort;
-use super::state::{particle_mass, Aabb, InitialState, Particle, ParticleState};
+use super::state::{Aabb, Fluid, InitialState, Particle, ParticleState};
 use super::timing::{GpuTimer, PassTimings, Stage};
 use crate::gpu::GpuContext;
 use crate::shaders;
@@ -31,7 +31,7 @@ pub struct Solver {
     params: Params,
     container: Aabb,
     spacing: f32,
-    mass: f32,
+    fluid: Fluid,
     count: u32,
     pos: [wgpu::Buffer; 2],
     vel: [wgpu::Buffer; 2],
@@ -76,11 +76,25 @@ impl Solver {
         }
         let count = state.len() as u32;
         let bytes = u64::from(count) * VEC4_BYTES;
-        let pos = [storage(&device, "pos 0", bytes), storage(&device, "pos 1", bytes)];
-        let vel = [storage(&device, "vel 0", bytes), storage(&device, "vel 1", bytes)];
+        let pos = [
+            storage(&device, "pos 0", bytes),
+            storage(&device, "pos 1", bytes),
+        ];
+        let vel = [
+            storage(&device, "vel 0", bytes),
+            storage(&device, "vel 1", bytes),
+        ];
         // The id rides in pos.w as an exact float (ids < 2²⁴ by MAX_PARTICLES).
-        queue.write_buffer(&pos[0], 0, bytemuck::cast_slice(&vec4s(&state.positions, |i| i as f32)));
-        queue.write_buffer(&vel[0], 0, bytemuck::cast_slice(&vec4s(&state.velocities, |_| 0.0)));
+        queue.write_buffer(
+            &pos[0],
+            0,
+            bytemuck::cast_slice(&vec4s(&state.positions, |i| i as f32)),
+        );
+        queue.write_buffer(
+            &vel[0],
+            0,
+            bytemuck::cast_slice(&vec4s(&state.velocities, |_| 0.0)),
+        );
         let density = storage(&device, "density", u64::from(count) * 8);
         let recovered = storage(&device, "recovered", 4);
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
@@ -96,7 +110,7 @@ impl Solver {
             .timestamps
             .then(|| GpuTimer::new(&device, &queue, MAX_SUBSTEPS));
         Ok(Self {
-            mass: particle_mass(params.rest_density, state.spacing, params.smoothing_radius),
+            fluid: Fluid::new(params, state.spacing),
             device,
             queue,
             params: params.clone(),
@@ -136,7 +150,7 @@ impl Solver {
 
     /// Particle mass, kg.
     pub fn mass(&self) -> f32 {
-        self.mass
+        self.fluid.mass
     }
 
     /// Simulated seconds since creation.
@@ -153,7 +167,7 @@ impl Solver {
     pub fn set_params(&mut self, params: &Params) -> Result<(), SimError> {
         check_params(params, self.spacing)?;
         self.sort.prepare(&self.device, params.sort);
-        self.mass = particle_mass(params.rest_density, self.spacing, params.smoothing_radius);
+        self.fluid = Fluid::new(params, self.spacing);
         self.params = params.clone();
         Ok(())
     }
@@ -200,17 +214,31 @@ impl Solver {
 
     /// Advances exactly one substep of `dt` seconds (clamped to `0..=max_dt`).
     pub fn substep(&mut self, dt: f32) {
-        let dt = if dt.is_finite() { dt.clamp(0.0, self.params.max_dt()) } else { 0.0 };
+        let dt = if dt.is_finite() {
+            dt.clamp(0.0, self.params.max_dt())
+        } else {
+            0.0
+        };
         self.run(1, dt);
     }
 
     fn run(&mut self, substeps: u32, dt: f32) {
-        let uniforms = SimParams::new(&self.params, self.mass, &self.container, self.count, self.count, dt);
-        self.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        let uniforms = SimParams::new(
+            &self.params,
+            &self.fluid,
+            &self.container,
+            self.count,
+            self.count,
+            dt,
+        );
+        self.queue
+            .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
         let timed = self.profiling && self.timer.as_mut().is_some_and(|t| t.can_record());
-        let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("solver frame"),
-        });
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("solver frame"),
+            });
         for s in 0..substeps {
             self.encode_substep(&mut encoder, timed.then_some(s));
             self.cur = 1 - self.cur;
@@ -311,7 +339,8 @@ impl Passes {
         recovered: &wgpu::Buffer,
         sort: &GpuSort,
     ) -> Self {
-        let build = |source: shaders::ShaderModuleSource, bindings: [Vec<(u32, &wgpu::Buffer)>; 2]| {
+        let build = |source: shaders::ShaderModuleSource,
+                     bindings: [Vec<(u32, &wgpu::Buffer)>; 2]| {
             let module = source.create(device);
             let p = pipeline(device, &module, "main");
             let [b0, b1] = bindings;
@@ -320,30 +349,63 @@ impl Passes {
         };
         let u = uniforms;
         Self {
-            predict: build(shaders::PREDICT, [0, 1].map(|c| {
-                vec![(0, u), (1, &pos[c]), (2, &vel[c]), (3, &pos[1 - c]), (4, &sort.keys)]
-            })),
-            reorder: build(shaders::REORDER, [0, 1].map(|c| {
-                vec![(0, u), (1, &sort.order), (2, &pos[1 - c]), (3, &vel[c]), (4, &pos[c]), (5, &vel[1 - c])]
-            })),
-            density: build(shaders::DENSITY, [0, 1].map(|c| {
-                vec![(0, u), (1, &sort.offsets), (2, &pos[c]), (3, density)]
-            })),
-            pressure: build(shaders::PRESSURE, [0, 1].map(|c| {
-                vec![(0, u), (1, &sort.offsets), (2, &pos[c]), (3, density), (4, &vel[1 - c]), (5, &vel[c])]
-            })),
-            integrate: build(shaders::INTEGRATE, [0, 1].map(|c| {
-                vec![
-                    (0, u),
-                    (1, &sort.offsets),
-                    (2, &pos[c]),
-                    (3, density),
-                    (4, &vel[c]),
-                    (5, &vel[1 - c]),
-                    (6, &pos[1 - c]),
-                    (7, recovered),
-                ]
-            })),
+            predict: build(
+                shaders::PREDICT,
+                [0, 1].map(|c| {
+                    vec![
+                        (0, u),
+                        (1, &pos[c]),
+                        (2, &vel[c]),
+                        (3, &pos[1 - c]),
+                        (4, &sort.keys),
+                    ]
+                }),
+            ),
+            reorder: build(
+                shaders::REORDER,
+                [0, 1].map(|c| {
+                    vec![
+                        (0, u),
+                        (1, &sort.order),
+                        (2, &pos[1 - c]),
+                        (3, &vel[c]),
+                        (4, &pos[c]),
+                        (5, &vel[1 - c]),
+                    ]
+                }),
+            ),
+            density: build(
+                shaders::DENSITY,
+                [0, 1].map(|c| vec![(0, u), (1, &sort.offsets), (2, &pos[c]), (3, density)]),
+            ),
+            pressure: build(
+                shaders::PRESSURE,
+                [0, 1].map(|c| {
+                    vec![
+                        (0, u),
+                        (1, &sort.offsets),
+                        (2, &pos[c]),
+                        (3, density),
+                        (4, &vel[1 - c]),
+                        (5, &vel[c]),
+                    ]
+                }),
+            ),
+            integrate: build(
+                shaders::INTEGRATE,
+                [0, 1].map(|c| {
+                    vec![
+                        (0, u),
+                        (1, &sort.offsets),
+                        (2, &pos[c]),
+                        (3, density),
+                        (4, &vel[c]),
+                        (5, &vel[1 - c]),
+                        (6, &pos[1 - c]),
+                        (7, recovered),
+                    ]
+                }),
+            ),
         }
     }
 }

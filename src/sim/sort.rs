@@ -63,7 +63,8 @@ impl GpuSort {
                 _pad0: 0,
             },
         );
-        let counting = CountingSort::new(device, &params, &keys, &order, &offsets, count, table_size);
+        let counting =
+            CountingSort::new(device, &params, &keys, &order, &offsets, count, table_size);
         Self {
             count,
             table_size,
@@ -123,7 +124,11 @@ impl CountingSort {
         let histogram = pipeline(device, &module, "histogram");
         let scatter = pipeline(device, &module, "scatter");
         let clear_bg = bind(device, &clear, &[(0, params), (2, offsets)]);
-        let histogram_bg = bind(device, &histogram, &[(0, params), (1, keys), (2, offsets), (3, &rank)]);
+        let histogram_bg = bind(
+            device,
+            &histogram,
+            &[(0, params), (1, keys), (2, offsets), (3, &rank)],
+        );
         let scatter_bg = bind(
             device,
             &scatter,
@@ -139,10 +144,25 @@ impl CountingSort {
     }
 
     fn encode(&self, pass: &mut wgpu::ComputePass<'_>, count: u32, table_size: u32) {
-        dispatch(pass, &self.clear.0, &self.clear.1, groups(table_size + 1, WORKGROUP_SIZE));
-        dispatch(pass, &self.histogram.0, &self.histogram.1, groups(count, WORKGROUP_SIZE));
+        dispatch(
+            pass,
+            &self.clear.0,
+            &self.clear.1,
+            groups(table_size + 1, WORKGROUP_SIZE),
+        );
+        dispatch(
+            pass,
+            &self.histogram.0,
+            &self.histogram.1,
+            groups(count, WORKGROUP_SIZE),
+        );
         self.scan.encode(pass);
-        dispatch(pass, &self.scatter.0, &self.scatter.1, groups(count, WORKGROUP_SIZE));
+        dispatch(
+            pass,
+            &self.scatter.0,
+            &self.scatter.1,
+            groups(count, WORKGROUP_SIZE),
+        );
     }
 }
 
@@ -166,8 +186,16 @@ impl Scan {
                 },
             );
             let level_data = buffers.last().unwrap_or(data);
-            let scan_bg = bind(device, &scan_blocks, &[(0, &params), (1, level_data), (2, &sums)]);
-            let add_bg = bind(device, &add_block_sums, &[(0, &params), (1, level_data), (3, &sums)]);
+            let scan_bg = bind(
+                device,
+                &scan_blocks,
+                &[(0, &params), (1, level_data), (2, &sums)],
+            );
+            let add_bg = bind(
+                device,
+                &add_block_sums,
+                &[(0, &params), (1, level_data), (3, &sums)],
+            );
             levels.push((level_len, scan_bg, add_bg));
             buffers.push(params);
             buffers.push(sums);
@@ -190,7 +218,12 @@ impl Scan {
         }
         // The top level fits one block and is complete; fold each level's sums back down.
         for (len, _, add_bg) in self.levels.iter().rev().skip(1) {
-            dispatch(pass, &self.add_block_sums, add_bg, groups(*len, WORKGROUP_SIZE));
+            dispatch(
+                pass,
+                &self.add_block_sums,
+                add_bg,
+                groups(*len, WORKGROUP_SIZE),
+            );
         }
     }
 }
@@ -203,11 +236,20 @@ impl BitonicSort {
         let init = pipeline(device, &module, "init");
         let compare = pipeline(device, &module, "compare_exchange");
         let finish = pipeline(device, &module, "finish");
-        let init_bg = bind(device, &init, &[(1, &pairs), (2, &sort.params), (3, &sort.keys)]);
+        let init_bg = bind(
+            device,
+            &init,
+            &[(1, &pairs), (2, &sort.params), (3, &sort.keys)],
+        );
         let finish_bg = bind(
             device,
             &finish,
-            &[(1, &pairs), (2, &sort.params), (4, &sort.order), (5, &sort.offsets)],
+            &[
+                (1, &pairs),
+                (2, &sort.params),
+                (4, &sort.order),
+                (5, &sort.offsets),
+            ],
         );
 
         let mut steps = Vec::new();
@@ -215,7 +257,12 @@ impl BitonicSort {
         while k <= padded {
             let mut j = k / 2;
             while j > 0 {
-                steps.push(BitonicParams { k, j, padded, _pad0: 0 });
+                steps.push(BitonicParams {
+                    k,
+                    j,
+                    padded,
+                    _pad0: 0,
+                });
                 j /= 2;
             }
             k *= 2;
@@ -269,11 +316,26 @@ impl BitonicSort {
     }
 
     fn encode(&self, pass: &mut wgpu::ComputePass<'_>, count: u32, table_size: u32) {
-        dispatch(pass, &self.init.0, &self.init.1, groups(self.padded, WORKGROUP_SIZE));
+        dispatch(
+            pass,
+            &self.init.0,
+            &self.init.1,
+            groups(self.padded, WORKGROUP_SIZE),
+        );
         for stage in &self.stages {
-            dispatch(pass, &self.compare, stage, groups(self.padded / 2, WORKGROUP_SIZE));
+            dispatch(
+                pass,
+                &self.compare,
+                stage,
+                groups(self.padded / 2, WORKGROUP_SIZE),
+            );
         }
         let items = count.max(table_size + 1);
-        dispatch(pass, &self.finish.0, &self.finish.1, groups(items, WORKGROUP_SIZE));
+        dispatch(
+            pass,
+            &self.finish.0,
+            &self.finish.1,
+            groups(items, WORKGROUP_SIZE),
+        );
     }
 }

@@ -1,6 +1,7 @@
 //! What a simulation starts from and what reading it back returns.
 
-use super::kernels::lattice_density_sum;
+use super::kernels::{lattice_density_sum, lattice_near_sum};
+use super::params::Params;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
@@ -66,9 +67,25 @@ impl InitialState {
     }
 }
 
-/// Particle mass, kg, that puts a lattice of `spacing` exactly at `rest_density`.
-pub fn particle_mass(rest_density: f32, spacing: f32, h: f32) -> f32 {
-    rest_density / lattice_density_sum(spacing, h)
+/// Per-particle constants derived once from the parameters and the fill spacing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fluid {
+    /// Particle mass, kg: puts a lattice of the fill spacing exactly at rest density.
+    pub mass: f32,
+    /// Near-density of that lattice, kg/m³; near-pressure acts only above it, so it keeps
+    /// close neighbours apart without shifting the rest density.
+    pub near_rest_density: f32,
+}
+
+impl Fluid {
+    pub fn new(params: &Params, spacing: f32) -> Self {
+        let h = params.smoothing_radius;
+        let mass = params.rest_density / lattice_density_sum(spacing, h);
+        Self {
+            mass,
+            near_rest_density: mass * lattice_near_sum(spacing, h),
+        }
+    }
 }
 
 /// One particle as read back from a solver.

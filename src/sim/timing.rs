@@ -131,7 +131,10 @@ impl GpuTimer {
         let bytes = u64::from(self.in_flight) * 2 * Stage::ALL.len() as u64 * 8;
         self.readback
             .map_async(wgpu::MapMode::Read, 0..bytes, move |result| {
-                state.store(if result.is_ok() { MAPPED } else { FAILED }, Ordering::Release);
+                state.store(
+                    if result.is_ok() { MAPPED } else { FAILED },
+                    Ordering::Release,
+                );
             });
     }
 

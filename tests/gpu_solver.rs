@@ -1,0 +1,125 @@
+//! The GPU solver against brute force and against the CPU twin.
+
+mod common;
+
+use glam::Vec3;
+use rand::{Rng, SeedableRng};
+use tidepool::scene::preset;
+use tidepool::sim::kernels::KernelCoefficients;
+use tidepool::sim::{Aabb, CpuSolver, InitialState, Params, ParticleState, Solver, SortMethod};
+
+fn random_cloud(n: usize, centre: Vec3, spacing: f32, seed: u64) -> InitialState {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+    let side = spacing * (n as f32).cbrt();
+    let lo = centre - Vec3::splat(side / 2.0);
+    let positions = (0..n)
+        .map(|_| lo + Vec3::new(rng.random(), rng.random(), rng.random()) * side)
+        .collect();
+    let container = Aabb::new(lo - Vec3::splat(1.0), lo + Vec3::splat(side + 1.0));
+    InitialState::at_rest(positions, container, spacing)
+}
+
+fn read(solver: &Solver) -> ParticleState {
+    pollster::block_on(solver.read_state()).unwrap()
+}
+
+/// O(N²) density and near-density in f64 from the same f32 positions.
+fn brute_force_density(state: &ParticleState, mass: f32, h: f32) -> Vec<(f64, f64)> {
+    let k = KernelCoefficients::new(h);
+    let ps: Vec<Vec3> = state.particles.iter().map(|p| p.position).collect();
+    ps.iter()
+        .map(|&pi| {
+            let (mut rho, mut near) = (0.0f64, 0.0f64);
+            for &pj in &ps {
+                let r = f64::from((pj - pi).length());
+                if r < f64::from(h) {
+                    let q = 1.0 - r / f64::from(h);
+                    rho += q * q;
+                    near += q * q * q;
+                }
+            }
+            let m = f64::from(mass);
+            (m * f64::from(k.density) * rho, m * f64::from(k.near) * near)
+        })
+        .collect()
+}
+
+fn check_density_against_brute_force(centre: Vec3, seed: u64) {
+    let ctx = common::gpu();
+    let spacing = 0.02;
+    let state = random_cloud(8000, centre, spacing, seed);
+    let params = Params {
+        gravity: [0.0; 3],
+        smoothing_radius: 2.0 * spacing,
+        ..Params::default()
+    };
+    for sort in [SortMethod::Counting, SortMethod::Bitonic] {
+        let mut solver = Solver::new(
+            &ctx,
+            &state,
+            &Params {
+                sort,
+                ..params.clone()
+            },
+        )
+        .unwrap();
+        solver.substep(0.0);
+        let got = read(&solver);
+        let want = brute_force_density(&got, solver.mass(), params.smoothing_radius);
+        let mut worst = 0.0f64;
+        for (p, (rho, near)) in got.particles.iter().zip(want) {
+            let e = ((f64::from(p.density) - rho) / rho).abs();
+            let en = ((f64::from(p.near_density) - near) / near).abs();
+            worst = worst.max(e).max(en);
+        }
+        assert!(
+            worst < 1e-4,
+            "{sort:?} at {centre}: worst relative density error {worst:e}"
+        );
+    }
+}
+
+#[test]
+fn density_matches_brute_force() {
+    check_density_against_brute_force(Vec3::new(0.3, 0.2, 0.1), 10);
+}
+
+#[test]
+fn density_matches_brute_force_far_from_origin() {
+    check_density_against_brute_force(Vec3::new(1e4, -1e4, 5e3), 11);
+}
+
+#[test]
+fn gpu_substep_matches_cpu_twin() {
+    let ctx = common::gpu();
+    let scene = preset("dam-break").unwrap();
+    let (mut state, params) = scene.build().unwrap();
+    state.positions.truncate(3000);
+    state.velocities.truncate(3000);
+    let mut rng = rand::rngs::StdRng::seed_from_u64(12);
+    for v in &mut state.velocities {
+        *v = Vec3::new(rng.random(), rng.random(), rng.random()) - 0.5;
+    }
+    let h = params.smoothing_radius;
+    let dt = params.max_dt();
+    for sort in [SortMethod::Counting, SortMethod::Bitonic] {
+        let params = Params {
+            sort,
+            ..params.clone()
+        };
+        let mut gpu = Solver::new(&ctx, &state, &params).unwrap();
+        let mut cpu = CpuSolver::new(&state, &params).unwrap();
+        gpu.substep(dt);
+        cpu.substep(dt);
+        let (g, c) = (read(&gpu).by_id(), cpu.state().by_id());
+        assert_eq!(g.len(), c.len());
+        let (mut dx, mut dv) = (0.0f32, 0.0f32);
+        for (a, b) in g.iter().zip(&c) {
+            assert_eq!(a.id, b.id);
+            dx = dx.max((a.position - b.position).length() / h);
+            dv = dv.max((a.velocity - b.velocity).length() / b.velocity.length().max(0.01));
+        }
+        assert!(dx < 1e-4, "{sort:?}: positions differ by {dx:e}·h");
+        assert!(dv < 1e-3, "{sort:?}: velocities differ by {dv:e} relative");
+    }
+}
