@@ -123,3 +123,75 @@ fn gpu_substep_matches_cpu_twin() {
         assert!(dv < 1e-3, "{sort:?}: velocities differ by {dv:e} relative");
     }
 }
+
+#[test]
+fn live_changes_container_params_sort_and_timings() {
+    let ctx = common::gpu();
+    let mut scene = preset("pool").unwrap();
+    scene.particles = Some(2000);
+    let (state, params) = scene.build().unwrap();
+    let mut solver = Solver::new(&ctx, &state, &params).unwrap();
+    solver.set_profiling(true);
+    solver.step(1.0 / 60.0);
+    solver.wait_idle();
+    if ctx.timestamps {
+        let t = solver.timings().expect("timings after a profiled frame");
+        assert_eq!(t.stages.len(), 6);
+        assert!(t.total_ms() > 0.0, "{t:?}");
+    }
+
+    // Shrink the tank below the water: every particle is pushed back inside at once.
+    let mut small = solver.container();
+    small.max.x *= 0.5;
+    solver.set_container(small).unwrap();
+    solver.step(1.0 / 60.0);
+    let s = read(&solver);
+    assert!(s.particles.iter().all(|p| small.contains(p.position)));
+    assert!(solver
+        .set_container(Aabb::new(Vec3::ONE, Vec3::ZERO))
+        .is_err());
+    assert!(solver
+        .set_container(Aabb::new(Vec3::ZERO, Vec3::splat(f32::INFINITY)))
+        .is_err());
+
+    // A refused parameter set changes nothing; an accepted one applies on the next frame.
+    let before = solver.params().clone();
+    let bad = Params {
+        viscosity: f32::NAN,
+        ..before.clone()
+    };
+    assert!(solver
+        .set_params(&bad)
+        .unwrap_err()
+        .to_string()
+        .contains("viscosity"));
+    let wide = Params {
+        smoothing_radius: 10.0 * before.smoothing_radius,
+        ..before.clone()
+    };
+    assert!(
+        solver.set_params(&wide).is_err(),
+        "h far beyond the spacing must be refused"
+    );
+    assert_eq!(solver.params(), &before);
+    solver
+        .set_params(&Params {
+            gravity: [0.0, 9.81, 0.0],
+            ..before
+        })
+        .unwrap();
+    solver.set_sort(SortMethod::Bitonic);
+    for _ in 0..10 {
+        solver.step(1.0 / 60.0);
+    }
+    let mean_vy: f32 = read(&solver)
+        .particles
+        .iter()
+        .map(|p| p.velocity.y)
+        .sum::<f32>()
+        / 2000.0;
+    assert!(
+        mean_vy > 0.1,
+        "reversed gravity should lift the water, mean vy {mean_vy}"
+    );
+}

@@ -124,8 +124,15 @@ fn settled_pool_stays_at_rest_density() {
     let s = read(&solver);
     let rho = median(s.particles.iter().map(|p| p.density).collect());
     let err = (rho - params.rest_density) / params.rest_density;
-    let speed = s.particles.iter().map(|p| p.velocity.length()).fold(0.0f32, f32::max);
-    println!("pool after 1 s: median density {rho:.1} kg/m³ ({:+.2}%), max speed {speed:.3} m/s", 100.0 * err);
+    let speed = s
+        .particles
+        .iter()
+        .map(|p| p.velocity.length())
+        .fold(0.0f32, f32::max);
+    println!(
+        "pool after 1 s: median density {rho:.1} kg/m³ ({:+.2}%), max speed {speed:.3} m/s",
+        100.0 * err
+    );
     assert!(err.abs() < 0.01, "median density {rho}");
     assert!(speed < 0.3, "a resting pool moves at {speed} m/s");
 }

@@ -42,7 +42,7 @@ impl Neighbours<'_> {
         for dz in -1..=1 {
             for dy in -1..=1 {
                 for dx in -1..=1 {
-                    let c = ci + IVec3::new(dx, dy, dz);
+                    let c = ci.wrapping_add(IVec3::new(dx, dy, dz));
                     let k = cell_key(c, self.u.table_size) as usize;
                     for j in self.offsets[k] as usize..self.offsets[k + 1] as usize {
                         let pj = self.pred[j];
@@ -323,6 +323,33 @@ fn integrate_at(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn non_finite_particles_are_recovered_not_spread() {
+        let positions = (0..64)
+            .map(|i| Vec3::new((i % 4) as f32, ((i / 4) % 4) as f32, (i / 16) as f32) * 0.02 + 0.1)
+            .collect();
+        let container = Aabb::new(Vec3::ZERO, Vec3::splat(0.5));
+        let mut cpu = CpuSolver::new(
+            &InitialState::at_rest(positions, container, 0.02),
+            &Params::default(),
+        )
+        .unwrap();
+        cpu.vel[5] = Vec3::new(f32::NAN, 0.0, 0.0);
+        cpu.pos[9] = Vec3::splat(f32::INFINITY);
+        cpu.substep(1e-4);
+        let s = cpu.state();
+        assert!(s.recovered >= 2, "recovered {}", s.recovered);
+        for _ in 0..20 {
+            cpu.substep(1e-4);
+        }
+        let s = cpu.state();
+        assert!(s
+            .particles
+            .iter()
+            .all(|p| p.position.is_finite() && p.velocity.is_finite()));
+        assert!(s.particles.iter().all(|p| container.contains(p.position)));
+    }
 
     #[test]
     fn counting_sort_is_stable_and_complete() {

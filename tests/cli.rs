@@ -1,0 +1,125 @@
+//! The CLI's contract: CSV output with a JSON sidecar, and one clear sentence plus a
+//! non-zero exit for bad input.
+
+use std::process::Command;
+
+fn tidepool(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_tidepool"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn refuses(args: &[&str], expect: &str) {
+    let out = tidepool(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{args:?} succeeded");
+    assert!(
+        err.contains(expect),
+        "{args:?}: stderr {err:?} lacks {expect:?}"
+    );
+    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+}
+
+#[test]
+fn bad_arguments_and_scene_files_are_refused() {
+    let dir = std::env::temp_dir().join(format!("tidepool-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    refuses(
+        &["simulate", "--scene", "no-such-preset"],
+        "neither a preset",
+    );
+    refuses(
+        &["simulate", "--scene", "pool", "--seconds", "nan"],
+        "--seconds",
+    );
+    refuses(&["simulate", "--scene", "pool", "--every", "0"], "--every");
+    refuses(
+        &["simulate", "--scene", &write("bad.json", "{ not json")],
+        "not valid",
+    );
+    refuses(
+        &[
+            "simulate",
+            "--scene",
+            &write("unknown.json", r#"{"fluidz": []}"#),
+        ],
+        "unknown field",
+    );
+    let nan_param = write(
+        "nan.json",
+        r#"{"fluid": [{"min": [0,0,0], "max": [0.1,0.1,0.1]}], "params": {"stiffness": -5}}"#,
+    );
+    refuses(&["simulate", "--scene", &nan_param, "--cpu"], "stiffness");
+    let huge = write(
+        "huge.json",
+        r#"{"container": {"min": [0,0,0], "max": [1e30,1,1]}, "fluid": [{"min": [0,0,0], "max": [1,1,1]}]}"#,
+    );
+    refuses(&["simulate", "--scene", &huge, "--cpu"], "container");
+    refuses(
+        &[
+            "simulate",
+            "--scene",
+            "pool",
+            "--particles",
+            "1000000000",
+            "--cpu",
+        ],
+        "particle count",
+    );
+    refuses(&["bench", "--sort", "quick"], "unknown sort method");
+    refuses(&["bench", "--particles", "0"], "positive counts");
+}
+
+#[test]
+fn simulate_writes_csv_and_sidecar() {
+    let dir = std::env::temp_dir().join(format!("tidepool-sim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("run.csv");
+    for engine in [&["--cpu"][..], &[][..]] {
+        let mut args = vec![
+            "simulate",
+            "--scene",
+            "dam-break",
+            "--particles",
+            "500",
+            "--seconds",
+            "0.05",
+            "--every",
+            "0.025",
+            "--out",
+            csv.to_str().unwrap(),
+        ];
+        args.extend_from_slice(engine);
+        let out = tidepool(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = std::fs::read_to_string(&csv).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some("time,id,x,y,z,vx,vy,vz"));
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        let n = rows.iter().filter(|r| r[0] == 0.0).count();
+        assert!(n > 300, "{n} particles at t = 0");
+        let times: std::collections::BTreeSet<String> =
+            rows.iter().map(|r| format!("{:.3}", r[0])).collect();
+        assert!(times.len() >= 3, "snapshots at {times:?}");
+        assert!(rows
+            .iter()
+            .all(|r| r.len() == 8 && r.iter().all(|v| v.is_finite())));
+        let meta: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
+        assert_eq!(meta["scene"]["name"], "dam-break");
+        assert!(meta["dt"].as_f64().unwrap() > 0.0);
+        assert!(meta["adapter"].as_str().is_some());
+    }
+}
