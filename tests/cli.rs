@@ -123,3 +123,33 @@ fn simulate_writes_csv_and_sidecar() {
         assert!(meta["adapter"].as_str().is_some());
     }
 }
+
+#[test]
+fn bench_reports_every_pass_for_both_sorts() {
+    let out = tidepool(&[
+        "bench",
+        "--particles",
+        "2000",
+        "--sort",
+        "both",
+        "--frames",
+        "1",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = report["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    for (row, sort) in rows.iter().zip(["counting", "bitonic"]) {
+        assert_eq!(row["sort"], sort);
+        assert!(row["ms_per_substep"].as_f64().unwrap() > 0.0);
+        assert!(row["ns_per_particle_substep"].as_f64().unwrap() > 0.0);
+        if row["clock"] == "timestamp" {
+            assert_eq!(row["passes"].as_array().unwrap().len(), 6);
+        }
+    }
+}

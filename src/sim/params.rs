@@ -299,11 +299,13 @@ mod tests {
         assert!(p.set("stiffness", f64::NAN).is_err());
         p.set("stiffness", 900.0).unwrap();
         assert_eq!(p.stiffness, 900.0);
-        assert_eq!(p, {
-            let mut q = Params::default();
-            q.stiffness = 900.0;
-            q
-        });
+        assert_eq!(
+            p,
+            Params {
+                stiffness: 900.0,
+                ..Params::default()
+            }
+        );
     }
 
     #[test]

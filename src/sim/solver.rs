@@ -9,8 +9,8 @@
 //! | sort      | keys                           | order, offsets                  |
 //! | reorder   | order, pos[1−c], vel[c]        | pos[c] = sorted x*, vel[1−c] = sorted v* |
 //! | density   | pos[c], offsets                | density                         |
-//! | pressure  | pos[c], density, vel[1−c]      | vel[c] = v* + a·dt              |
-//! | integrate | pos[c], density, vel[c]        | vel[1−c], pos[1−c]              |
+//! | pressure  | pos[c], offsets, density, vel[1−c] | vel[c] = v* + a·dt          |
+//! | integrate | pos[c], offsets, density, vel[c], vel[1−c] (v*) | vel[1−c], pos[1−c], recovered |
 
 use super::constants::{VEC4_BYTES, WORKGROUP_SIZE};
 use super::error::SimError;
@@ -67,7 +67,7 @@ impl Solver {
         let device = ctx.device.clone();
         let queue = ctx.queue.clone();
         let limits = device.limits();
-        let max = (limits.max_storage_buffer_binding_size as u64 / (2 * VEC4_BYTES)) as usize;
+        let max = (limits.max_storage_buffer_binding_size / (2 * VEC4_BYTES)) as usize;
         if state.len() > max {
             return Err(SimError::TooManyParticles {
                 requested: state.len(),
@@ -186,7 +186,7 @@ impl Solver {
 
     /// GPU memory the solver holds per particle, bytes, all buffers included.
     pub fn bytes_per_particle(&self) -> f64 {
-        4.0 * VEC4_BYTES as f64 + 8.0 + self.sort.bytes_per_item(self.params.sort)
+        4.0 * VEC4_BYTES as f64 + 8.0 + self.sort.bytes_per_item()
     }
 
     /// Whether this adapter can time passes.

@@ -77,15 +77,18 @@ impl GpuSort {
         }
     }
 
-    /// Bytes of GPU memory per item for `method`, scratch included.
-    pub fn bytes_per_item(&self, method: SortMethod) -> f64 {
+    /// Bytes of GPU memory per item the sort holds now: keys, order, the start table, the
+    /// counting sort's ranks and scan sums, and the bitonic pairs once bitonic was chosen.
+    pub fn bytes_per_item(&self) -> f64 {
         let n = f64::from(self.count);
         let table = f64::from(self.table_size + 1) * 4.0;
-        let shared = n * 8.0 + table;
-        match method {
-            SortMethod::Counting => (shared + n * 4.0 + table / f64::from(SCAN_BLOCK) * 1.01) / n,
-            SortMethod::Bitonic => (shared + f64::from(self.count.next_power_of_two()) * 8.0) / n,
-        }
+        let counting = n * 4.0 + table / f64::from(SCAN_BLOCK) * 1.01;
+        let bitonic = if self.bitonic.is_some() {
+            f64::from(self.count.next_power_of_two()) * 8.0
+        } else {
+            0.0
+        };
+        (n * 8.0 + table + counting + bitonic) / n
     }
 
     /// Creates the bitonic sort's buffers the first time it is chosen.

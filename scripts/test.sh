@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# The project's test command: installs what is missing, then runs formatting, lints (native
+# and wasm32) and every test, GPU tests included (on Mesa's lavapipe where there is no GPU).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/setup.sh
+
+step() { printf '\n==> %s\n' "$*"; }
+
+step "cargo fmt --check"
+cargo fmt --all -- --check
+step "clippy (native, all targets)"
+cargo clippy --all-targets --locked -- -D warnings
+step "clippy (wasm32, library)"
+cargo clippy --lib --target wasm32-unknown-unknown --locked -- -D warnings
+step "cargo test"
+cargo test --locked
