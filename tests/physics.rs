@@ -2,13 +2,22 @@
 
 mod common;
 
-use tidepool::scene::{preset, DAM_COLUMN};
-use tidepool::sim::{ParticleState, Solver};
+use tidepool::scene::{preset, Scene, DAM_COLUMN};
+use tidepool::sim::{InitialState, Params, ParticleState, Solver};
 
 const FRAME: f32 = 1.0 / 60.0;
 
 fn read(solver: &Solver) -> ParticleState {
     pollster::block_on(solver.read_state()).unwrap()
+}
+
+/// The scene refilled at `spacing` (smoothing radius 2× the spacing) on the test GPU.
+fn solver_for(mut scene: Scene, spacing: f32) -> (Solver, InitialState, Params) {
+    scene.spacing = spacing;
+    scene.params.smoothing_radius = 2.0 * spacing;
+    let (state, params) = scene.build().unwrap();
+    let solver = Solver::new(&common::gpu(), &state, &params).unwrap();
+    (solver, state, params)
 }
 
 fn median(mut v: Vec<f32>) -> f32 {
@@ -18,17 +27,12 @@ fn median(mut v: Vec<f32>) -> f32 {
 
 /// Surge front of the collapsing column, in column lengths, against the laboratory data of
 /// Martin & Moyce (1952, square column, n² = 1) in their time scale T = t·√(2g/a): the front
-/// reaches Z ≈ 2.3 at T = 2 and Z ≈ 3.7 at T = 3. SPH with free-slip walls runs a little
-/// ahead of the experiment (no floor friction, no gate), so the bands are ±20%.
+/// reaches Z ≈ 2.3 at T = 2 and Z ≈ 3.7 at T = 3. At 15 particles per column height the
+/// SPH front trails the experiment by about 10%, so the bands are ±20%.
 #[test]
 fn dam_break_front_follows_martin_moyce() {
-    let ctx = common::gpu();
-    let mut scene = preset("dam-break").unwrap();
-    scene.spacing = 0.02;
-    scene.params.smoothing_radius = 0.04;
-    let (state, params) = scene.build().unwrap();
+    let (mut solver, _, params) = solver_for(preset("dam-break").unwrap(), 0.02);
     let rest = params.rest_density;
-    let mut solver = Solver::new(&ctx, &state, &params).unwrap();
     let a = DAM_COLUMN;
     let t_scale = (2.0 * 9.81 / a).sqrt();
     let mut samples = Vec::new();
@@ -65,14 +69,10 @@ fn dam_break_front_follows_martin_moyce() {
 /// free-surface layer and wall layer, which lack neighbours, are under-dense by construction).
 #[test]
 fn dam_break_settles_at_rest_density() {
-    let ctx = common::gpu();
     let mut scene = preset("dam-break").unwrap();
     scene.container.max[0] = 0.6;
-    scene.spacing = 0.025;
-    scene.params.smoothing_radius = 0.05;
-    let (state, params) = scene.build().unwrap();
+    let (mut solver, state, params) = solver_for(scene, 0.025);
     let n = state.len();
-    let mut solver = Solver::new(&ctx, &state, &params).unwrap();
     let container = solver.container();
     let mut energy = Vec::new();
     for frame in 0..150 {
@@ -112,12 +112,7 @@ fn dam_break_settles_at_rest_density() {
 /// rest density (median within 1%) rather than slowly compressing or boiling.
 #[test]
 fn settled_pool_stays_at_rest_density() {
-    let ctx = common::gpu();
-    let mut scene = preset("pool").unwrap();
-    scene.spacing = 0.025;
-    scene.params.smoothing_radius = 0.05;
-    let (state, params) = scene.build().unwrap();
-    let mut solver = Solver::new(&ctx, &state, &params).unwrap();
+    let (mut solver, _, params) = solver_for(preset("pool").unwrap(), 0.025);
     for _ in 0..60 {
         solver.step(FRAME);
     }

@@ -80,10 +80,6 @@ pub fn counting_sort(keys: &[u32], table_size: u32) -> (Vec<u32>, Vec<u32>) {
     (order, offsets)
 }
 
-fn is_finite(v: Vec3) -> bool {
-    v.is_finite()
-}
-
 impl CpuSolver {
     pub fn new(state: &InitialState, params: &Params) -> Result<Self, SimError> {
         check_state(state, params)?;
@@ -307,10 +303,10 @@ fn integrate_at(
     let lo = Vec3::from_slice(&u.box_min[..3]);
     let hi = Vec3::from_slice(&u.box_max[..3]);
     let mut recovered = false;
-    if !is_finite(v) || !is_finite(x) {
+    if !v.is_finite() || !x.is_finite() {
         recovered = true;
         v = Vec3::ZERO;
-        x = if is_finite(pi) { pi } else { 0.5 * (lo + hi) };
+        x = if pi.is_finite() { pi } else { 0.5 * (lo + hi) };
     }
     for a in 0..3 {
         if (x[a] < lo[a] && v[a] < 0.0) || (x[a] > hi[a] && v[a] > 0.0) {
