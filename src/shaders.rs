@@ -56,6 +56,11 @@ pub const INTEGRATE: ShaderModuleSource = ShaderModuleSource {
     files: &[COMMON, NEIGHBOURS, wgsl!("sim/integrate.wgsl")],
 };
 
+pub const PICK: ShaderModuleSource = ShaderModuleSource {
+    label: "pick",
+    files: &[wgsl!("sim/pick.wgsl")],
+};
+
 /// Every module the crate compiles; the shader tests validate each of them.
 pub const ALL: &[ShaderModuleSource] = &[
     PREDICT,
@@ -66,6 +71,7 @@ pub const ALL: &[ShaderModuleSource] = &[
     DENSITY,
     PRESSURE,
     INTEGRATE,
+    PICK,
 ];
 
 impl ShaderModuleSource {

@@ -61,6 +61,8 @@ proptest! {
             "time_scale" => p.time_scale = f,
             "max_speed" => p.max_speed = f,
             "cfl" => p.cfl = f,
+            "interaction_radius" => p.interaction_radius = f,
+            "interaction_strength" => p.interaction_strength = f,
             other => panic!("test does not know {other}"),
         }
         let r = range_of(name).unwrap_or(tidepool::sim::params::GRAVITY_RANGE);

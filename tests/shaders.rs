@@ -4,7 +4,9 @@
 use naga::valid::{Capabilities, ValidationFlags, Validator};
 use std::path::{Path, PathBuf};
 use tidepool::shaders::ALL;
-use tidepool::sim::layout::{BitonicParams, GpuLayout, ScanParams, SimParams, SortParams};
+use tidepool::sim::layout::{
+    BitonicParams, GpuLayout, PickParams, ScanParams, SimParams, SortParams,
+};
 
 fn wgsl_files(dir: &Path, out: &mut Vec<PathBuf>) {
     for entry in std::fs::read_dir(dir).unwrap() {
@@ -99,4 +101,5 @@ fn gpu_layout_matches_wgsl() {
     check_layout::<SortParams>();
     check_layout::<ScanParams>();
     check_layout::<BitonicParams>();
+    check_layout::<PickParams>();
 }

@@ -5,6 +5,7 @@ struct SimParams {
     gravity: vec4<f32>,
     box_min: vec4<f32>,
     box_max: vec4<f32>,
+    pointer: vec4<f32>,
     dt: f32,
     h: f32,
     inv_h: f32,
@@ -25,6 +26,10 @@ struct SimParams {
     near_rest_density: f32,
     particle_count: u32,
     table_size: u32,
+    pointer_accel: f32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 @group(0) @binding(0) var<uniform> params: SimParams;
@@ -43,4 +48,22 @@ fn cell_key(c: vec3<i32>) -> u32 {
 fn is_finite3(v: vec3<f32>) -> bool {
     let e = bitcast<vec3<u32>>(v) & vec3<u32>(0x7f800000u);
     return all(e != vec3<u32>(0x7f800000u));
+}
+
+// Gravity plus the push/pull tool. Pulling also damps the velocity it acts on and cancels
+// gravity near its centre, so fluid can be lifted and held rather than flung about.
+fn external_accel(x: vec3<f32>, v: vec3<f32>) -> vec3<f32> {
+    let a = params.pointer_accel;
+    let radius = params.pointer.w;
+    let d = params.pointer.xyz - x;
+    let r = length(d);
+    if (a == 0.0 || r >= radius) {
+        return params.gravity.xyz;
+    }
+    let falloff = 1.0 - r / radius;
+    let dir = d / max(r, 1e-6);
+    if (a > 0.0) {
+        return params.gravity.xyz - a * falloff * dir;
+    }
+    return params.gravity.xyz * (1.0 - falloff) + falloff * (-a * dir - PULL_DAMPING * v);
 }

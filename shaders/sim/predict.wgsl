@@ -1,4 +1,4 @@
-// Gravity into velocity, predicted position x* = x + v·dt, and the cell key of x*.
+// External forces into velocity, predicted position x* = x + v·dt, and the cell key of x*.
 
 @group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read_write> vel: array<vec4<f32>>;
@@ -12,7 +12,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let x = pos[i];
-    let v = vel[i].xyz + params.gravity.xyz * params.dt;
+    let v0 = vel[i].xyz;
+    let v = v0 + external_accel(x.xyz, v0) * params.dt;
     vel[i] = vec4<f32>(v, 0.0);
     let p = x.xyz + v * params.dt;
     // w carries the particle id as an exact float through every reorder.

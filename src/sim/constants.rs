@@ -15,6 +15,9 @@ pub const PRIME_Z: u32 = 83_492_791;
 /// Key used to pad the bitonic sort's input to a power of two; larger than any real key.
 pub const PAD_KEY: u32 = u32::MAX;
 
+/// Rate at which the pull tool damps the velocity of fluid it holds, 1/s.
+pub const PULL_DAMPING: f32 = 6.0;
+
 /// Bytes of one particle attribute (`vec4<f32>`) in a storage buffer.
 pub const VEC4_BYTES: u64 = 16;
 
@@ -27,6 +30,7 @@ pub fn wgsl_prelude() -> String {
          const PRIME_X: u32 = {PRIME_X}u;\n\
          const PRIME_Y: u32 = {PRIME_Y}u;\n\
          const PRIME_Z: u32 = {PRIME_Z}u;\n\
-         const PAD_KEY: u32 = {PAD_KEY}u;\n"
+         const PAD_KEY: u32 = {PAD_KEY}u;\n\
+         const PULL_DAMPING: f32 = {PULL_DAMPING:?};\n"
     )
 }

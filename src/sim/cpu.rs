@@ -3,12 +3,13 @@
 //! and the reference for the physics tests. Particle loops run on rayon's pool (on the web
 //! without threads, rayon runs them on the calling thread).
 
+use super::constants::PULL_DAMPING;
 use super::error::SimError;
 use super::grid::{cell_key, cell_of};
 use super::layout::SimParams;
 use super::params::{Params, StepPlan};
 use super::setup::{check_container, check_params, check_state};
-use super::state::{Aabb, Fluid, InitialState, Particle, ParticleState};
+use super::state::{Aabb, Fluid, InitialState, Particle, ParticleState, Pointer};
 use glam::{IVec3, Vec3};
 use rayon::prelude::*;
 
@@ -22,6 +23,7 @@ pub struct CpuSolver {
     vel: Vec<Vec3>,
     density: Vec<[f32; 2]>,
     recovered: u32,
+    pointer: Option<Pointer>,
     time: f64,
     last_plan: StepPlan,
 }
@@ -94,6 +96,7 @@ impl CpuSolver {
             vel: state.velocities.clone(),
             density: vec![[0.0; 2]; n],
             recovered: 0,
+            pointer: None,
             time: 0.0,
             last_plan: StepPlan {
                 substeps: 0,
@@ -136,6 +139,12 @@ impl CpuSolver {
         Ok(())
     }
 
+    /// Turns the push/pull tool on at a point, or off with `None`, like
+    /// [`super::Solver::set_pointer`].
+    pub fn set_pointer(&mut self, pointer: Option<Pointer>) {
+        self.pointer = pointer.filter(|p| p.point.is_finite());
+    }
+
     pub fn step(&mut self, frame_seconds: f32) -> StepPlan {
         let plan = self.params.plan(frame_seconds);
         for _ in 0..plan.substeps {
@@ -164,14 +173,14 @@ impl CpuSolver {
             n as u32,
             n as u32,
             dt,
+            self.pointer,
         );
-        let g = Vec3::new(u.gravity[0], u.gravity[1], u.gravity[2]);
 
         // predict
         let mut keys = Vec::with_capacity(n);
         let mut pred = Vec::with_capacity(n);
         for i in 0..n {
-            let v = self.vel[i] + g * dt;
+            let v = self.vel[i] + external_accel(&u, self.pos[i], self.vel[i]) * dt;
             self.vel[i] = v;
             let p = self.pos[i] + v * dt;
             pred.push(p);
@@ -218,6 +227,24 @@ impl CpuSolver {
             recovered: self.recovered,
         }
     }
+}
+
+/// Gravity plus the push/pull tool, as `external_accel` in `common.wgsl`.
+fn external_accel(u: &SimParams, x: Vec3, v: Vec3) -> Vec3 {
+    let g = Vec3::from_slice(&u.gravity[..3]);
+    let a = u.pointer_accel;
+    let radius = u.pointer[3];
+    let d = Vec3::from_slice(&u.pointer[..3]) - x;
+    let r = d.length();
+    if a == 0.0 || r >= radius {
+        return g;
+    }
+    let falloff = 1.0 - r / radius;
+    let dir = d / r.max(1e-6);
+    if a > 0.0 {
+        return g - a * falloff * dir;
+    }
+    g * (1.0 - falloff) + falloff * (-a * dir - PULL_DAMPING * v)
 }
 
 fn density_at(nb: &Neighbours, i: usize) -> [f32; 2] {

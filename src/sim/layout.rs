@@ -4,7 +4,8 @@
 
 use super::kernels::KernelCoefficients;
 use super::params::Params;
-use super::state::{Aabb, Fluid};
+use super::state::{Aabb, Fluid, Pointer};
+use glam::Vec3;
 
 /// A struct whose field layout must equal the WGSL struct of the same name.
 pub trait GpuLayout {
@@ -40,6 +41,8 @@ gpu_struct! {
         pub gravity: [f32; 4],
         pub box_min: [f32; 4],
         pub box_max: [f32; 4],
+        /// xyz: the push/pull tool's centre, m; w: its radius, m.
+        pub pointer: [f32; 4],
         pub dt: f32,
         pub h: f32,
         pub inv_h: f32,
@@ -62,6 +65,25 @@ gpu_struct! {
         pub near_rest_density: f32,
         pub particle_count: u32,
         pub table_size: u32,
+        /// The tool's peak acceleration, m/s²: positive pushes, negative pulls, 0 is off.
+        pub pointer_accel: f32,
+        pub _pad0: u32,
+        pub _pad1: u32,
+        pub _pad2: u32,
+    }
+}
+
+gpu_struct! {
+    /// One picking ray, as `pick.wgsl` reads it.
+    pub struct PickParams {
+        /// xyz: ray origin, m; w: sphere radius, m.
+        pub origin: [f32; 4],
+        /// xyz: unit direction.
+        pub dir: [f32; 4],
+        pub count: u32,
+        pub _pad0: u32,
+        pub _pad1: u32,
+        pub _pad2: u32,
     }
 }
 
@@ -107,6 +129,7 @@ impl SimParams {
         particle_count: u32,
         table_size: u32,
         dt: f32,
+        pointer: Option<Pointer>,
     ) -> Self {
         let k = KernelCoefficients::new(params.smoothing_radius);
         let g = params.gravity;
@@ -114,6 +137,10 @@ impl SimParams {
             gravity: [g[0], g[1], g[2], 0.0],
             box_min: container.min.extend(0.0).to_array(),
             box_max: container.max.extend(0.0).to_array(),
+            pointer: pointer
+                .map_or(Vec3::ZERO, |p| p.point)
+                .extend(params.interaction_radius)
+                .to_array(),
             dt,
             h: k.h,
             inv_h: k.inv_h,
@@ -134,6 +161,14 @@ impl SimParams {
             near_rest_density: fluid.near_rest_density,
             particle_count,
             table_size,
+            pointer_accel: pointer.map_or(0.0, |p| {
+                if p.pull {
+                    -params.interaction_strength
+                } else {
+                    params.interaction_strength
+                }
+            }),
+            ..Self::default()
         }
     }
 }

@@ -70,6 +70,11 @@ pub struct Params {
     pub max_speed: f32,
     /// Courant number for `dt ≤ cfl · h / (√k + max_speed)`.
     pub cfl: f32,
+    /// Reach of the push/pull tool around the point under the finger, m.
+    pub interaction_radius: f32,
+    /// Acceleration the push/pull tool gives fluid at its centre, m/s²; it falls off
+    /// linearly to zero at the radius.
+    pub interaction_strength: f32,
     pub sort: SortMethod,
 }
 
@@ -88,6 +93,8 @@ impl Default for Params {
             time_scale: 1.0,
             max_speed: 6.0,
             cfl: 0.4,
+            interaction_radius: 0.12,
+            interaction_strength: 60.0,
             sort: SortMethod::Counting,
         }
     }
@@ -123,7 +130,7 @@ pub struct Range {
 }
 
 pub const GRAVITY_RANGE: Range = range("gravity", -100.0, 100.0, "m/s²");
-pub const RANGES: [Range; 11] = [
+pub const RANGES: [Range; 13] = [
     range("smoothing_radius", 1e-3, 10.0, "m"),
     range("rest_density", 1.0, 1e5, "kg/m³"),
     range("stiffness", 0.0, 1e6, "m²/s²"),
@@ -135,6 +142,8 @@ pub const RANGES: [Range; 11] = [
     range("time_scale", 0.0, 10.0, ""),
     range("max_speed", 0.01, 1e3, "m/s"),
     range("cfl", 0.05, 1.0, ""),
+    range("interaction_radius", 0.005, 10.0, "m"),
+    range("interaction_strength", 0.0, 1000.0, "m/s²"),
 ];
 
 const fn range(name: &'static str, min: f64, max: f64, unit: &'static str) -> Range {
@@ -177,7 +186,7 @@ fn check(r: Range, value: f64) -> Result<(), ParamError> {
 
 impl Params {
     /// The named scalar parameters with their current values, in [`RANGES`] order.
-    pub fn scalars(&self) -> [(Range, f64); 11] {
+    pub fn scalars(&self) -> [(Range, f64); 13] {
         let v = [
             self.smoothing_radius as f64,
             self.rest_density as f64,
@@ -190,6 +199,8 @@ impl Params {
             self.time_scale as f64,
             self.max_speed as f64,
             self.cfl as f64,
+            self.interaction_radius as f64,
+            self.interaction_strength as f64,
         ];
         std::array::from_fn(|i| (RANGES[i], v[i]))
     }
@@ -231,17 +242,21 @@ impl Params {
             "time_scale" => self.time_scale = f,
             "max_speed" => self.max_speed = f,
             "cfl" => self.cfl = f,
+            "interaction_radius" => self.interaction_radius = f,
+            "interaction_strength" => self.interaction_strength = f,
             _ => unreachable!("every ranged name is matched above"),
         }
         Ok(())
     }
 
     /// Largest stable substep: acoustic CFL with the speed clamp as the flow-speed bound, and
-    /// the force criterion `0.25·√(h/|g|)`.
+    /// the force criterion `0.25·√(h/a)` for the larger of gravity and the push/pull tool.
     pub fn max_dt(&self) -> f32 {
         let h = self.smoothing_radius;
         let acoustic = self.cfl * h / (self.stiffness.sqrt() + self.max_speed);
-        let g = glam::Vec3::from(self.gravity).length();
+        let g = glam::Vec3::from(self.gravity)
+            .length()
+            .max(self.interaction_strength);
         let force = if g > 0.0 {
             0.25 * (h / g).sqrt()
         } else {

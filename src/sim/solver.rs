@@ -14,12 +14,13 @@
 
 use super::constants::{VEC4_BYTES, WORKGROUP_SIZE};
 use super::error::SimError;
-use super::gpu_util::{bind, dispatch, groups, pipeline, read_buffer, storage};
+use super::gpu_util::{bind, dispatch, groups, pipeline, storage, Readback};
 use super::layout::SimParams;
 use super::params::{Params, SortMethod, StepPlan, MAX_SUBSTEPS};
+use super::pick::{GpuPicker, PendingPick, Ray};
 use super::setup::{check_container, check_params, check_state};
 use super::sort::GpuSort;
-use super::state::{Aabb, Fluid, InitialState, Particle, ParticleState};
+use super::state::{Aabb, Fluid, InitialState, Particle, ParticleState, Pointer};
 use super::timing::{GpuTimer, PassTimings, Stage};
 use crate::gpu::GpuContext;
 use crate::shaders;
@@ -40,6 +41,8 @@ pub struct Solver {
     uniforms: wgpu::Buffer,
     sort: GpuSort,
     passes: Passes,
+    picker: GpuPicker,
+    pointer: Option<Pointer>,
     /// Which ping-pong set holds the current state.
     cur: usize,
     timer: Option<GpuTimer>,
@@ -106,6 +109,7 @@ impl Solver {
         let mut sort = GpuSort::new(&device, count, count);
         sort.prepare(&device, params.sort);
         let passes = Passes::new(&device, &uniforms, &pos, &vel, &density, &recovered, &sort);
+        let picker = GpuPicker::new(&device, [&pos[0], &pos[1]]);
         let timer = ctx
             .timestamps
             .then(|| GpuTimer::new(&device, &queue, MAX_SUBSTEPS));
@@ -124,6 +128,8 @@ impl Solver {
             uniforms,
             sort,
             passes,
+            picker,
+            pointer: None,
             cur: 0,
             timer,
             profiling: false,
@@ -179,6 +185,28 @@ impl Solver {
         Ok(())
     }
 
+    /// Turns the push/pull tool on at a point, or off with `None`; a non-finite point is
+    /// ignored (the tool turns off).
+    pub fn set_pointer(&mut self, pointer: Option<Pointer>) {
+        self.pointer = pointer.filter(|p| p.point.is_finite());
+    }
+
+    pub fn pointer(&self) -> Option<Pointer> {
+        self.pointer
+    }
+
+    /// Starts a GPU pick: where `ray` first enters a particle sphere of `radius` (the
+    /// particles as they stand after the last submitted step).
+    pub fn pick(&self, ray: Ray, radius: f32) -> PendingPick {
+        self.picker
+            .pick(&self.device, &self.queue, self.cur, self.count, ray, radius)
+    }
+
+    /// Particle spacing the fluid was filled at, m.
+    pub fn spacing(&self) -> f32 {
+        self.spacing
+    }
+
     pub fn set_sort(&mut self, method: SortMethod) {
         self.sort.prepare(&self.device, method);
         self.params.sort = method;
@@ -230,6 +258,7 @@ impl Solver {
             self.count,
             self.count,
             dt,
+            self.pointer,
         );
         self.queue
             .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
@@ -287,34 +316,29 @@ impl Solver {
         (&self.pos[self.cur], &self.vel[self.cur])
     }
 
-    /// Copies the particles back to the CPU (for tests, the CLI and exports; never per frame).
-    pub async fn read_state(&self) -> Result<ParticleState, SimError> {
+    /// Starts copying the particles back to the CPU (for tests, the CLI, exports and the web
+    /// API; never per frame). The copy holds no borrow of the solver.
+    pub fn start_read(&self) -> StateReadback {
         let n = self.count as usize;
-        let pos: Vec<Vec4> = read_buffer(&self.device, &self.queue, &self.pos[self.cur], n)
-            .await
-            .map_err(|_| SimError::Readback)?;
-        let vel: Vec<Vec4> = read_buffer(&self.device, &self.queue, &self.vel[self.cur], n)
-            .await
-            .map_err(|_| SimError::Readback)?;
-        let density: Vec<[f32; 2]> = read_buffer(&self.device, &self.queue, &self.density, n)
-            .await
-            .map_err(|_| SimError::Readback)?;
-        let recovered: Vec<u32> = read_buffer(&self.device, &self.queue, &self.recovered, 1)
-            .await
-            .map_err(|_| SimError::Readback)?;
-        let particles = (0..n)
-            .map(|i| Particle {
-                id: pos[i].w as u32,
-                position: pos[i].truncate(),
-                velocity: vel[i].truncate(),
-                density: density[i][0],
-                near_density: density[i][1],
-            })
-            .collect();
-        Ok(ParticleState {
-            particles,
-            recovered: recovered[0],
-        })
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        let d = &self.device;
+        let pos = Readback::encode(d, &mut encoder, &self.pos[self.cur], n);
+        let vel = Readback::encode(d, &mut encoder, &self.vel[self.cur], n);
+        let density = Readback::encode(d, &mut encoder, &self.density, n);
+        let recovered = Readback::encode(d, &mut encoder, &self.recovered, 1);
+        self.queue.submit([encoder.finish()]);
+        StateReadback {
+            device: self.device.clone(),
+            pos: pos.map(),
+            vel: vel.map(),
+            density: density.map(),
+            recovered: recovered.map(),
+        }
+    }
+
+    /// Copies the particles back to the CPU and waits for them.
+    pub async fn read_state(&self) -> Result<ParticleState, SimError> {
+        self.start_read().finish().await
     }
 
     /// Blocks until the GPU has finished all submitted work (native only).
@@ -326,6 +350,42 @@ impl Solver {
     /// The sort buffers, for tests that check the neighbour structure directly.
     pub fn sort_buffers(&self) -> &GpuSort {
         &self.sort
+    }
+}
+
+/// The particles on their way back from the GPU; see [`Solver::start_read`].
+pub struct StateReadback {
+    device: wgpu::Device,
+    pos: Readback<Vec4>,
+    vel: Readback<Vec4>,
+    density: Readback<[f32; 2]>,
+    recovered: Readback<u32>,
+}
+
+impl StateReadback {
+    pub async fn finish(self) -> Result<ParticleState, SimError> {
+        let d = &self.device;
+        let failed = |_| SimError::Readback;
+        let pos = self.pos.wait(d).await.map_err(failed)?;
+        let vel = self.vel.wait(d).await.map_err(failed)?;
+        let density = self.density.wait(d).await.map_err(failed)?;
+        let recovered = self.recovered.wait(d).await.map_err(failed)?;
+        let particles = pos
+            .iter()
+            .zip(&vel)
+            .zip(&density)
+            .map(|((p, v), d)| Particle {
+                id: p.w as u32,
+                position: p.truncate(),
+                velocity: v.truncate(),
+                density: d[0],
+                near_density: d[1],
+            })
+            .collect();
+        Ok(ParticleState {
+            particles,
+            recovered: recovered.first().copied().unwrap_or(0),
+        })
     }
 }
 

@@ -35,6 +35,15 @@ impl Aabb {
     }
 }
 
+/// The push/pull tool as it acts this frame: where it is and which way it acts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pointer {
+    /// Centre of the tool, m.
+    pub point: Vec3,
+    /// Draws fluid toward the centre (and holds it against gravity) instead of pushing away.
+    pub pull: bool,
+}
+
 /// Particles, container and spacing a solver is created from.
 #[derive(Clone, Debug, PartialEq)]
 pub struct InitialState {
