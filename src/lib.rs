@@ -2,6 +2,8 @@
 //! and natively on any wgpu adapter; a CPU twin in plain Rust checks it.
 
 pub mod gpu;
+pub mod render;
 pub mod scene;
 pub mod shaders;
 pub mod sim;
+pub mod web;

@@ -61,6 +61,21 @@ pub const PICK: ShaderModuleSource = ShaderModuleSource {
     files: &[wgsl!("sim/pick.wgsl")],
 };
 
+const VIEW: (&str, &str) = wgsl!("render/view.wgsl");
+
+pub const PARTICLES: ShaderModuleSource = ShaderModuleSource {
+    label: "particles",
+    files: &[VIEW, wgsl!("render/particles.wgsl")],
+};
+pub const CONTAINER: ShaderModuleSource = ShaderModuleSource {
+    label: "container",
+    files: &[VIEW, wgsl!("render/container.wgsl")],
+};
+pub const FLOOR: ShaderModuleSource = ShaderModuleSource {
+    label: "floor",
+    files: &[VIEW, wgsl!("render/floor.wgsl")],
+};
+
 /// Every module the crate compiles; the shader tests validate each of them.
 pub const ALL: &[ShaderModuleSource] = &[
     PREDICT,
@@ -72,6 +87,9 @@ pub const ALL: &[ShaderModuleSource] = &[
     PRESSURE,
     INTEGRATE,
     PICK,
+    PARTICLES,
+    CONTAINER,
+    FLOOR,
 ];
 
 impl ShaderModuleSource {

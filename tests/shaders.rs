@@ -102,4 +102,5 @@ fn gpu_layout_matches_wgsl() {
     check_layout::<ScanParams>();
     check_layout::<BitonicParams>();
     check_layout::<PickParams>();
+    check_layout::<tidepool::render::uniforms::ViewUniforms>();
 }

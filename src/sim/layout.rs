@@ -33,6 +33,7 @@ macro_rules! gpu_struct {
         }
     };
 }
+pub(crate) use gpu_struct;
 
 gpu_struct! {
     /// Per-frame constants of every solver pass.

@@ -1,0 +1,61 @@
+//! The render passes' uniform block, shared with `shaders/render/view.wgsl`.
+
+use super::camera::OrbitCamera;
+use super::colormap::{Colormap, STOPS};
+use crate::sim::layout::{gpu_struct, GpuLayout};
+use crate::sim::Aabb;
+use glam::Vec3;
+
+gpu_struct! {
+    /// Camera, light and style of one frame.
+    pub struct ViewUniforms {
+        pub view_proj: [[f32; 4]; 4],
+        pub view: [[f32; 4]; 4],
+        pub proj: [[f32; 4]; 4],
+        pub eye: [f32; 4],
+        /// xyz: unit direction toward the sun.
+        pub light_dir: [f32; 4],
+        pub box_min: [f32; 4],
+        pub box_max: [f32; 4],
+        pub colormap: [[f32; 4]; STOPS],
+        /// Drawn radius of a particle, m.
+        pub particle_radius: f32,
+        /// Speed at the top of the colormap, m/s.
+        pub speed_range: f32,
+        /// 1 when the target format is not sRGB and the shader encodes its output itself.
+        pub encode_srgb: u32,
+        pub _pad0: u32,
+    }
+}
+
+/// Direction toward the sun: high, from the front left.
+const LIGHT: Vec3 = Vec3::new(-0.4, 1.0, 0.6);
+
+impl ViewUniforms {
+    pub fn new(
+        camera: &OrbitCamera,
+        aspect: f32,
+        container: Aabb,
+        colormap: Colormap,
+        particle_radius: f32,
+        speed_range: f32,
+        target: wgpu::TextureFormat,
+    ) -> Self {
+        let view = camera.view();
+        let proj = camera.projection(aspect);
+        Self {
+            view_proj: (proj * view).to_cols_array_2d(),
+            view: view.to_cols_array_2d(),
+            proj: proj.to_cols_array_2d(),
+            eye: camera.eye().extend(1.0).to_array(),
+            light_dir: LIGHT.normalize().extend(0.0).to_array(),
+            box_min: container.min.extend(0.0).to_array(),
+            box_max: container.max.extend(0.0).to_array(),
+            colormap: colormap.linear_stops(),
+            particle_radius,
+            speed_range: speed_range.max(1e-3),
+            encode_srgb: u32::from(!target.is_srgb()),
+            _pad0: 0,
+        }
+    }
+}

@@ -1,0 +1,158 @@
+//! The particle view rendered offscreen on the native adapter and checked against the
+//! camera's CPU projection of the same particles.
+
+mod common;
+
+use glam::{Vec2, Vec3};
+use tidepool::render::camera::{from_ndc, OrbitCamera};
+use tidepool::render::{Renderer, Scene, BACKGROUND};
+use tidepool::scene::preset;
+use tidepool::sim::gpu_util::read_buffer;
+use tidepool::sim::Solver;
+
+const W: u32 = 320;
+const H: u32 = 256;
+
+fn render(format: wgpu::TextureFormat) -> (Vec<[u8; 4]>, OrbitCamera, Vec<Vec3>) {
+    let ctx = common::gpu();
+    let mut scene = preset("dam-break").unwrap();
+    scene.particles = Some(3000);
+    let (state, params) = scene.build().unwrap();
+    let solver = Solver::new(&ctx, &state, &params).unwrap();
+    let camera = OrbitCamera::framing(state.container, W as f32 / H as f32);
+    let target = ctx.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("offscreen"),
+        size: wgpu::Extent3d {
+            width: W,
+            height: H,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let view = target.create_view(&Default::default());
+    let mut renderer = Renderer::new(&ctx.device, format);
+    let (pos, vel) = solver.current_buffers();
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    renderer.render(
+        &ctx.device,
+        &ctx.queue,
+        &mut encoder,
+        &view,
+        (W, H),
+        &Scene {
+            camera: &camera,
+            container: state.container,
+            positions: pos,
+            velocities: vel,
+            count: solver.particle_count(),
+            particle_radius: 0.5 * state.spacing,
+        },
+    );
+    let out = tidepool::sim::gpu_util::storage(&ctx.device, "pixels", u64::from(W * H * 4));
+    encoder.copy_texture_to_buffer(
+        target.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &out,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(W * 4),
+                rows_per_image: Some(H),
+            },
+        },
+        target.size(),
+    );
+    ctx.queue.submit([encoder.finish()]);
+    let mut pixels: Vec<[u8; 4]> =
+        pollster::block_on(read_buffer(&ctx.device, &ctx.queue, &out, (W * H) as usize)).unwrap();
+    if format == wgpu::TextureFormat::Bgra8Unorm {
+        for p in &mut pixels {
+            p.swap(0, 2);
+        }
+    }
+    (pixels, camera, state.positions)
+}
+
+/// Writes the image under `artifacts/` for a person to look at.
+fn save(name: &str, pixels: &[[u8; 4]]) {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("artifacts");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = std::fs::File::create(dir.join(name)).unwrap();
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), W, H);
+    enc.set_color(png::ColorType::Rgba);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.write_header()
+        .unwrap()
+        .write_image_data(bytemuck::cast_slice(pixels))
+        .unwrap();
+}
+
+fn is_fluid(p: [u8; 4]) -> bool {
+    // The ocean colormap at rest is deep blue: blue well above red.
+    i32::from(p[2]) > i32::from(p[0]) + 40 && p[2] > 80
+}
+
+#[test]
+fn particle_view_draws_the_fluid_where_the_camera_projects_it() {
+    let (pixels, camera, positions) = render(wgpu::TextureFormat::Rgba8UnormSrgb);
+    save("particle-view-native.png", &pixels);
+    let aspect = W as f32 / H as f32;
+    let size = Vec2::new(W as f32, H as f32);
+    let at = |p: Vec2| pixels[(p.y as u32 * W + p.x as u32) as usize];
+    // The fluid column's projected pixels are fluid-coloured (every one of its particles
+    // is covered by some sphere, its own or a nearer one).
+    let mut checked = 0;
+    for p in positions.iter().step_by(37) {
+        let px = from_ndc(camera.project(*p, aspect).unwrap(), size);
+        assert!(
+            is_fluid(at(px)),
+            "particle at {p} projects to {px} = {:?}",
+            at(px)
+        );
+        checked += 1;
+    }
+    assert!(checked > 50);
+    let fluid = pixels.iter().filter(|p| is_fluid(**p)).count();
+    let share = fluid as f64 / pixels.len() as f64;
+    assert!(
+        (0.01..0.5).contains(&share),
+        "fluid covers {share:.3} of the image"
+    );
+    // The top corners are sky: the background colour.
+    let bg = BACKGROUND.map(|c| (tidepool_srgb(c) * 255.0).round() as i32);
+    for corner in [Vec2::new(1.0, 1.0), Vec2::new(W as f32 - 2.0, 1.0)] {
+        let p = at(corner);
+        for c in 0..3 {
+            assert!(
+                (i32::from(p[c]) - bg[c]).abs() <= 2,
+                "corner {corner}: {p:?} vs {bg:?}"
+            );
+        }
+    }
+}
+
+fn tidepool_srgb(c: f32) -> f32 {
+    if c <= 0.003_130_8 {
+        c * 12.92
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+#[test]
+fn non_srgb_targets_get_the_same_image() {
+    // Browsers hand out bgra8unorm canvases: the shader encodes sRGB itself there.
+    let (srgb, _, _) = render(wgpu::TextureFormat::Rgba8UnormSrgb);
+    let (plain, _, _) = render(wgpu::TextureFormat::Bgra8Unorm);
+    let worst = srgb
+        .iter()
+        .zip(&plain)
+        .flat_map(|(a, b)| (0..3).map(move |c| (i32::from(a[c]) - i32::from(b[c])).abs()))
+        .max()
+        .unwrap();
+    assert!(worst <= 2, "images differ by up to {worst} levels");
+}
