@@ -1,0 +1,354 @@
+//! The JS API: a `Tidepool` class over one canvas. The page's panel uses nothing else, so any
+//! host page can drive the simulator the same way (see the README).
+
+use super::app::{App, Options};
+use super::controls::{specs, Value};
+use super::dom;
+use super::input::{PointerKind, Press};
+use glam::{Vec2, Vec3};
+use std::cell::RefCell;
+use std::rc::{Rc, Weak};
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+use web_sys::{HtmlCanvasElement, PointerEvent, WheelEvent};
+
+type Listener = Closure<dyn FnMut(web_sys::Event)>;
+type FrameCallback = Closure<dyn FnMut(f64)>;
+
+struct Inner {
+    app: RefCell<App>,
+    canvas: HtmlCanvasElement,
+    frame: RefCell<Option<FrameCallback>>,
+    listeners: RefCell<Vec<(&'static str, Listener)>>,
+}
+
+/// A running simulation on one canvas.
+#[wasm_bindgen]
+pub struct Tidepool {
+    inner: Rc<Inner>,
+}
+
+fn to_js<T: serde::Serialize>(value: &T) -> JsValue {
+    serde_json::to_string(value)
+        .ok()
+        .and_then(|s| js_sys::JSON::parse(&s).ok())
+        .unwrap_or(JsValue::NULL)
+}
+
+fn error(message: impl AsRef<str>) -> JsValue {
+    js_sys::Error::new(message.as_ref()).into()
+}
+
+fn value_of(v: &JsValue) -> Result<Value, JsValue> {
+    if let Some(x) = v.as_f64() {
+        Ok(Value::Number(x))
+    } else if let Some(s) = v.as_string() {
+        Ok(Value::Text(s))
+    } else {
+        Err(error("a parameter value must be a number or a string"))
+    }
+}
+
+fn json_value(v: &Value) -> serde_json::Value {
+    match v {
+        Value::Number(x) => serde_json::json!(x),
+        Value::Text(t) => serde_json::json!(t),
+    }
+}
+
+fn read_options(options: &JsValue) -> Options {
+    let get = |key: &str| js_sys::Reflect::get(options, &key.into()).ok();
+    if options.is_undefined() || options.is_null() {
+        return Options::default();
+    }
+    Options {
+        scene: get("scene").and_then(|v| v.as_string()),
+        particles: get("particles").and_then(|v| {
+            if v.is_undefined() || v.is_null() {
+                None
+            } else {
+                Some(v.as_f64().unwrap_or(f64::NAN))
+            }
+        }),
+    }
+}
+
+/// The pointer's position in CSS pixels from the canvas's top left.
+fn local(canvas: &HtmlCanvasElement, e: &web_sys::MouseEvent) -> Vec2 {
+    let r = canvas.get_bounding_client_rect();
+    Vec2::new(
+        (f64::from(e.client_x()) - r.left()) as f32,
+        (f64::from(e.client_y()) - r.top()) as f32,
+    )
+}
+
+fn handle(inner: &Inner, event: &web_sys::Event) {
+    let canvas = &inner.canvas;
+    let mut app = inner.app.borrow_mut();
+    let actions = match event.type_().as_str() {
+        "pointerdown" => {
+            let Some(e) = event.dyn_ref::<PointerEvent>() else {
+                return;
+            };
+            event.prevent_default();
+            let _ = canvas.set_pointer_capture(e.pointer_id());
+            app.gestures.down(Press {
+                id: e.pointer_id(),
+                at: local(canvas, e),
+                kind: PointerKind::from_dom(&e.pointer_type()),
+                button: e.button(),
+                modifier: e.shift_key() || e.ctrl_key() || e.alt_key() || e.meta_key(),
+                time: event.time_stamp(),
+            })
+        }
+        "pointermove" => {
+            let Some(e) = event.dyn_ref::<PointerEvent>() else {
+                return;
+            };
+            app.gestures.moved(e.pointer_id(), local(canvas, e))
+        }
+        "pointerup" | "pointercancel" => {
+            let Some(e) = event.dyn_ref::<PointerEvent>() else {
+                return;
+            };
+            app.gestures.up(e.pointer_id(), event.time_stamp())
+        }
+        "wheel" => {
+            let Some(e) = event.dyn_ref::<WheelEvent>() else {
+                return;
+            };
+            event.prevent_default();
+            let scale = match e.delta_mode() {
+                1 => 16.0,
+                2 => f64::from(canvas.client_height()),
+                _ => 1.0,
+            };
+            app.gestures.wheel((e.delta_y() * scale) as f32)
+        }
+        "contextmenu" => {
+            event.prevent_default();
+            return;
+        }
+        _ => return,
+    };
+    app.apply(actions);
+}
+
+const EVENTS: [&str; 6] = [
+    "pointerdown",
+    "pointermove",
+    "pointerup",
+    "pointercancel",
+    "wheel",
+    "contextmenu",
+];
+
+fn listen(inner: &Rc<Inner>) -> Result<(), JsValue> {
+    let options = web_sys::AddEventListenerOptions::new();
+    // Wheel and touch defaults (page zoom, scroll) must be cancellable.
+    options.set_passive(false);
+    for name in EVENTS {
+        let weak: Weak<Inner> = Rc::downgrade(inner);
+        let f: Listener = Closure::new(move |e: web_sys::Event| {
+            if let Some(inner) = weak.upgrade() {
+                handle(&inner, &e);
+            }
+        });
+        inner
+            .canvas
+            .add_event_listener_with_callback_and_add_event_listener_options(
+                name,
+                f.as_ref().unchecked_ref(),
+                &options,
+            )?;
+        inner.listeners.borrow_mut().push((name, f));
+    }
+    Ok(())
+}
+
+fn request_frame(inner: &Inner) {
+    if let (Some(w), Some(f)) = (web_sys::window(), inner.frame.borrow().as_ref()) {
+        let _ = w.request_animation_frame(f.as_ref().unchecked_ref());
+    }
+}
+
+fn start_loop(inner: &Rc<Inner>) {
+    let weak = Rc::downgrade(inner);
+    let f = Closure::new(move |now: f64| {
+        if let Some(inner) = weak.upgrade() {
+            inner.app.borrow_mut().frame(now);
+            request_frame(&inner);
+        }
+    });
+    *inner.frame.borrow_mut() = Some(f);
+    request_frame(inner);
+}
+
+#[wasm_bindgen]
+impl Tidepool {
+    /// Starts a simulation on `canvas`. `options` may name a `scene` and a `particles` budget;
+    /// values out of range are clamped and listed by `notices()`. Rejects with an `Error`
+    /// named `NoWebGpu` when the browser has no WebGPU adapter.
+    pub async fn create(canvas: HtmlCanvasElement, options: JsValue) -> Result<Tidepool, JsValue> {
+        dom::install_panic_hook();
+        if !dom::has_webgpu() {
+            let e = js_sys::Error::new(
+                "this browser does not expose WebGPU (navigator.gpu is missing)",
+            );
+            e.set_name("NoWebGpu");
+            return Err(e.into());
+        }
+        let app = App::new(canvas.clone(), read_options(&options))
+            .await
+            .map_err(|m| {
+                let e = js_sys::Error::new(&m);
+                if m.starts_with("no WebGPU adapter") {
+                    e.set_name("NoWebGpu");
+                }
+                JsValue::from(e)
+            })?;
+        let inner = Rc::new(Inner {
+            app: RefCell::new(app),
+            canvas,
+            frame: RefCell::new(None),
+            listeners: RefCell::new(Vec::new()),
+        });
+        listen(&inner)?;
+        start_loop(&inner);
+        Ok(Tidepool { inner })
+    }
+
+    /// Sets a parameter by name; throws an `Error` saying why if the name is unknown or the
+    /// value is refused, and then nothing changes.
+    #[wasm_bindgen(js_name = setParam)]
+    pub fn set_param(&self, name: &str, value: JsValue) -> Result<(), JsValue> {
+        let v = value_of(&value)?;
+        self.inner.app.borrow_mut().set(name, &v).map_err(error)
+    }
+
+    /// Every parameter's current value, by name.
+    pub fn params(&self) -> JsValue {
+        let app = self.inner.app.borrow();
+        let map: serde_json::Map<String, serde_json::Value> = app
+            .settings
+            .all(app.limits())
+            .iter()
+            .map(|(k, v)| (k.to_string(), json_value(v)))
+            .collect();
+        to_js(&map)
+    }
+
+    /// Every parameter's label, group, unit, valid range, slider range and options.
+    #[wasm_bindgen(js_name = paramSpecs)]
+    pub fn param_specs(&self) -> JsValue {
+        to_js(&specs(self.inner.app.borrow().limits()))
+    }
+
+    pub fn pause(&self) {
+        self.inner.app.borrow_mut().paused = true;
+    }
+
+    pub fn resume(&self) {
+        self.inner.app.borrow_mut().paused = false;
+    }
+
+    #[wasm_bindgen(js_name = isPaused)]
+    pub fn is_paused(&self) -> bool {
+        self.inner.app.borrow().paused
+    }
+
+    /// Advances one frame (1/60 s of simulated time at time scale 1) while paused.
+    pub fn step(&self) {
+        self.inner.app.borrow_mut().step_once();
+    }
+
+    /// Restarts the scene with the current parameters.
+    pub fn reset(&self) -> Result<(), JsValue> {
+        self.inner.app.borrow_mut().reset().map_err(error)
+    }
+
+    /// Returns every parameter to the scene's defaults and restarts it.
+    #[wasm_bindgen(js_name = resetDefaults)]
+    pub fn reset_defaults(&self) -> Result<(), JsValue> {
+        self.inner.app.borrow_mut().reset_defaults().map_err(error)
+    }
+
+    #[wasm_bindgen(js_name = resetView)]
+    pub fn reset_view(&self) {
+        self.inner.app.borrow_mut().reset_view();
+    }
+
+    /// fps, ms per frame, particle count, substeps, per-pass GPU ms (where the adapter has
+    /// timestamp queries) and the adapter's name.
+    pub fn stats(&self) -> JsValue {
+        to_js(&self.inner.app.borrow().stats())
+    }
+
+    #[wasm_bindgen(js_name = particleCount)]
+    pub fn particle_count(&self) -> u32 {
+        self.inner.app.borrow().solver().particle_count()
+    }
+
+    /// Copies the particles back from the GPU: resolves to `{positions, velocities}`, each a
+    /// `Float32Array` of xyz triples. For tests and exports, not for every frame.
+    #[wasm_bindgen(js_name = readParticles)]
+    pub fn read_particles(&self) -> js_sys::Promise {
+        let pending = self.inner.app.borrow().solver().start_read();
+        wasm_bindgen_futures::future_to_promise(async move {
+            let state = pending.finish().await.map_err(|e| error(e.to_string()))?;
+            let flat = |f: &dyn Fn(&crate::sim::Particle) -> Vec3| {
+                let v: Vec<f32> = state
+                    .particles
+                    .iter()
+                    .flat_map(|p| f(p).to_array())
+                    .collect();
+                js_sys::Float32Array::from(v.as_slice())
+            };
+            let out = js_sys::Object::new();
+            js_sys::Reflect::set(&out, &"positions".into(), &flat(&|p| p.position))?;
+            js_sys::Reflect::set(&out, &"velocities".into(), &flat(&|p| p.velocity))?;
+            Ok(out.into())
+        })
+    }
+
+    /// The camera: `{distance, yaw, pitch, target}` (metres and radians).
+    pub fn camera(&self) -> JsValue {
+        let app = self.inner.app.borrow();
+        let c = app.camera();
+        to_js(&serde_json::json!({
+            "distance": c.distance,
+            "yaw": c.yaw,
+            "pitch": c.pitch,
+            "target": c.target.to_array(),
+        }))
+    }
+
+    /// Where the world point (x, y, z) shows on the canvas, as `[x, y]` CSS pixels from its
+    /// top left, or `null` if it is behind the camera.
+    pub fn project(&self, x: f32, y: f32, z: f32) -> JsValue {
+        let p = self.inner.app.borrow().project(Vec3::new(x, y, z));
+        p.map_or(JsValue::NULL, |p| to_js(&p.to_array()))
+    }
+
+    /// The tank's corners, `{min, max}`, metres.
+    pub fn container(&self) -> JsValue {
+        let c = self.inner.app.borrow().solver().container();
+        to_js(&serde_json::json!({ "min": c.min.to_array(), "max": c.max.to_array() }))
+    }
+
+    /// What was changed from the start-up options, in words.
+    pub fn notices(&self) -> JsValue {
+        to_js(&self.inner.app.borrow().notices)
+    }
+
+    /// Stops the simulation and removes its input listeners.
+    pub fn destroy(&self) {
+        self.inner.frame.borrow_mut().take();
+        for (name, f) in self.inner.listeners.borrow_mut().drain(..) {
+            let _ = self
+                .inner
+                .canvas
+                .remove_event_listener_with_callback(name, f.as_ref().unchecked_ref());
+        }
+    }
+}

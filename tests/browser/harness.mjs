@@ -1,0 +1,118 @@
+// Shared by the browser tests: a static server for dist/ under a sub-path, headless
+// Chromium from the system (never a downloaded browser), and waits on page conditions.
+
+import http from 'node:http';
+import fs from 'node:fs';
+import path from 'node:path';
+import { chromium } from 'playwright-core';
+
+export const ROOT = path.resolve(import.meta.dirname, '../..');
+export const DIST = path.join(ROOT, 'dist');
+export const ARTIFACTS = path.join(ROOT, 'artifacts');
+// Served below a sub-path, as a docs site would host it: relative asset URLs must hold.
+export const BASE = '/docs/tidepool/';
+
+const TYPES = {
+  '.html': 'text/html; charset=utf-8',
+  '.js': 'text/javascript; charset=utf-8',
+  '.css': 'text/css; charset=utf-8',
+  '.wasm': 'application/wasm',
+  '.json': 'application/json',
+  '.png': 'image/png',
+  '.svg': 'image/svg+xml',
+};
+
+export async function serve(dir = DIST, base = BASE) {
+  if (!fs.existsSync(path.join(dir, 'index.html'))) {
+    throw new Error(`${dir}/index.html is missing: build the app first (trunk build --release --offline)`);
+  }
+  const server = http.createServer((req, res) => {
+    const url = new URL(req.url, 'http://localhost');
+    if (!url.pathname.startsWith(base)) {
+      res.writeHead(404).end('not found');
+      return;
+    }
+    let rel = decodeURIComponent(url.pathname.slice(base.length)) || 'index.html';
+    const file = path.join(dir, path.normalize(rel));
+    if (!file.startsWith(dir) || !fs.existsSync(file) || fs.statSync(file).isDirectory()) {
+      res.writeHead(404).end('not found');
+      return;
+    }
+    res.writeHead(200, { 'content-type': TYPES[path.extname(file)] ?? 'application/octet-stream' });
+    fs.createReadStream(file).pipe(res);
+  });
+  await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
+  const { port } = server.address();
+  return { url: `http://127.0.0.1:${port}${base}`, close: () => new Promise((r) => server.close(r)) };
+}
+
+const COMMON_FLAGS = [
+  '--no-sandbox',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--disable-sync',
+  '--no-first-run',
+  '--disable-quic',
+];
+// SwiftShader WebGPU, with a canvas that really presents (for screenshots).
+const WEBGPU_FLAGS = [
+  '--enable-unsafe-webgpu',
+  '--enable-features=Vulkan',
+  '--use-vulkan=swiftshader',
+  '--use-angle=vulkan',
+  '--enable-unsafe-swiftshader',
+];
+
+export async function launch({ webgpu = true } = {}) {
+  const userDataDir = fs.mkdtempSync(path.join(fs.realpathSync('/tmp'), 'tidepool-chromium-'));
+  const context = await chromium.launchPersistentContext(userDataDir, {
+    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
+    headless: true,
+    args: [...COMMON_FLAGS, ...(webgpu ? WEBGPU_FLAGS : [])],
+  });
+  return {
+    context,
+    close: async () => {
+      await context.close();
+      fs.rmSync(userDataDir, { recursive: true, force: true });
+    },
+  };
+}
+
+// Collects console errors and page errors, so a test can assert there were none.
+export function watchErrors(page) {
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(`console: ${m.text()}`); });
+  page.on('pageerror', (e) => errors.push(`page: ${e.message}`));
+  return errors;
+}
+
+// Opens the app and waits until it runs (or has shown why it cannot).
+export async function openApp(page, url, query = '') {
+  await page.goto(`${url}${query}`);
+  await page.waitForFunction(() => document.documentElement.dataset.state, null, { timeout: 120_000 });
+  const state = await page.evaluate(() => document.documentElement.dataset.state);
+  return state;
+}
+
+// Waits until the simulation has advanced by `frames` more solver frames.
+export async function waitFrames(page, frames = 3) {
+  const t0 = await page.evaluate(() => window.tidepool.stats().simTime);
+  await page.waitForFunction(
+    ([t, n]) => window.tidepool.stats().simTime > t + n * 0.5 / 60,
+    [t0, frames],
+    { timeout: 120_000, polling: 50 },
+  );
+}
+
+export async function readParticles(page) {
+  return page.evaluate(async () => {
+    const p = await window.tidepool.readParticles();
+    return { positions: Array.from(p.positions), velocities: Array.from(p.velocities) };
+  });
+}
+
+export function ensureArtifacts() {
+  fs.mkdirSync(ARTIFACTS, { recursive: true });
+  return ARTIFACTS;
+}

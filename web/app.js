@@ -1,0 +1,241 @@
+// The page around the simulator: start-up, the no-WebGPU page, the control panel, stats and
+// keyboard shortcuts. Everything goes through the public `Tidepool` API that the wasm module
+// exports; nothing from the URL or from errors is ever inserted as HTML.
+
+const $ = (id) => document.getElementById(id);
+
+function showFatal(text) {
+  const el = $('tp-fatal');
+  el.textContent = text;
+  el.hidden = false;
+  $('tp-loading').hidden = true;
+}
+
+let toastTimer;
+function toast(text) {
+  const el = $('tp-toast');
+  el.textContent = text;
+  el.hidden = false;
+  clearTimeout(toastTimer);
+  toastTimer = setTimeout(() => { el.hidden = true; }, 6000);
+}
+
+function startOptions() {
+  const q = new URLSearchParams(location.search);
+  const options = {};
+  if (q.has('scene')) options.scene = q.get('scene');
+  if (q.has('particles')) options.particles = Number(q.get('particles'));
+  return options;
+}
+
+function format(value, spec) {
+  if (typeof value !== 'number') return String(value);
+  if (spec.integer) return String(Math.round(value));
+  const abs = Math.abs(value);
+  if (abs !== 0 && (abs < 0.01 || abs >= 1e5)) return value.toExponential(2);
+  return String(Number(value.toPrecision(4)));
+}
+
+function message(text, isError) {
+  const el = $('tp-message');
+  el.textContent = text;
+  el.classList.toggle('tp-error', Boolean(isError));
+}
+
+function buildPanel(sim) {
+  const form = $('tp-controls');
+  form.replaceChildren();
+  form.addEventListener('submit', (e) => e.preventDefault());
+  const controls = new Map();
+  const groups = new Map();
+  for (const spec of sim.paramSpecs()) {
+    let group = groups.get(spec.group);
+    if (!group) {
+      group = document.createElement('fieldset');
+      const legend = document.createElement('legend');
+      legend.textContent = spec.group;
+      group.append(legend);
+      groups.set(spec.group, group);
+      form.append(group);
+    }
+    const row = document.createElement('div');
+    row.className = 'tp-field';
+    const id = `tp-p-${spec.name}`;
+    const label = document.createElement('label');
+    label.htmlFor = id;
+    label.textContent = spec.unit ? `${spec.label} (${spec.unit})` : spec.label;
+    row.append(label);
+    if (spec.kind === 'choice') {
+      const select = document.createElement('select');
+      select.id = id;
+      select.name = spec.name;
+      for (const o of spec.options) {
+        const option = document.createElement('option');
+        option.value = o;
+        option.textContent = o;
+        select.append(option);
+      }
+      select.addEventListener('change', () => apply(spec.name, select.value));
+      row.append(select);
+      controls.set(spec.name, { spec, select });
+    } else {
+      const slider = document.createElement('input');
+      slider.type = 'range';
+      slider.id = id;
+      slider.name = spec.name;
+      const number = document.createElement('input');
+      number.type = 'number';
+      number.setAttribute('aria-label', `${spec.label} value`);
+      number.inputMode = 'decimal';
+      slider.addEventListener('input', () => {
+        number.value = format(Number(slider.value), spec);
+        apply(spec.name, Number(slider.value));
+      });
+      number.addEventListener('change', () => apply(spec.name, Number(number.value)));
+      row.append(slider, number);
+      controls.set(spec.name, { spec, slider, number });
+    }
+    group.append(row);
+  }
+
+  function refresh() {
+    const specs = new Map(sim.paramSpecs().map((s) => [s.name, s]));
+    const values = sim.params();
+    for (const [name, c] of controls) {
+      const value = values[name];
+      if (c.select) {
+        c.select.value = value;
+        continue;
+      }
+      const spec = specs.get(name) ?? c.spec;
+      c.spec = spec;
+      // The slider spans the practical range, widened to show any valid value set via the API.
+      const lo = Math.min(spec.sliderMin, value);
+      const hi = Math.max(spec.sliderMax, value);
+      c.slider.min = lo;
+      c.slider.max = hi;
+      c.slider.step = spec.step > 0 ? spec.step : 'any';
+      c.number.min = spec.min;
+      c.number.max = spec.max;
+      c.number.step = 'any';
+      if (document.activeElement !== c.slider) c.slider.value = value;
+      if (document.activeElement !== c.number) c.number.value = format(value, spec);
+    }
+  }
+
+  function apply(name, value) {
+    try {
+      sim.setParam(name, value);
+      message('');
+    } catch (e) {
+      message(e.message, true);
+    }
+    refresh();
+  }
+
+  refresh();
+  return refresh;
+}
+
+function showStats(sim) {
+  const s = sim.stats();
+  const rows = [
+    ['fps', s.fps.toFixed(0)],
+    ['ms / frame', s.frameMs.toFixed(1)],
+    ['particles', s.particles.toLocaleString('en')],
+    ['substeps', `${s.substeps} × ${(s.dt * 1000).toFixed(2)} ms${s.slowed ? ' (slowed)' : ''}`],
+    ['sim time', `${s.simTime.toFixed(2)} s`],
+    ['canvas', `${s.canvas[0]}×${s.canvas[1]}`],
+  ];
+  if (s.gpuMs) {
+    const total = s.gpuMs.reduce((sum, [, ms]) => sum + ms, 0);
+    rows.push(['GPU solver', `${total.toFixed(2)} ms`]);
+    for (const [pass, ms] of s.gpuMs) rows.push([`· ${pass}`, `${ms.toFixed(2)} ms`]);
+  } else {
+    rows.push(['GPU passes', 'no timestamp queries']);
+  }
+  rows.push(['adapter', s.adapter || 'WebGPU']);
+  const dl = $('tp-stats');
+  dl.replaceChildren(...rows.flatMap(([k, v]) => {
+    const dt = document.createElement('dt');
+    dt.textContent = k;
+    const dd = document.createElement('dd');
+    dd.textContent = v;
+    return [dt, dd];
+  }));
+}
+
+function wirePanel(sim, refresh) {
+  const panel = $('tp-panel');
+  const toggle = $('tp-panel-toggle');
+  const pause = $('tp-pause');
+  const setExpanded = (open) => {
+    toggle.setAttribute('aria-expanded', String(open));
+    panel.classList.toggle('tp-collapsed', !open);
+  };
+  // On a phone the sheet starts folded, so the water is the first thing seen.
+  setExpanded(!matchMedia('(max-width: 720px)').matches);
+  toggle.addEventListener('click', () => setExpanded(toggle.getAttribute('aria-expanded') !== 'true'));
+  const syncPause = () => { pause.textContent = sim.isPaused() ? 'Resume' : 'Pause'; };
+  const togglePause = () => { sim.isPaused() ? sim.resume() : sim.pause(); syncPause(); };
+  const step = () => { sim.pause(); syncPause(); sim.step(); };
+  const reset = () => {
+    try { sim.reset(); message('Scene restarted.'); } catch (e) { message(e.message, true); }
+  };
+  pause.addEventListener('click', togglePause);
+  $('tp-step').addEventListener('click', step);
+  $('tp-reset').addEventListener('click', reset);
+  $('tp-defaults').addEventListener('click', () => {
+    try { sim.resetDefaults(); message('Every control is back to its default.'); } catch (e) { message(e.message, true); }
+    refresh();
+  });
+  document.addEventListener('keydown', (e) => {
+    if (e.ctrlKey || e.metaKey || e.altKey) return;
+    if (e.target.closest && e.target.closest('input, select, textarea, button')) return;
+    switch (e.key) {
+      case ' ': e.preventDefault(); togglePause(); break;
+      case 's': case 'S': step(); break;
+      case 'r': case 'R': reset(); break;
+      case 'h': case 'H': panel.hidden = !panel.hidden; break;
+      default: return;
+    }
+  });
+  panel.hidden = false;
+  setInterval(() => showStats(sim), 500);
+  showStats(sim);
+}
+
+async function start(bindings) {
+  const canvas = $('tp-canvas');
+  let sim;
+  try {
+    sim = await bindings.Tidepool.create(canvas, startOptions());
+  } catch (e) {
+    $('tp-loading').hidden = true;
+    if (e && e.name === 'NoWebGpu') {
+      $('tp-no-webgpu-detail').textContent = `Details: ${e.message}`;
+      $('tp-no-webgpu').hidden = false;
+      canvas.hidden = true;
+      document.documentElement.dataset.state = 'no-webgpu';
+      return;
+    }
+    showFatal(`Tidepool could not start: ${e && e.message ? e.message : e}`);
+    document.documentElement.dataset.state = 'failed';
+    return;
+  }
+  window.tidepool = sim;
+  $('tp-loading').hidden = true;
+  const refresh = buildPanel(sim);
+  wirePanel(sim, refresh);
+  for (const n of sim.notices()) toast(n);
+  document.documentElement.dataset.state = 'running';
+}
+
+window.addEventListener('error', (e) => showFatal(`Tidepool stopped: ${e.message}`));
+window.addEventListener('unhandledrejection', (e) => showFatal(`Tidepool stopped: ${e.reason && e.reason.message ? e.reason.message : e.reason}`));
+
+if (window.wasmBindings) {
+  start(window.wasmBindings);
+} else {
+  addEventListener('TrunkApplicationStarted', () => start(window.wasmBindings), { once: true });
+}
