@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # The project's test command: installs what is missing, then runs formatting, lints (native
-# and wasm32) and every test, GPU tests included (on Mesa's lavapipe where there is no GPU).
+# and wasm32), every Rust test (GPU tests on Mesa's lavapipe where there is no GPU), builds
+# the web app with trunk and runs the browser tests in headless Chromium (SwiftShader WebGPU).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
+source scripts/setup-web.sh
+source scripts/setup-browser.sh
 
 step() { printf '\n==> %s\n' "$*"; }
 
@@ -15,3 +18,7 @@ step "clippy (wasm32, library)"
 cargo clippy --lib --target wasm32-unknown-unknown --locked -- -D warnings
 step "cargo test"
 cargo test --locked
+step "trunk build --release --offline"
+trunk build --release --offline
+step "browser tests (headless Chromium)"
+npm test

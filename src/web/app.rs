@@ -50,6 +50,8 @@ pub struct App {
     /// Simulated seconds per wall second over the last frame.
     realtime: f64,
     last_frame: Option<f64>,
+    /// When the first frame ran, ms since the page started loading.
+    first_frame: Option<f64>,
     frame_times: VecDeque<f64>,
     timings: Option<PassTimings>,
     /// What was changed from the options the page asked for, in words.
@@ -201,6 +203,7 @@ impl App {
             substep_budget: crate::sim::params::MAX_SUBSTEPS,
             realtime: 1.0,
             last_frame: None,
+            first_frame: None,
             frame_times: VecDeque::with_capacity(FRAME_WINDOW + 1),
             timings: None,
             notices,
@@ -232,6 +235,7 @@ impl App {
     pub fn frame(&mut self, now: f64) {
         let elapsed = self.last_frame.map_or(1.0 / 60.0, |t| (now - t) / 1000.0);
         self.last_frame = Some(now);
+        self.first_frame.get_or_insert(now);
         self.frame_times.push_back(elapsed);
         if self.frame_times.len() > FRAME_WINDOW {
             self.frame_times.pop_front();
@@ -502,6 +506,7 @@ impl App {
             realtime: self.realtime,
             paused: self.paused,
             interacting: self.gestures.interacting(),
+            tool: self.solver.pointer().map(|p| p.point.to_array()),
             canvas: [self.config.width, self.config.height],
             gpu_ms: self.timings.as_ref().map(|t| {
                 t.stages
@@ -510,6 +515,7 @@ impl App {
                     .collect()
             }),
             adapter: self.adapter_name(),
+            first_frame_ms: self.first_frame,
         }
     }
 }
@@ -529,9 +535,13 @@ pub struct Stats {
     pub realtime: f64,
     pub paused: bool,
     pub interacting: bool,
+    /// Where the push/pull tool acts, m, while it is held on the fluid.
+    pub tool: Option<[f32; 3]>,
     /// Drawing-buffer size, device pixels.
     pub canvas: [u32; 2],
     /// GPU ms per solver pass over the last timed frame, where timestamps exist.
     pub gpu_ms: Option<Vec<(String, f64)>>,
     pub adapter: String,
+    /// When the first frame ran, ms after the page started loading.
+    pub first_frame_ms: Option<f64>,
 }

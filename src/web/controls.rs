@@ -287,7 +287,7 @@ impl Settings {
     /// The value of a control, by name.
     pub fn get(&self, name: &str) -> Option<Value> {
         let p = &self.params;
-        let n = |x: f32| Some(Value::Number(f64::from(x)));
+        let n = |x: f32| Some(Value::Number(shortest(x)));
         match name {
             "scene" => Some(Value::Text(self.scene.clone())),
             "sort" => Some(Value::Text(p.sort.name().into())),
@@ -306,7 +306,7 @@ impl Settings {
                 .scalars()
                 .iter()
                 .find(|(r, _)| r.name == name)
-                .map(|(_, v)| Value::Number(*v)),
+                .map(|(_, v)| Value::Number(shortest(*v as f32))),
         }
     }
 
@@ -414,6 +414,12 @@ impl Settings {
     }
 }
 
+/// The f64 nearest the shortest decimal that reads back as `x`: a damping of 0.3 reads as
+/// 0.3 in JS, not 0.30000001192092896.
+fn shortest(x: f32) -> f64 {
+    x.to_string().parse().unwrap_or(f64::from(x))
+}
+
 /// The render scale a device starts with: its full resolution up to
 /// [`DEFAULT_MAX_PIXEL_RATIO`] device pixels per CSS pixel.
 pub fn default_render_scale(device_pixel_ratio: f64) -> f32 {
@@ -485,6 +491,7 @@ mod tests {
         let n = Value::Number;
         assert_eq!(s.set(&LIMITS, "viscosity", &n(5.0)), Ok(Effect::Params));
         assert_eq!(s.params.viscosity, 5.0);
+        assert_eq!(s.get("damping"), Some(Value::Number(0.3)));
         assert_eq!(s.set(&LIMITS, "particles", &n(2500.4)), Ok(Effect::Rebuild));
         assert_eq!(s.particles, 2500);
         assert_eq!(

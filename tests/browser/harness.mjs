@@ -63,21 +63,21 @@ const WEBGPU_FLAGS = [
   '--enable-unsafe-swiftshader',
 ];
 
+// A headless Chromium; playwright gives each launch a fresh, empty user-data dir.
 export async function launch({ webgpu = true } = {}) {
-  const userDataDir = fs.mkdtempSync(path.join(fs.realpathSync('/tmp'), 'tidepool-chromium-'));
-  const context = await chromium.launchPersistentContext(userDataDir, {
+  return chromium.launch({
     executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
     headless: true,
     args: [...COMMON_FLAGS, ...(webgpu ? WEBGPU_FLAGS : [])],
   });
-  return {
-    context,
-    close: async () => {
-      await context.close();
-      fs.rmSync(userDataDir, { recursive: true, force: true });
-    },
-  };
 }
+
+export const PHONE = {
+  viewport: { width: 390, height: 844 },
+  deviceScaleFactor: 3,
+  hasTouch: true,
+  isMobile: true,
+};
 
 // Collects console errors and page errors, so a test can assert there were none.
 export function watchErrors(page) {

@@ -1,0 +1,18 @@
+# Sourced by the web scripts after setup.sh: the tools that build the browser app, each
+# installed only when missing. Trunk then runs --offline and never downloads anything.
+
+export PATH="$HOME/.cargo/bin:$PATH"
+
+# wasm-bindgen-cli must match the wasm-bindgen crate in Cargo.lock exactly.
+bindgen_version=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock)
+if [ "$(wasm-bindgen --version 2>/dev/null | awk '{print $2}')" != "$bindgen_version" ]; then
+  echo "installing wasm-bindgen-cli $bindgen_version (about 3 minutes)"
+  # Not --locked: its lockfile names a crate version this registry lacks.
+  cargo install --quiet --force wasm-bindgen-cli --version "$bindgen_version"
+fi
+
+TRUNK_VERSION=0.21.14
+if [ "$(trunk --version 2>/dev/null | awk '{print $2}')" != "$TRUNK_VERSION" ]; then
+  echo "installing trunk $TRUNK_VERSION (about 8 minutes)"
+  cargo install --quiet --locked --force trunk --version "$TRUNK_VERSION"
+fi

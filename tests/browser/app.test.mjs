@@ -1,0 +1,246 @@
+// End-to-end tests of the built app (dist/) in headless Chromium with SwiftShader WebGPU.
+// Every wait is on a condition, never a fixed sleep.
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { PNG } from 'pngjs';
+import {
+  serve, launch, watchErrors, openApp, waitFrames, readParticles, ensureArtifacts, PHONE,
+} from './harness.mjs';
+
+const TIMEOUT = { timeout: 300_000 };
+let server;
+let browser;
+
+before(async () => {
+  server = await serve();
+  browser = await launch();
+});
+
+after(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+// How many particles lie within `radius` of `centre`, and the fastest of them, m/s.
+function under({ positions, velocities }, centre, radius) {
+  let count = 0;
+  let fastest = 0;
+  for (let i = 0; i < positions.length; i += 3) {
+    const r = Math.hypot(...[0, 1, 2].map((k) => positions[i + k] - centre[k]));
+    if (r >= radius) continue;
+    count++;
+    fastest = Math.max(fastest, Math.hypot(velocities[i], velocities[i + 1], velocities[i + 2]));
+  }
+  return { count, fastest };
+}
+
+test('the page loads without errors and the simulation advances', TIMEOUT, async (t) => {
+  const context = await browser.newContext({ viewport: { width: 960, height: 640 } });
+  t.after(() => context.close());
+  const page = await context.newPage();
+  const errors = watchErrors(page);
+  assert.equal(await openApp(page, server.url, '?particles=1500'), 'running');
+  const n = await page.evaluate(() => window.tidepool.particleCount());
+  assert.ok(n > 1000 && n < 2000, `${n} particles`);
+  const a = await readParticles(page);
+  await waitFrames(page, 3);
+  const b = await readParticles(page);
+  assert.equal(a.positions.length, 3 * n);
+  let moved = 0;
+  for (let i = 0; i < a.positions.length; i++) moved = Math.max(moved, Math.abs(a.positions[i] - b.positions[i]));
+  assert.ok(moved > 1e-4, `particles moved at most ${moved} m between reads`);
+  assert.ok(b.positions.every(Number.isFinite));
+
+  // The canvas shows the fluid: a screenshot that is far from one uniform colour, with
+  // the water's blue in it.
+  const shot = await page.locator('#tp-canvas').screenshot();
+  fs.writeFileSync(path.join(ensureArtifacts(), 'browser-particle-view.png'), shot);
+  const png = PNG.sync.read(shot);
+  let blue = 0;
+  const colours = new Set();
+  for (let i = 0; i < png.data.length; i += 4) {
+    const [r, g, bl] = [png.data[i], png.data[i + 1], png.data[i + 2]];
+    if (bl > r + 40 && bl > 80) blue++;
+    colours.add((r >> 3) << 10 | (g >> 3) << 5 | (bl >> 3));
+  }
+  const pixels = png.width * png.height;
+  assert.ok(blue > pixels * 0.005, `only ${blue} of ${pixels} pixels show water`);
+  assert.ok(colours.size > 50, `only ${colours.size} distinct colours`);
+
+  const stats = await page.evaluate(() => window.tidepool.stats());
+  assert.ok(stats.fps > 0 && stats.particles === n);
+  console.log(`first frame ${stats.firstFrameMs.toFixed(0)} ms after navigation on ${stats.adapter}`);
+  assert.deepEqual(errors, []);
+});
+
+test('a panel slider sets the parameter; bad API values throw and the app runs on', TIMEOUT, async (t) => {
+  const context = await browser.newContext({ viewport: { width: 1200, height: 800 } });
+  t.after(() => context.close());
+  const page = await context.newPage();
+  const errors = watchErrors(page);
+  assert.equal(await openApp(page, server.url, '?particles=1000'), 'running');
+  await page.locator('#tp-p-viscosity').fill('7.5');
+  assert.equal(await page.evaluate(() => window.tidepool.params().viscosity), 7.5);
+  await page.getByLabel('Viscosity value', { exact: true }).fill('3.25');
+  await page.getByLabel('Viscosity value', { exact: true }).press('Enter');
+  assert.equal(await page.evaluate(() => window.tidepool.params().viscosity), 3.25);
+  await page.locator('#tp-p-colormap').selectOption('turbo');
+  assert.equal(await page.evaluate(() => window.tidepool.params().colormap), 'turbo');
+
+  const refused = await page.evaluate(() => {
+    const out = [];
+    for (const [name, value] of [['damping', 5], ['stiffness', NaN], ['nonsense', 1], ['sort', 'quick'], ['particles', 1e9]]) {
+      try {
+        window.tidepool.setParam(name, value);
+        out.push(`${name}: accepted`);
+      } catch (e) {
+        out.push(`${e instanceof Error ? 'Error' : typeof e}: ${e.message}`);
+      }
+    }
+    return out;
+  });
+  assert.match(refused[0], /^Error: damping: 5 is outside the valid range 0\.\.=1/);
+  assert.match(refused[1], /^Error: stiffness must be a finite number/);
+  assert.match(refused[2], /^Error: unknown parameter "nonsense"/);
+  assert.match(refused[3], /^Error: unknown sort method "quick"/);
+  assert.match(refused[4], /^Error: particles: 1000000000 is outside the valid range/);
+  const p = await page.evaluate(() => window.tidepool.params());
+  assert.equal(p.damping, 0.3);
+  assert.equal(p.viscosity, 3.25);
+  await waitFrames(page, 2);
+  // A bad value typed into the panel is shown in words, not thrown at the user.
+  await page.getByLabel('Wall damping value', { exact: true }).fill('9');
+  await page.getByLabel('Wall damping value', { exact: true }).press('Enter');
+  await page.waitForFunction(() => document.getElementById('tp-message').textContent.includes('valid range'));
+  assert.deepEqual(errors, []);
+});
+
+test('on a phone, a touch drag pushes the water and a pinch zooms', TIMEOUT, async (t) => {
+  const context = await browser.newContext(PHONE);
+  t.after(() => context.close());
+  const page = await context.newPage();
+  const errors = watchErrors(page);
+  assert.equal(await openApp(page, server.url, '?scene=pool&particles=1500'), 'running');
+  await waitFrames(page, 4);
+  const cdp = await context.newCDPSession(page);
+  const touch = (type, points) => cdp.send('Input.dispatchTouchEvent', {
+    type, touchPoints: points.map(([x, y], id) => ({ x, y, id, radiusX: 4, radiusY: 4, force: 1 })),
+  });
+
+  // The middle of the pool's surface, where a finger lands on the water.
+  const box = await page.evaluate(() => window.tidepool.container());
+  const surface = [(box.min[0] + box.max[0]) / 2, 0.19, (box.min[2] + box.max[2]) / 2];
+  const [x, y] = await page.evaluate((p) => window.tidepool.project(...p), surface);
+  // The tool at full strength, as a user turns it up to make a splash.
+  await page.evaluate(() => window.tidepool.setParam('interaction_strength', 300));
+  const radius = await page.evaluate(() => window.tidepool.params().interaction_radius);
+  const untouched = await readParticles(page);
+
+  await touch('touchStart', [[x, y]]);
+  await page.waitForFunction(() => window.tidepool.stats().tool, null, { timeout: 60_000, polling: 50 });
+  const centre = await page.evaluate(() => window.tidepool.stats().tool);
+  const before = under(untouched, centre, radius);
+  let fastest = 0;
+  let after;
+  for (let i = 1; i <= 5; i++) {
+    await touch('touchMove', [[x + 2 * i, y]]);
+    await waitFrames(page, 1);
+    after = under(await readParticles(page), centre, radius);
+    fastest = Math.max(fastest, after.fastest);
+  }
+  await touch('touchEnd', []);
+  await page.waitForFunction(() => !window.tidepool.stats().interacting && !window.tidepool.stats().tool);
+  console.log(`under the finger: ${before.count} particles, fastest ${before.fastest} m/s before; ` +
+    `${after.count} particles after, fastest ${fastest} m/s during the drag`);
+  assert.ok(fastest > before.fastest + 0.5, `fastest particle ${before.fastest} → ${fastest} m/s`);
+  assert.ok(after.count < before.count / 2, `the push left ${after.count} of ${before.count} particles`);
+
+  // Pinch out, away from the water: the camera moves closer.
+  const d0 = await page.evaluate(() => window.tidepool.camera().distance);
+  await touch('touchStart', [[150, 120], [240, 120]]);
+  for (let i = 1; i <= 5; i++) await touch('touchMove', [[150 - 10 * i, 120], [240 + 10 * i, 120]]);
+  await touch('touchEnd', []);
+  const d1 = await page.evaluate(() => window.tidepool.camera().distance);
+  assert.ok(d1 < d0 * 0.8, `camera distance ${d0} → ${d1}`);
+  // And back in: it moves away again.
+  await touch('touchStart', [[100, 120], [290, 120]]);
+  for (let i = 1; i <= 5; i++) await touch('touchMove', [[100 + 15 * i, 120], [290 - 15 * i, 120]]);
+  await touch('touchEnd', []);
+  const d2 = await page.evaluate(() => window.tidepool.camera().distance);
+  assert.ok(d2 > d1 * 1.5, `camera distance ${d1} → ${d2}`);
+
+  // The page itself never zoomed or scrolled.
+  const view = await page.evaluate(() => [visualViewport.scale, scrollX, scrollY]);
+  assert.deepEqual(view, [1, 0, 0]);
+  assert.deepEqual(errors, []);
+});
+
+test('on a phone the panel is a collapsible sheet and the canvas stays visible', TIMEOUT, async (t) => {
+  const context = await browser.newContext(PHONE);
+  t.after(() => context.close());
+  const page = await context.newPage();
+  assert.equal(await openApp(page, server.url, '?particles=800'), 'running');
+  const toggle = page.locator('#tp-panel-toggle');
+  const body = page.locator('#tp-panel-body');
+  await toggle.waitFor();
+  assert.equal(await toggle.getAttribute('aria-expanded'), 'false');
+  assert.equal(await body.isVisible(), false);
+  const canvas = await page.locator('#tp-canvas').boundingBox();
+  assert.deepEqual([canvas.width, canvas.height], [390, 844]);
+  // The render scale keeps a DPR-3 phone at 1.5 device pixels per CSS pixel.
+  const stats = await page.evaluate(() => window.tidepool.stats());
+  assert.deepEqual(stats.canvas, [585, 1266]);
+
+  await toggle.click();
+  assert.equal(await toggle.getAttribute('aria-expanded'), 'true');
+  assert.equal(await body.isVisible(), true);
+  const panel = await page.locator('#tp-panel').boundingBox();
+  assert.ok(panel.height <= 844 * 0.5 + 1, `open sheet is ${panel.height}px of 844`);
+  assert.ok(panel.y >= 844 * 0.5 - 1, 'the top half of the canvas stays clear');
+  // Every control has a label, and the controls are reachable by keyboard.
+  const unlabelled = await page.evaluate(() => [...document.querySelectorAll('#tp-controls input, #tp-controls select')]
+    .filter((el) => !(el.labels?.length || el.getAttribute('aria-label'))).length);
+  assert.equal(unlabelled, 0);
+  await page.locator('#tp-p-stiffness').focus();
+  await page.keyboard.press('ArrowRight');
+  assert.ok(await page.evaluate(() => window.tidepool.params().stiffness) > 400);
+
+  await toggle.click();
+  assert.equal(await body.isVisible(), false);
+});
+
+test('the keyboard pauses, steps and hides the panel', TIMEOUT, async (t) => {
+  const context = await browser.newContext({ viewport: { width: 1000, height: 700 } });
+  t.after(() => context.close());
+  const page = await context.newPage();
+  assert.equal(await openApp(page, server.url, '?particles=600'), 'running');
+  await page.locator('#tp-canvas').click({ position: { x: 20, y: 20 } });
+  await page.keyboard.press('Space');
+  assert.equal(await page.evaluate(() => window.tidepool.isPaused()), true);
+  const t0 = await page.evaluate(() => window.tidepool.stats().simTime);
+  await page.keyboard.press('s');
+  await page.waitForFunction((t) => window.tidepool.stats().simTime > t, t0);
+  await page.keyboard.press('h');
+  assert.equal(await page.locator('#tp-panel').isVisible(), false);
+  await page.keyboard.press('h');
+  await page.keyboard.press('Space');
+  assert.equal(await page.evaluate(() => window.tidepool.isPaused()), false);
+});
+
+test('without WebGPU the page says so and names browsers that have it', TIMEOUT, async (t) => {
+  const plain = await launch({ webgpu: false });
+  t.after(() => plain.close());
+  const page = await plain.newPage();
+  const errors = watchErrors(page);
+  assert.equal(await openApp(page, server.url), 'no-webgpu');
+  const notice = page.locator('#tp-no-webgpu');
+  assert.equal(await notice.isVisible(), true);
+  const text = await notice.innerText();
+  for (const words of ['needs WebGPU', 'Chrome', 'Safari', 'Firefox', 'enable-unsafe-webgpu']) {
+    assert.ok(text.includes(words), `the notice lacks "${words}": ${text}`);
+  }
+  assert.deepEqual(errors.filter((e) => e.startsWith('page:')), []);
+});
