@@ -152,7 +152,7 @@ function showStats(sim) {
     rows.push(['GPU solver', `${total.toFixed(2)} ms`]);
     for (const [pass, ms] of s.gpuMs) rows.push([`· ${pass}`, `${ms.toFixed(2)} ms`]);
   } else {
-    rows.push(['GPU passes', 'no timestamp queries']);
+    rows.push(['GPU passes', s.timestamps ? 'measuring…' : 'no timestamp queries on this adapter']);
   }
   rows.push(['adapter', s.adapter || 'WebGPU']);
   const dl = $('tp-stats');
@@ -172,6 +172,7 @@ function wirePanel(sim, refresh) {
   const setExpanded = (open) => {
     toggle.setAttribute('aria-expanded', String(open));
     panel.classList.toggle('tp-collapsed', !open);
+    document.body.classList.toggle('tp-sheet-open', open);
   };
   // On a phone the sheet starts folded, so the water is the first thing seen.
   setExpanded(!matchMedia('(max-width: 720px)').matches);

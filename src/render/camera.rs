@@ -8,6 +8,8 @@ use glam::{Mat4, Vec2, Vec3, Vec4Swizzles};
 pub const FOV_Y: f32 = 0.8;
 /// Pitch stays short of straight up or down, where yaw would lose its meaning.
 pub const MAX_PITCH: f32 = 1.5;
+/// How far toward the viewport's edge (in NDC) a framed box may reach.
+const FRAME_MARGIN: f32 = 0.9;
 /// Radians of orbit for a drag across the whole viewport height.
 const ORBIT_PER_VIEWPORT: f32 = std::f32::consts::PI;
 
@@ -26,7 +28,8 @@ pub struct OrbitCamera {
 }
 
 impl OrbitCamera {
-    /// A three-quarter view that shows all of `bounds` at the given aspect ratio.
+    /// A three-quarter view that shows all of `bounds` at the given aspect ratio, as large
+    /// as it fits. A portrait screen looks more along the box's long side.
     pub fn framing(bounds: Aabb, aspect: f32) -> Self {
         let radius = (bounds.size().length() * 0.5).max(1e-3);
         let aspect = if aspect.is_finite() && aspect > 0.0 {
@@ -36,15 +39,38 @@ impl OrbitCamera {
         };
         let half_x = ((FOV_Y * 0.5).tan() * aspect).atan();
         let half = half_x.min(FOV_Y * 0.5);
-        let distance = radius / half.sin();
-        Self {
+        // The bounding sphere always fits; the box itself usually fits much closer.
+        let far = radius / half.sin();
+        let mut camera = Self {
             target: bounds.center(),
-            yaw: -0.5,
+            yaw: if aspect < 1.0 { -1.0 } else { -0.5 },
             pitch: 0.45,
-            distance,
+            distance: far,
             min_distance: radius * 0.2,
-            max_distance: distance * 6.0,
+            max_distance: far * 6.0,
+        };
+        let fits = |c: &Self| {
+            (0..8).all(|i| {
+                let corner = Vec3::select(
+                    glam::BVec3::new(i & 1 != 0, i & 2 != 0, i & 4 != 0),
+                    bounds.max,
+                    bounds.min,
+                );
+                c.project(corner, aspect)
+                    .is_some_and(|p| p.abs().max_element() <= FRAME_MARGIN)
+            })
+        };
+        let (mut lo, mut hi) = (0.05 * far, far);
+        for _ in 0..32 {
+            camera.distance = 0.5 * (lo + hi);
+            if fits(&camera) {
+                hi = camera.distance;
+            } else {
+                lo = camera.distance;
+            }
         }
+        camera.distance = hi;
+        camera
     }
 
     /// Unit vector from the target toward the eye.
@@ -162,6 +188,19 @@ mod tests {
                 let ndc = c.project(corner, aspect).unwrap();
                 assert!(ndc.abs().max_element() <= 1.0, "aspect {aspect}: {ndc}");
             }
+            // As large as fits: a little closer and some corner leaves the margin.
+            let mut closer = c;
+            closer.distance *= 0.97;
+            let out = (0..8).any(|i| {
+                let b = tank();
+                let corner = Vec3::select(
+                    glam::BVec3::new(i & 1 != 0, i & 2 != 0, i & 4 != 0),
+                    b.max,
+                    b.min,
+                );
+                closer.project(corner, aspect).unwrap().abs().max_element() > FRAME_MARGIN
+            });
+            assert!(out, "aspect {aspect}: the framing could be tighter");
         }
     }
 

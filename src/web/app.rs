@@ -34,6 +34,9 @@ pub struct App {
     solver: Solver,
     renderer: Renderer,
     camera: OrbitCamera,
+    /// The camera is still the automatic framing (the user has not moved it), so it is
+    /// re-framed when the canvas changes shape.
+    auto_framed: bool,
     pub gestures: Gestures,
     pick: Option<PendingPick>,
     /// The tool's finger position (CSS px) and the point it holds at that depth.
@@ -192,6 +195,7 @@ impl App {
             solver,
             renderer,
             camera,
+            auto_framed: true,
             gestures: Gestures::default(),
             pick: None,
             tool: None,
@@ -300,6 +304,9 @@ impl App {
             self.canvas.set_width(w);
             self.canvas.set_height(h);
             self.surface.configure(&self.ctx.device, &self.config);
+            if self.auto_framed {
+                self.reset_view();
+            }
         }
     }
 
@@ -344,9 +351,18 @@ impl App {
         let height = self.css_size().y;
         for a in actions {
             match a {
-                Action::Orbit(d) => self.camera.orbit(d, height),
-                Action::Pan(d) => self.camera.pan(d, height),
-                Action::Zoom(f) => self.camera.zoom(f),
+                Action::Orbit(d) => {
+                    self.camera.orbit(d, height);
+                    self.auto_framed &= d == Vec2::ZERO;
+                }
+                Action::Pan(d) => {
+                    self.camera.pan(d, height);
+                    self.auto_framed &= d == Vec2::ZERO;
+                }
+                Action::Zoom(f) => {
+                    self.camera.zoom(f);
+                    self.auto_framed = false;
+                }
                 Action::ResetView => self.reset_view(),
                 Action::Probe { at, .. } => {
                     let ray = self.camera.ray(to_ndc(at, self.css_size()), self.aspect());
@@ -398,6 +414,7 @@ impl App {
 
     pub fn reset_view(&mut self) {
         self.camera = OrbitCamera::framing(self.solver.container(), self.aspect());
+        self.auto_framed = true;
     }
 
     pub fn step_once(&mut self) {
@@ -514,6 +531,7 @@ impl App {
                     .map(|(s, ms)| (s.to_string(), *ms))
                     .collect()
             }),
+            timestamps: self.solver.has_timestamps(),
             adapter: self.adapter_name(),
             first_frame_ms: self.first_frame,
         }
@@ -541,6 +559,8 @@ pub struct Stats {
     pub canvas: [u32; 2],
     /// GPU ms per solver pass over the last timed frame, where timestamps exist.
     pub gpu_ms: Option<Vec<(String, f64)>>,
+    /// Whether this adapter can time passes at all.
+    pub timestamps: bool,
     pub adapter: String,
     /// When the first frame ran, ms after the page started loading.
     pub first_frame_ms: Option<f64>,

@@ -198,8 +198,13 @@ test('on a phone the panel is a collapsible sheet and the canvas stays visible',
   assert.equal(await toggle.getAttribute('aria-expanded'), 'true');
   assert.equal(await body.isVisible(), true);
   const panel = await page.locator('#tp-panel').boundingBox();
+  await page.screenshot({ path: path.join(ensureArtifacts(), 'browser-phone-panel.png') });
   assert.ok(panel.height <= 844 * 0.5 + 1, `open sheet is ${panel.height}px of 844`);
-  assert.ok(panel.y >= 844 * 0.5 - 1, 'the top half of the canvas stays clear');
+  assert.ok(panel.y >= 844 * 0.5 - 1, 'the top half of the screen stays clear');
+  // The canvas shrinks to the clear half and keeps the water framed there.
+  await page.waitForFunction(() => window.tidepool.stats().canvas[1] < 700);
+  const half = await page.locator('#tp-canvas').boundingBox();
+  assert.ok(half.y + half.height <= panel.y + 1, `canvas ${JSON.stringify(half)} under the sheet at ${panel.y}`);
   // Every control has a label, and the controls are reachable by keyboard.
   const unlabelled = await page.evaluate(() => [...document.querySelectorAll('#tp-controls input, #tp-controls select')]
     .filter((el) => !(el.labels?.length || el.getAttribute('aria-label'))).length);
@@ -210,6 +215,7 @@ test('on a phone the panel is a collapsible sheet and the canvas stays visible',
 
   await toggle.click();
   assert.equal(await body.isVisible(), false);
+  await page.waitForFunction(() => window.tidepool.stats().canvas[1] === 1266);
 });
 
 test('the keyboard pauses, steps and hides the panel', TIMEOUT, async (t) => {
