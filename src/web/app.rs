@@ -204,7 +204,9 @@ impl App {
             limits,
             paused: false,
             steps_queued: 0,
-            substep_budget: crate::sim::params::MAX_SUBSTEPS,
+            // Starts low and grows while frames are quick, so a slow device never begins
+            // with a run of multi-second frames.
+            substep_budget: 1,
             realtime: 1.0,
             last_frame: None,
             first_frame: None,
@@ -270,7 +272,8 @@ impl App {
         if elapsed > FRAME_TOO_SLOW {
             self.substep_budget = (self.substep_budget * 3 / 4).max(floor);
         } else if elapsed < FRAME_HAS_ROOM {
-            self.substep_budget = (self.substep_budget + 1).min(crate::sim::params::MAX_SUBSTEPS);
+            let grown = self.substep_budget + (self.substep_budget / 8).max(1);
+            self.substep_budget = grown.min(crate::sim::params::MAX_SUBSTEPS);
         }
         let per_substep = f64::from(p.max_dt()) / f64::from(p.time_scale).max(1e-6);
         elapsed
