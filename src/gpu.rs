@@ -14,6 +14,8 @@ pub struct GpuContext {
 #[derive(Debug)]
 pub enum GpuError {
     NoAdapter(String),
+    /// The adapter offers less than the solver needs: `(limit, needed, offered)`.
+    Limits(Vec<(&'static str, u64, u64)>),
     Device(String),
 }
 
@@ -21,6 +23,13 @@ impl fmt::Display for GpuError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             GpuError::NoAdapter(e) => write!(f, "no GPU adapter is available ({e})"),
+            GpuError::Limits(short) => {
+                write!(f, "this GPU offers less than Tidepool needs:")?;
+                for (name, needed, offered) in short {
+                    write!(f, " {name} is {offered}, at least {needed} is needed;")?;
+                }
+                Ok(())
+            }
             GpuError::Device(e) => write!(f, "the GPU adapter refused to create a device ({e})"),
         }
     }
@@ -52,7 +61,15 @@ impl GpuContext {
         } else {
             wgpu::Features::empty()
         };
-        let limits = required_limits(&adapter.limits());
+        let offered = adapter.limits();
+        let limits = required_limits(&offered);
+        let mut short = Vec::new();
+        limits.check_limits_with_fail_fn(&offered, false, |name, needed, has| {
+            short.push((name, needed, has));
+        });
+        if !short.is_empty() {
+            return Err(GpuError::Limits(short));
+        }
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("tidepool"),
@@ -96,5 +113,31 @@ impl GpuContext {
     pub fn adapter_name(&self) -> String {
         let i = &self.adapter_info;
         format!("{} ({:?}, {})", i.name, i.backend, i.driver_info)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_short_adapter_is_named_in_words() {
+        let offered = wgpu::Limits {
+            max_storage_buffers_per_shader_stage: 4,
+            ..wgpu::Limits::default()
+        };
+        let mut short = Vec::new();
+        required_limits(&offered).check_limits_with_fail_fn(&offered, false, |n, a, b| {
+            short.push((n, a, b));
+        });
+        assert_eq!(short, vec![("max_storage_buffers_per_shader_stage", 8, 4)]);
+        let e = GpuError::Limits(short).to_string();
+        assert!(
+            e.contains("max_storage_buffers_per_shader_stage is 4, at least 8"),
+            "{e}"
+        );
+        // A conforming adapter is never short.
+        let d = wgpu::Limits::default();
+        assert!(required_limits(&d).check_limits(&d));
     }
 }

@@ -65,7 +65,7 @@ const VIEW: (&str, &str) = wgsl!("render/view.wgsl");
 
 pub const PARTICLES: ShaderModuleSource = ShaderModuleSource {
     label: "particles",
-    files: &[VIEW, wgsl!("render/particles.wgsl")],
+    files: &[VIEW, IMPOSTOR, wgsl!("render/particles.wgsl")],
 };
 pub const CONTAINER: ShaderModuleSource = ShaderModuleSource {
     label: "container",
@@ -74,6 +74,55 @@ pub const CONTAINER: ShaderModuleSource = ShaderModuleSource {
 pub const FLOOR: ShaderModuleSource = ShaderModuleSource {
     label: "floor",
     files: &[VIEW, wgsl!("render/floor.wgsl")],
+};
+
+const IMPOSTOR: (&str, &str) = wgsl!("render/impostor.wgsl");
+const FLUID_COMMON: (&str, &str) = wgsl!("render/fluid/common.wgsl");
+const FILTER: (&str, &str) = wgsl!("render/fluid/filter.wgsl");
+
+pub const FLUID_SPLAT: ShaderModuleSource = ShaderModuleSource {
+    label: "fluid splat",
+    files: &[
+        VIEW,
+        IMPOSTOR,
+        FLUID_COMMON,
+        wgsl!("render/fluid/splat.wgsl"),
+    ],
+};
+pub const SMOOTH_BILATERAL: ShaderModuleSource = ShaderModuleSource {
+    label: "smooth bilateral",
+    files: &[
+        VIEW,
+        FLUID_COMMON,
+        FILTER,
+        wgsl!("render/fluid/smooth_bilateral.wgsl"),
+    ],
+};
+pub const SMOOTH_NARROW_RANGE: ShaderModuleSource = ShaderModuleSource {
+    label: "smooth narrow range",
+    files: &[
+        VIEW,
+        FLUID_COMMON,
+        FILTER,
+        wgsl!("render/fluid/smooth_narrow_range.wgsl"),
+    ],
+};
+pub const BLUR_THICKNESS: ShaderModuleSource = ShaderModuleSource {
+    label: "blur thickness",
+    files: &[
+        VIEW,
+        FLUID_COMMON,
+        FILTER,
+        wgsl!("render/fluid/blur_thickness.wgsl"),
+    ],
+};
+pub const FLUID_NORMALS: ShaderModuleSource = ShaderModuleSource {
+    label: "fluid normals",
+    files: &[VIEW, FLUID_COMMON, wgsl!("render/fluid/normals.wgsl")],
+};
+pub const FLUID_SHADE: ShaderModuleSource = ShaderModuleSource {
+    label: "fluid shade",
+    files: &[VIEW, FLUID_COMMON, wgsl!("render/fluid/shade.wgsl")],
 };
 
 /// Every module the crate compiles; the shader tests validate each of them.
@@ -90,6 +139,12 @@ pub const ALL: &[ShaderModuleSource] = &[
     PARTICLES,
     CONTAINER,
     FLOOR,
+    FLUID_SPLAT,
+    SMOOTH_BILATERAL,
+    SMOOTH_NARROW_RANGE,
+    BLUR_THICKNESS,
+    FLUID_NORMALS,
+    FLUID_SHADE,
 ];
 
 impl ShaderModuleSource {

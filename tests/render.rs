@@ -5,7 +5,7 @@ mod common;
 
 use glam::{Vec2, Vec3};
 use tidepool::render::camera::{from_ndc, OrbitCamera};
-use tidepool::render::{Renderer, Scene, BACKGROUND};
+use tidepool::render::{RenderMode, Renderer, Scene, BACKGROUND};
 use tidepool::scene::preset;
 use tidepool::sim::gpu_util::read_buffer;
 use tidepool::sim::Solver;
@@ -35,7 +35,8 @@ fn render(format: wgpu::TextureFormat) -> (Vec<[u8; 4]>, OrbitCamera, Vec<Vec3>)
         view_formats: &[],
     });
     let view = target.create_view(&Default::default());
-    let mut renderer = Renderer::new(&ctx.device, format);
+    let mut renderer = Renderer::new(&ctx.device, &ctx.queue, format, false);
+    renderer.style.mode = RenderMode::Particles;
     let (pos, vel) = solver.current_buffers();
     let mut encoder = ctx.device.create_command_encoder(&Default::default());
     renderer.render(

@@ -103,4 +103,6 @@ fn gpu_layout_matches_wgsl() {
     check_layout::<BitonicParams>();
     check_layout::<PickParams>();
     check_layout::<tidepool::render::uniforms::ViewUniforms>();
+    check_layout::<tidepool::render::uniforms::FluidUniforms>();
+    check_layout::<tidepool::render::uniforms::FilterStep>();
 }

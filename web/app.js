@@ -65,7 +65,15 @@ function buildPanel(sim) {
     label.htmlFor = id;
     label.textContent = spec.unit ? `${spec.label} (${spec.unit})` : spec.label;
     row.append(label);
-    if (spec.kind === 'choice') {
+    if (spec.kind === 'colour') {
+      const input = document.createElement('input');
+      input.type = 'color';
+      input.id = id;
+      input.name = spec.name;
+      input.addEventListener('input', () => apply(spec.name, input.value));
+      row.append(input);
+      controls.set(spec.name, { spec, select: input });
+    } else if (spec.kind === 'choice') {
       const select = document.createElement('select');
       select.id = id;
       select.name = spec.name;
@@ -153,6 +161,11 @@ function showStats(sim) {
     for (const [pass, ms] of s.gpuMs) rows.push([`· ${pass}`, `${ms.toFixed(2)} ms`]);
   } else {
     rows.push(['GPU passes', s.timestamps ? 'measuring…' : 'no timestamp queries on this adapter']);
+  }
+  if (s.renderGpuMs) {
+    const total = s.renderGpuMs.reduce((sum, [, ms]) => sum + ms, 0);
+    rows.push(['GPU render', `${total.toFixed(2)} ms`]);
+    for (const [pass, ms] of s.renderGpuMs) rows.push([`· ${pass}`, `${ms.toFixed(2)} ms`]);
   }
   rows.push(['adapter', s.adapter || 'WebGPU']);
   const dl = $('tp-stats');

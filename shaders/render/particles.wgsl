@@ -12,19 +12,10 @@ struct Impostor {
     @location(2) @interpolate(flat) colour: vec3<f32>,
 }
 
-// The quad is a little larger than the sphere so that perspective never clips its edge.
-const QUAD_SCALE: f32 = 1.5;
-
 @vertex
 fn vs_main(@builtin(vertex_index) v: u32, @builtin(instance_index) i: u32) -> Impostor {
-    let corners = array<vec2<f32>, 6>(
-        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, -1.0), vec2<f32>(1.0, 1.0),
-        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(-1.0, 1.0),
-    );
-    let r = view.particle_radius;
     let c = (view.view * vec4<f32>(pos[i].xyz, 1.0)).xyz;
-    // Pulled toward the eye by r, so the quad lies in front of the whole sphere.
-    let q = c + vec3<f32>(corners[v] * r * QUAD_SCALE, 0.0) + normalize(-c) * r;
+    let q = impostor_point(c, impostor_corner(v), view.particle_radius);
     var out: Impostor;
     out.clip = view.proj * vec4<f32>(q, 1.0);
     out.on_quad = q;
@@ -42,12 +33,11 @@ struct Shaded {
 fn fs_main(in: Impostor) -> Shaded {
     let r = view.particle_radius;
     let dir = normalize(in.on_quad);
-    let b = dot(dir, in.centre);
-    let disc = b * b - (dot(in.centre, in.centre) - r * r);
-    if (disc < 0.0) {
+    let hit_t = sphere_hit(dir, in.centre, r);
+    if (hit_t.y < 0.0) {
         discard;
     }
-    let hit = dir * (b - sqrt(disc));
+    let hit = dir * hit_t.x;
     let n = (hit - in.centre) / r;
     let l = normalize((view.view * vec4<f32>(view.light_dir.xyz, 0.0)).xyz);
     let diffuse = max(dot(n, l), 0.0);

@@ -59,3 +59,38 @@ impl ViewUniforms {
         }
     }
 }
+
+gpu_struct! {
+    /// Settings of the screen-space fluid passes, shared with `fluid/common.wgsl`.
+    pub struct FluidUniforms {
+        pub inv_view: [[f32; 4]; 4],
+        pub water_colour: [f32; 4],
+        /// Beer–Lambert absorption per channel, 1/m.
+        pub absorption: [f32; 4],
+        /// Full-resolution target: width, height, 1/width, 1/height.
+        pub size: [f32; 4],
+        pub thickness_size: [f32; 4],
+        /// World-space smoothing radius, m.
+        pub filter_radius: f32,
+        /// Depth range the filters keep together, m.
+        pub depth_range: f32,
+        /// Pixels per metre at unit depth.
+        pub focal_px: f32,
+        pub max_filter_px: f32,
+        pub debug_view: u32,
+        /// Refraction offset per metre of thickness, UV units.
+        pub refraction: f32,
+        /// Thickness per metre of splat chord.
+        pub thickness_gain: f32,
+        pub _pad0: u32,
+    }
+}
+
+gpu_struct! {
+    /// The direction one separable filter pass runs in.
+    pub struct FilterStep {
+        pub dir: [i32; 2],
+        pub _pad0: u32,
+        pub _pad1: u32,
+    }
+}

@@ -112,7 +112,7 @@ impl Solver {
         let picker = GpuPicker::new(&device, [&pos[0], &pos[1]]);
         let timer = ctx
             .timestamps
-            .then(|| GpuTimer::new(&device, &queue, MAX_SUBSTEPS));
+            .then(|| GpuTimer::new(&device, &queue, &Stage::NAMES, MAX_SUBSTEPS));
         Ok(Self {
             fluid: Fluid::new(params, state.spacing),
             device,

@@ -25,23 +25,27 @@ impl Stage {
         Stage::Integrate,
     ];
 
+    /// Stage names in pipeline order, as the solver's timer labels its passes.
+    pub const NAMES: [&'static str; 6] = [
+        "predict",
+        "sort",
+        "reorder",
+        "density",
+        "pressure",
+        "integrate",
+    ];
+
     pub fn name(self) -> &'static str {
-        match self {
-            Stage::Predict => "predict",
-            Stage::Sort => "sort",
-            Stage::Reorder => "reorder",
-            Stage::Density => "density",
-            Stage::Pressure => "pressure",
-            Stage::Integrate => "integrate",
-        }
+        Self::NAMES[self as usize]
     }
 }
 
-/// GPU milliseconds per stage, summed over the substeps of one timed frame.
+/// GPU milliseconds per pass, summed over the repeats (substeps) of one timed frame.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PassTimings {
+    /// How many times the frame ran the passes (the solver's substeps; 1 for rendering).
     pub substeps: u32,
-    /// `(stage name, ms)` in pipeline order.
+    /// `(pass name, ms)` in pipeline order.
     pub stages: Vec<(&'static str, f64)>,
 }
 
@@ -57,6 +61,7 @@ const MAPPED: u8 = 2;
 const FAILED: u8 = 3;
 
 pub struct GpuTimer {
+    names: &'static [&'static str],
     queries: wgpu::QuerySet,
     resolve: wgpu::Buffer,
     readback: wgpu::Buffer,
@@ -69,11 +74,17 @@ pub struct GpuTimer {
 }
 
 impl GpuTimer {
-    /// Room for `max_substeps` substeps of every stage.
-    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, max_substeps: u32) -> Self {
-        let capacity = 2 * Stage::ALL.len() as u32 * max_substeps;
+    /// Room for `max_repeats` runs of each named pass per frame.
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        names: &'static [&'static str],
+        max_repeats: u32,
+    ) -> Self {
+        let capacity = 2 * names.len() as u32 * max_repeats;
         let bytes = u64::from(capacity) * 8;
         Self {
+            names,
             queries: device.create_query_set(&wgpu::QuerySetDescriptor {
                 label: Some("pass timestamps"),
                 ty: wgpu::QueryType::Timestamp,
@@ -105,11 +116,26 @@ impl GpuTimer {
         self.state.load(Ordering::Acquire) == IDLE
     }
 
-    /// Timestamp writes for `stage` of substep `substep`.
-    pub fn writes(&self, substep: u32, stage: usize) -> wgpu::ComputePassTimestampWrites<'_> {
-        let base = 2 * (substep * Stage::ALL.len() as u32 + stage as u32);
+    fn base(&self, repeat: u32, pass: usize) -> u32 {
+        let base = 2 * (repeat * self.names.len() as u32 + pass as u32);
         debug_assert!(base + 1 < self.capacity);
+        base
+    }
+
+    /// Timestamp writes for compute pass `pass` of run `repeat`.
+    pub fn writes(&self, repeat: u32, pass: usize) -> wgpu::ComputePassTimestampWrites<'_> {
+        let base = self.base(repeat, pass);
         wgpu::ComputePassTimestampWrites {
+            query_set: &self.queries,
+            beginning_of_pass_write_index: Some(base),
+            end_of_pass_write_index: Some(base + 1),
+        }
+    }
+
+    /// Timestamp writes for render pass `pass` of run `repeat`.
+    pub fn render_writes(&self, repeat: u32, pass: usize) -> wgpu::RenderPassTimestampWrites<'_> {
+        let base = self.base(repeat, pass);
+        wgpu::RenderPassTimestampWrites {
             query_set: &self.queries,
             beginning_of_pass_write_index: Some(base),
             end_of_pass_write_index: Some(base + 1),
@@ -118,7 +144,7 @@ impl GpuTimer {
 
     /// Resolves the recorded queries at the end of a timed frame's commands.
     pub fn resolve(&mut self, encoder: &mut wgpu::CommandEncoder, substeps: u32) {
-        let used = 2 * Stage::ALL.len() as u32 * substeps;
+        let used = 2 * self.names.len() as u32 * substeps;
         encoder.resolve_query_set(&self.queries, 0..used, &self.resolve, 0);
         encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.readback, 0, u64::from(used) * 8);
         self.in_flight = substeps;
@@ -128,7 +154,7 @@ impl GpuTimer {
     pub fn map(&self) {
         self.state.store(PENDING, Ordering::Release);
         let state = self.state.clone();
-        let bytes = u64::from(self.in_flight) * 2 * Stage::ALL.len() as u64 * 8;
+        let bytes = u64::from(self.in_flight) * 2 * self.names.len() as u64 * 8;
         self.readback
             .map_async(wgpu::MapMode::Read, 0..bytes, move |result| {
                 state.store(
@@ -142,7 +168,7 @@ impl GpuTimer {
     fn collect(&mut self) {
         match self.state.load(Ordering::Acquire) {
             MAPPED => {
-                let bytes = u64::from(self.in_flight) * 2 * Stage::ALL.len() as u64 * 8;
+                let bytes = u64::from(self.in_flight) * 2 * self.names.len() as u64 * 8;
                 let ticks: Vec<u64> = match self.readback.get_mapped_range(0..bytes) {
                     Ok(view) => bytemuck::pod_collect_to_vec(&view),
                     Err(_) => Vec::new(),
@@ -159,17 +185,18 @@ impl GpuTimer {
     }
 
     fn summarise(&self, ticks: &[u64]) -> PassTimings {
-        let stages = Stage::ALL
+        let stages = self
+            .names
             .iter()
             .enumerate()
-            .map(|(s, stage)| {
+            .map(|(s, name)| {
                 let ns: f64 = (0..self.in_flight)
                     .map(|sub| {
-                        let base = 2 * (sub as usize * Stage::ALL.len() + s);
+                        let base = 2 * (sub as usize * self.names.len() + s);
                         ticks[base + 1].saturating_sub(ticks[base]) as f64 * self.period_ns
                     })
                     .sum();
-                (stage.name(), ns / 1e6)
+                (*name, ns / 1e6)
             })
             .collect();
         PassTimings {

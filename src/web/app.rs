@@ -57,6 +57,7 @@ pub struct App {
     first_frame: Option<f64>,
     frame_times: VecDeque<f64>,
     timings: Option<PassTimings>,
+    render_timings: Option<PassTimings>,
     /// What was changed from the options the page asked for, in words.
     pub notices: Vec<String>,
     adapter_name: String,
@@ -105,7 +106,10 @@ impl App {
         ctx.device.on_uncaptured_error(std::sync::Arc::new(|e| {
             dom::console_error(&format!("GPU error: {e}"));
         }));
-        ctx.device.set_device_lost_callback(|_, message| {
+        ctx.device.set_device_lost_callback(|reason, message| {
+            if reason == wgpu::DeviceLostReason::Destroyed {
+                return;
+            }
             dom::show_fatal(&format!(
                 "The GPU device was lost ({message}). Reload the page to start again."
             ));
@@ -179,7 +183,8 @@ impl App {
             .ok_or("the canvas cannot be configured for this adapter")?;
         config.format = format;
         config.present_mode = wgpu::PresentMode::Fifo;
-        let renderer = Renderer::new(&ctx.device, format);
+        let mut renderer = Renderer::new(&ctx.device, &ctx.queue, format, ctx.timestamps);
+        renderer.set_profiling(true);
         let mut solver = solver;
         solver.set_profiling(true);
         let limits = Limits {
@@ -212,6 +217,7 @@ impl App {
             first_frame: None,
             frame_times: VecDeque::with_capacity(FRAME_WINDOW + 1),
             timings: None,
+            render_timings: None,
             notices,
             adapter_name: if adapter_name.is_empty() {
                 "WebGPU adapter".into()
@@ -252,6 +258,7 @@ impl App {
         if let Some(t) = self.solver.timings() {
             self.timings = Some(t);
         }
+        self.render_timings = self.renderer.timings();
         if !self.paused {
             let seconds = self.budgeted(elapsed);
             self.solver.step(seconds as f32);
@@ -326,8 +333,10 @@ impl App {
         let view = frame.texture.create_view(&Default::default());
         let (positions, velocities) = self.solver.current_buffers();
         self.renderer.style = Style {
+            mode: self.settings.mode,
             colormap: self.settings.colormap,
             speed_range: self.settings.speed_range,
+            fluid: self.settings.fluid,
         };
         let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
         self.renderer.render(
@@ -346,6 +355,7 @@ impl App {
             },
         );
         self.ctx.queue.submit([encoder.finish()]);
+        self.renderer.after_submit();
         self.ctx.queue.present(frame);
     }
 
@@ -477,9 +487,14 @@ impl App {
                 .map_err(|e| e.to_string()),
             Effect::Container => {
                 let min = self.solver.container().min;
-                self.solver
+                let r = self
+                    .solver
                     .set_container(Aabb::new(min, min + Vec3::from(self.settings.container)))
-                    .map_err(|e| e.to_string())
+                    .map_err(|e| e.to_string());
+                if r.is_ok() && self.auto_framed {
+                    self.reset_view();
+                }
+                r
             }
             Effect::Rebuild if name == "scene" => self.load_preset(),
             Effect::Rebuild => self.reset(),
@@ -534,6 +549,12 @@ impl App {
                     .map(|(s, ms)| (s.to_string(), *ms))
                     .collect()
             }),
+            render_gpu_ms: self.render_timings.as_ref().map(|t| {
+                t.stages
+                    .iter()
+                    .map(|(s, ms)| (s.to_string(), *ms))
+                    .collect()
+            }),
             timestamps: self.solver.has_timestamps(),
             adapter: self.adapter_name(),
             first_frame_ms: self.first_frame,
@@ -562,6 +583,8 @@ pub struct Stats {
     pub canvas: [u32; 2],
     /// GPU ms per solver pass over the last timed frame, where timestamps exist.
     pub gpu_ms: Option<Vec<(String, f64)>>,
+    /// GPU ms per render pass of the current mode over the last timed frame.
+    pub render_gpu_ms: Option<Vec<(String, f64)>>,
     /// Whether this adapter can time passes at all.
     pub timestamps: bool,
     pub adapter: String,

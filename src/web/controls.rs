@@ -3,6 +3,11 @@
 //! range. Plain Rust, so validation is tested natively; the wasm exports only translate.
 
 use crate::render::colormap::Colormap;
+use crate::render::fluid::style::{
+    format_colour, parse_colour, DebugView, Filter, FluidStyle, MAX_FILTER_ITERATIONS,
+    THICKNESS_SCALES,
+};
+use crate::render::RenderMode;
 use crate::scene::{preset, Scene, PRESETS};
 use crate::sim::params::{range_of, GRAVITY_RANGE};
 use crate::sim::{Params, SortMethod, H_OVER_SPACING};
@@ -32,6 +37,8 @@ pub struct Settings {
     /// Speed at the top of the colormap, m/s.
     pub speed_range: f32,
     pub render_scale: f32,
+    pub mode: RenderMode,
+    pub fluid: FluidStyle,
 }
 
 /// What a change needs from the app to take effect.
@@ -98,7 +105,9 @@ const fn row(
     }
 }
 
-const NUMBERS: [Row; 22] = [
+/// Numeric controls in panel order, with the range their slider spans; `(0, 0)` spans the
+/// whole valid range (for limits that depend on the scene).
+const NUMBERS: [Row; 25] = [
     row("particles", "Particles", "Scene", (500.0, 60_000.0), 100.0),
     row("container_x", "Tank length", "Scene", (0.2, 3.0), 0.01),
     row("container_y", "Tank height", "Scene", (0.2, 2.0), 0.01),
@@ -151,7 +160,27 @@ const NUMBERS: [Row; 22] = [
     ),
     row("render_scale", "Render scale", "View", (0.25, 1.0), 0.05),
     row("speed_range", "Colour range", "View", (0.2, 10.0), 0.1),
+    row(
+        "filter_radius",
+        "Smoothing radius",
+        "Water",
+        (1.0, 12.0),
+        0.5,
+    ),
+    row(
+        "filter_iterations",
+        "Smoothing passes",
+        "Water",
+        (0.0, 8.0),
+        1.0,
+    ),
+    row("absorption", "Absorption", "Water", (0.0, 30.0), 0.5),
 ];
+
+/// Smoothing radius the water filters allow, in particle radii.
+pub const FILTER_RADIUS_RANGE: (f64, f64) = (0.5, 16.0);
+/// Absorption the water allows, 1/m.
+pub const ABSORPTION_RANGE: (f64, f64) = (0.0, 200.0);
 
 /// Speeds at the top of the colormap the panel allows, m/s.
 pub const SPEED_RANGE: (f64, f64) = (0.05, 100.0);
@@ -213,6 +242,9 @@ impl Limits {
                 ((s * f64::from(lo), s * f64::from(hi)), "m")
             }
             "render_scale" => (RENDER_SCALE_RANGE, ""),
+            "filter_radius" => (FILTER_RADIUS_RANGE, "radii"),
+            "filter_iterations" => ((0.0, f64::from(MAX_FILTER_ITERATIONS)), ""),
+            "absorption" => (ABSORPTION_RANGE, "1/m"),
             "speed_range" => (SPEED_RANGE, "m/s"),
             _ => {
                 let r = range_of(name)?;
@@ -222,11 +254,16 @@ impl Limits {
     }
 }
 
-const CHOICES: [(&str, &str, &str); 4] = [
+const CHOICES: [(&str, &str, &str); 9] = [
     ("scene", "Scene", "Scene"),
+    ("render_mode", "Render mode", "View"),
     ("sort", "Neighbour sort", "Solver"),
     ("tool", "Tool", "Tool"),
     ("colormap", "Colormap", "View"),
+    ("filter", "Smoothing filter", "Water"),
+    ("thickness_resolution", "Thickness resolution", "Water"),
+    ("water_colour", "Water colour", "Water"),
+    ("debug_view", "Debug view", "Water"),
 ];
 
 fn options(name: &str) -> Vec<String> {
@@ -235,6 +272,10 @@ fn options(name: &str) -> Vec<String> {
         "sort" => vec!["counting", "bitonic"],
         "tool" => vec!["push", "pull"],
         "colormap" => Colormap::ALL.iter().map(|c| c.name()).collect(),
+        "render_mode" => RenderMode::ALL.iter().map(|m| m.name()).collect(),
+        "filter" => Filter::ALL.iter().map(|f| f.name()).collect(),
+        "thickness_resolution" => THICKNESS_SCALES.iter().map(|(n, _)| *n).collect(),
+        "debug_view" => DebugView::ALL.iter().map(|d| d.name()).collect(),
         _ => Vec::new(),
     };
     v.into_iter().map(String::from).collect()
@@ -249,7 +290,11 @@ pub fn specs(limits: &Limits) -> Vec<Spec> {
             label,
             group,
             unit: "",
-            kind: "choice",
+            kind: if name == "water_colour" {
+                "colour"
+            } else {
+                "choice"
+            },
             min: 0.0,
             max: 0.0,
             slider_min: 0.0,
@@ -276,7 +321,7 @@ pub fn specs(limits: &Limits) -> Vec<Spec> {
             slider_min: lo.clamp(min, max),
             slider_max: hi.clamp(min, max),
             step: r.step,
-            integer: matches!(r.name, "particles" | "substeps"),
+            integer: matches!(r.name, "particles" | "substeps" | "filter_iterations"),
             options: Vec::new(),
         });
     }
@@ -301,6 +346,17 @@ impl Settings {
             "gravity_y" => n(p.gravity[1]),
             "gravity_z" => n(p.gravity[2]),
             "render_scale" => n(self.render_scale),
+            "render_mode" => Some(Value::Text(self.mode.name().into())),
+            "filter" => Some(Value::Text(self.fluid.filter.name().into())),
+            "thickness_resolution" => THICKNESS_SCALES
+                .iter()
+                .find(|(_, s)| *s == self.fluid.thickness_scale)
+                .map(|(name, _)| Value::Text((*name).into())),
+            "water_colour" => Some(Value::Text(format_colour(self.fluid.water_colour))),
+            "debug_view" => Some(Value::Text(self.fluid.debug.name().into())),
+            "filter_radius" => n(self.fluid.filter_radius),
+            "filter_iterations" => Some(Value::Number(f64::from(self.fluid.filter_iterations))),
+            "absorption" => n(self.fluid.absorption),
             "speed_range" => n(self.speed_range),
             _ => p
                 .scalars()
@@ -349,6 +405,33 @@ impl Settings {
                 self.colormap = text(name, value)?.parse()?;
                 return Ok(Effect::Style);
             }
+            "render_mode" => {
+                self.mode = RenderMode::parse(text(name, value)?)?;
+                return Ok(Effect::Style);
+            }
+            "filter" => {
+                self.fluid.filter = Filter::parse(text(name, value)?)?;
+                return Ok(Effect::Style);
+            }
+            "debug_view" => {
+                self.fluid.debug = DebugView::parse(text(name, value)?)?;
+                return Ok(Effect::Style);
+            }
+            "water_colour" => {
+                self.fluid.water_colour = parse_colour(text(name, value)?)?;
+                return Ok(Effect::Style);
+            }
+            "thickness_resolution" => {
+                let v = text(name, value)?;
+                self.fluid.thickness_scale = THICKNESS_SCALES
+                    .iter()
+                    .find(|(n, _)| *n == v)
+                    .map(|(_, s)| *s)
+                    .ok_or_else(|| {
+                        format!("unknown thickness resolution \"{v}\": use quarter, half or full")
+                    })?;
+                return Ok(Effect::Style);
+            }
             _ => {}
         }
         let ((lo, hi), unit) = limits.range(name).ok_or_else(|| unknown(name))?;
@@ -375,6 +458,18 @@ impl Settings {
                 self.speed_range = x as f32;
                 Ok(Effect::Style)
             }
+            "filter_radius" => {
+                self.fluid.filter_radius = x as f32;
+                Ok(Effect::Style)
+            }
+            "filter_iterations" => {
+                self.fluid.filter_iterations = x.round() as u32;
+                Ok(Effect::Style)
+            }
+            "absorption" => {
+                self.fluid.absorption = x as f32;
+                Ok(Effect::Style)
+            }
             _ => {
                 self.params.set(name, x).map_err(|e| e.to_string())?;
                 Ok(Effect::Params)
@@ -396,6 +491,8 @@ impl Settings {
             colormap: Colormap::default(),
             speed_range: 2.5,
             render_scale,
+            mode: RenderMode::default(),
+            fluid: FluidStyle::default(),
         })
     }
 
@@ -448,6 +545,8 @@ mod tests {
             colormap: Colormap::Ocean,
             speed_range: 2.5,
             render_scale: 0.5,
+            mode: RenderMode::default(),
+            fluid: FluidStyle::default(),
         }
     }
 
@@ -469,8 +568,8 @@ mod tests {
                     "{}",
                     spec.name
                 );
-            } else {
-                assert!(!spec.options.is_empty());
+            } else if spec.kind == "choice" {
+                assert!(!spec.options.is_empty(), "{}", spec.name);
             }
         }
         let all = s.all(&LIMITS);
@@ -507,6 +606,34 @@ mod tests {
         assert_eq!(s.set(&LIMITS, "tool", &t("pull")), Ok(Effect::Tool));
         assert!(s.pull);
         assert_eq!(s.set(&LIMITS, "colormap", &t("turbo")), Ok(Effect::Style));
+        assert_eq!(
+            s.set(&LIMITS, "render_mode", &t("particles")),
+            Ok(Effect::Style)
+        );
+        assert_eq!(s.mode, RenderMode::Particles);
+        assert_eq!(
+            s.set(&LIMITS, "filter", &t("narrow-range")),
+            Ok(Effect::Style)
+        );
+        assert_eq!(
+            s.set(&LIMITS, "filter_iterations", &n(0.0)),
+            Ok(Effect::Style)
+        );
+        assert_eq!(s.fluid.filter_iterations, 0);
+        assert_eq!(
+            s.set(&LIMITS, "thickness_resolution", &t("quarter")),
+            Ok(Effect::Style)
+        );
+        assert_eq!(s.fluid.thickness_scale, 0.25);
+        assert_eq!(
+            s.set(&LIMITS, "water_colour", &t("#1a6fb5")),
+            Ok(Effect::Style)
+        );
+        assert_eq!(s.get("water_colour"), Some(t("#1a6fb5")));
+        assert_eq!(
+            s.set(&LIMITS, "debug_view", &t("normals")),
+            Ok(Effect::Style)
+        );
         assert_eq!(s.set(&LIMITS, "scene", &t("pool")), Ok(Effect::Rebuild));
         assert_eq!(s.get("scene"), Some(t("pool")));
         assert_eq!(
@@ -517,7 +644,23 @@ mod tests {
 
     #[test]
     fn bad_values_are_refused_in_words_and_change_nothing() {
-        let cases: [(&str, Value, &str); 10] = [
+        let cases: [(&str, Value, &str); 14] = [
+            (
+                "water_colour",
+                Value::Text("javascript:alert(1)".into()),
+                "#rrggbb",
+            ),
+            ("filter_iterations", Value::Number(99.0), "0..=8"),
+            (
+                "render_mode",
+                Value::Text("ray-traced".into()),
+                "unknown render mode",
+            ),
+            (
+                "thickness_resolution",
+                Value::Text("eighth".into()),
+                "quarter, half or full",
+            ),
             (
                 "viscosityy",
                 Value::Number(1.0),

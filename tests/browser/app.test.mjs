@@ -250,3 +250,41 @@ test('without WebGPU the page says so and names browsers that have it', TIMEOUT,
   }
   assert.deepEqual(errors.filter((e) => e.startsWith('page:')), []);
 });
+
+test('screen-space water and every debug view render without errors', TIMEOUT, async (t) => {
+  const context = await browser.newContext({ viewport: { width: 900, height: 600 } });
+  t.after(() => context.close());
+  const page = await context.newPage();
+  const errors = watchErrors(page);
+  assert.equal(await openApp(page, server.url, '?particles=1500'), 'running');
+  assert.equal(await page.evaluate(() => window.tidepool.params().render_mode), 'screen-space');
+  const dir = ensureArtifacts();
+  const shots = new Map();
+  for (const view of ['none', 'depth', 'smoothed-depth', 'normals', 'thickness']) {
+    await page.locator('#tp-p-debug_view').selectOption(view);
+    await waitFrames(page, 2);
+    const shot = await page.locator('#tp-canvas').screenshot();
+    fs.writeFileSync(path.join(dir, `browser-screen-space-${view}.png`), shot);
+    shots.set(view, shot);
+  }
+  const distinct = new Set([...shots.values()].map((b) => b.toString('base64')));
+  assert.equal(distinct.size, shots.size, 'every debug view shows a different image');
+  // Both filters, and the water colour from the panel.
+  await page.locator('#tp-p-debug_view').selectOption('none');
+  await page.locator('#tp-p-filter').selectOption('narrow-range');
+  await page.locator('#tp-p-water_colour').fill('#2a8f6a');
+  await waitFrames(page, 2);
+  const p = await page.evaluate(() => window.tidepool.params());
+  assert.equal(p.filter, 'narrow-range');
+  assert.equal(p.water_colour, '#2a8f6a');
+  // Per-pass render times where the adapter has timestamp queries.
+  await page.waitForFunction(() => {
+    const s = window.tidepool.stats();
+    return !s.timestamps || (s.renderGpuMs && s.renderGpuMs.length === 6);
+  }, null, { timeout: 60_000 });
+  const png = PNG.sync.read(shots.get('none'));
+  const colours = new Set();
+  for (let i = 0; i < png.data.length; i += 4) colours.add((png.data[i] >> 3) << 10 | (png.data[i + 1] >> 3) << 5 | (png.data[i + 2] >> 3));
+  assert.ok(colours.size > 50, `only ${colours.size} distinct colours`);
+  assert.deepEqual(errors, []);
+});

@@ -1,0 +1,31 @@
+// Camera-facing sphere impostors, shared by the particle view and the fluid splats: a quad
+// per particle, and the exact ray–sphere intersection per fragment.
+
+// The quad is a little larger than the sphere so that perspective never clips its edge.
+const QUAD_SCALE: f32 = 1.5;
+
+fn impostor_corner(v: u32) -> vec2<f32> {
+    let corners = array<vec2<f32>, 6>(
+        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, -1.0), vec2<f32>(1.0, 1.0),
+        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(-1.0, 1.0),
+    );
+    return corners[v];
+}
+
+// View-space quad corner for a sphere at view-space centre `c`: pulled toward the eye by r,
+// so the quad lies in front of the whole sphere.
+fn impostor_point(c: vec3<f32>, corner: vec2<f32>, r: f32) -> vec3<f32> {
+    return c + vec3<f32>(corner * r * QUAD_SCALE, 0.0) + normalize(-c) * r;
+}
+
+// For the ray from the eye along unit `dir`: the distance to the sphere's near side and the
+// chord length through it, or a negative chord when the ray misses.
+fn sphere_hit(dir: vec3<f32>, c: vec3<f32>, r: f32) -> vec2<f32> {
+    let b = dot(dir, c);
+    let disc = b * b - (dot(c, c) - r * r);
+    if (disc < 0.0) {
+        return vec2<f32>(0.0, -1.0);
+    }
+    let s = sqrt(disc);
+    return vec2<f32>(b - s, 2.0 * s);
+}

@@ -1,0 +1,87 @@
+//! The screen-space passes' render targets, sized from the colour target and re-created
+//! (old ones dropped) only when that size or the thickness scale changes.
+
+pub const DEPTH: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
+pub const THICKNESS: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
+pub const NORMALS: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+pub const SCENE: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+
+pub struct Target {
+    pub texture: wgpu::Texture,
+    pub view: wgpu::TextureView,
+}
+
+fn target(
+    device: &wgpu::Device,
+    label: &str,
+    (w, h): (u32, u32),
+    format: wgpu::TextureFormat,
+) -> Target {
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width: w.max(1),
+            height: h.max(1),
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let view = texture.create_view(&Default::default());
+    Target { texture, view }
+}
+
+pub struct Targets {
+    pub size: (u32, u32),
+    pub thickness_size: (u32, u32),
+    /// Nearest view distance per pixel as splatted, before smoothing.
+    pub raw: Target,
+    /// Between the two directions of a separable smoothing pass.
+    pub temp: Target,
+    pub smoothed: Target,
+    pub normals: Target,
+    pub thickness: Target,
+    pub thickness_temp: Target,
+    /// Everything but the fluid, in linear RGB: what refraction looks through.
+    pub scene: Target,
+    /// Hardware depth for the splats (nearest surface) and for the scene pass.
+    pub splat_depth: wgpu::TextureView,
+    pub scene_depth: wgpu::TextureView,
+}
+
+impl Targets {
+    pub fn new(device: &wgpu::Device, size: (u32, u32), thickness_scale: f32) -> Self {
+        let scaled = |v: u32| ((v as f32 * thickness_scale).round() as u32).max(1);
+        let thickness_size = (scaled(size.0), scaled(size.1));
+        let depth = |label| {
+            target(device, label, size, super::super::DEPTH_FORMAT)
+                .texture
+                .create_view(&Default::default())
+        };
+        Self {
+            size,
+            thickness_size,
+            raw: target(device, "fluid depth", size, DEPTH),
+            temp: target(device, "fluid depth temp", size, DEPTH),
+            smoothed: target(device, "fluid depth smoothed", size, DEPTH),
+            normals: target(device, "fluid normals", size, NORMALS),
+            thickness: target(device, "fluid thickness", thickness_size, THICKNESS),
+            thickness_temp: target(device, "fluid thickness temp", thickness_size, THICKNESS),
+            scene: target(device, "scene behind the fluid", size, SCENE),
+            splat_depth: depth("splat depth"),
+            scene_depth: depth("scene depth"),
+        }
+    }
+
+    /// Whether these targets serve a colour target of `size` at `thickness_scale`.
+    pub fn fit(&self, size: (u32, u32), thickness_scale: f32) -> bool {
+        let scaled = |v: u32| ((v as f32 * thickness_scale).round() as u32).max(1);
+        self.size == size && self.thickness_size == (scaled(size.0), scaled(size.1))
+    }
+}

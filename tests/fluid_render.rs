@@ -1,0 +1,275 @@
+//! The screen-space water rendered offscreen on the native adapter: a ball of fluid resting on
+//! the floor, through the whole chain, read back and checked for coverage and smoothness.
+
+mod common;
+
+use glam::{Vec2, Vec3, Vec4};
+use tidepool::render::camera::{to_ndc, OrbitCamera};
+use tidepool::render::fluid::style::{DebugView, Filter};
+use tidepool::render::{RenderMode, Renderer, Scene};
+use tidepool::sim::gpu_util::read_buffer;
+use tidepool::sim::Aabb;
+
+const W: u32 = 256;
+const H: u32 = 256;
+const SPACING: f32 = 0.015;
+const BALL: f32 = 0.15;
+const CENTRE: Vec3 = Vec3::new(0.3, BALL, 0.3);
+
+fn ball() -> Vec<Vec4> {
+    let n = (BALL / SPACING).ceil() as i32;
+    let mut out = Vec::new();
+    for z in -n..=n {
+        for y in -n..=n {
+            for x in -n..=n {
+                let p = CENTRE + Vec3::new(x as f32, y as f32, z as f32) * SPACING;
+                if (p - CENTRE).length() <= BALL - 0.5 * SPACING {
+                    out.push(p.extend(out.len() as f32));
+                }
+            }
+        }
+    }
+    out
+}
+
+fn camera() -> OrbitCamera {
+    OrbitCamera {
+        target: CENTRE,
+        yaw: 0.3,
+        pitch: 0.35,
+        distance: 0.9,
+        min_distance: 0.1,
+        max_distance: 10.0,
+    }
+}
+
+struct Frame {
+    colour: Vec<[u8; 4]>,
+    depth: Vec<f32>,
+    normals: Vec<Vec3>,
+}
+
+fn half(bits: u16) -> f32 {
+    let sign = if bits & 0x8000 != 0 { -1.0 } else { 1.0 };
+    let exp = i32::from((bits >> 10) & 0x1f);
+    let frac = f32::from(bits & 0x3ff);
+    sign * match exp {
+        0 => frac * 2f32.powi(-24),
+        31 => f32::INFINITY,
+        e => (1.0 + frac / 1024.0) * 2f32.powi(e - 15),
+    }
+}
+
+fn read_texture<T: bytemuck::Pod>(
+    ctx: &tidepool::gpu::GpuContext,
+    texture: &wgpu::Texture,
+    bytes_per_texel: u32,
+) -> Vec<T> {
+    let (w, h) = (texture.width(), texture.height());
+    let buffer = tidepool::sim::gpu_util::storage(
+        &ctx.device,
+        "readback",
+        u64::from(w * h * bytes_per_texel),
+    );
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(w * bytes_per_texel),
+                rows_per_image: Some(h),
+            },
+        },
+        texture.size(),
+    );
+    ctx.queue.submit([encoder.finish()]);
+    let elems = (w * h * bytes_per_texel) as usize / std::mem::size_of::<T>();
+    pollster::block_on(read_buffer(&ctx.device, &ctx.queue, &buffer, elems)).unwrap()
+}
+
+fn render(filter: Filter, iterations: u32, debug: DebugView) -> Frame {
+    let ctx = common::gpu();
+    let particles = ball();
+    let positions = {
+        use wgpu::util::DeviceExt;
+        ctx.device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("ball"),
+                contents: bytemuck::cast_slice(&particles),
+                usage: wgpu::BufferUsages::STORAGE,
+            })
+    };
+    let format = wgpu::TextureFormat::Rgba8UnormSrgb;
+    let target = ctx.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("offscreen"),
+        size: wgpu::Extent3d {
+            width: W,
+            height: H,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let view = target.create_view(&Default::default());
+    let mut renderer = Renderer::new(&ctx.device, &ctx.queue, format, ctx.timestamps);
+    renderer.set_profiling(true);
+    renderer.style.mode = RenderMode::ScreenSpace;
+    renderer.style.fluid.filter = filter;
+    renderer.style.fluid.filter_iterations = iterations;
+    renderer.style.fluid.debug = debug;
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    renderer.render(
+        &ctx.device,
+        &ctx.queue,
+        &mut encoder,
+        &view,
+        (W, H),
+        &Scene {
+            camera: &camera(),
+            container: Aabb::new(Vec3::ZERO, Vec3::new(0.6, 0.5, 0.6)),
+            positions: &positions,
+            velocities: &positions,
+            count: particles.len() as u32,
+            particle_radius: 0.5 * SPACING,
+        },
+    );
+    ctx.queue.submit([encoder.finish()]);
+    renderer.after_submit();
+    let _ = ctx.device.poll(wgpu::PollType::wait_indefinitely());
+    if ctx.timestamps {
+        let t = renderer.timings().expect("timings of a profiled frame");
+        let names: Vec<_> = t.stages.iter().map(|(n, _)| *n).collect();
+        assert_eq!(names, tidepool::render::fluid::PASSES);
+        assert!(t.stages.iter().all(|(_, ms)| ms.is_finite() && *ms >= 0.0));
+    }
+    let targets = renderer.fluid_surface().unwrap().targets().unwrap();
+    let normals: Vec<u16> = read_texture(&ctx, &targets.normals.texture, 8);
+    Frame {
+        colour: read_texture(&ctx, &target, 4),
+        depth: read_texture(&ctx, &targets.smoothed.texture, 4),
+        normals: normals
+            .chunks(4)
+            .map(|c| Vec3::new(half(c[0]), half(c[1]), half(c[2])))
+            .collect(),
+    }
+}
+
+/// Distance, m, from the ball's centre to the camera ray through each pixel.
+fn miss_distances() -> Vec<f32> {
+    let c = camera();
+    let size = Vec2::new(W as f32, H as f32);
+    (0..W * H)
+        .map(|i| {
+            let px = Vec2::new((i % W) as f32 + 0.5, (i / W) as f32 + 0.5);
+            let ray = c.ray(to_ndc(px, size), 1.0);
+            let to_c = CENTRE - ray.origin;
+            (to_c - ray.dir * to_c.dot(ray.dir)).length()
+        })
+        .collect()
+}
+
+fn save(name: &str, pixels: &[[u8; 4]]) {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("artifacts");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = std::fs::File::create(dir.join(name)).unwrap();
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), W, H);
+    enc.set_color(png::ColorType::Rgba);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.write_header()
+        .unwrap()
+        .write_image_data(bytemuck::cast_slice(pixels))
+        .unwrap();
+}
+
+/// Mean angle, degrees, between the normals of horizontally and vertically neighbouring
+/// pixels that both lie well inside the silhouette.
+fn roughness(f: &Frame, inside: &[bool]) -> f64 {
+    let (mut sum, mut n) = (0.0f64, 0u32);
+    for y in 0..H - 1 {
+        for x in 0..W - 1 {
+            let i = (y * W + x) as usize;
+            for j in [i + 1, i + W as usize] {
+                if inside[i] && inside[j] {
+                    let d = f.normals[i]
+                        .normalize()
+                        .dot(f.normals[j].normalize())
+                        .clamp(-1.0, 1.0);
+                    sum += f64::from(d.acos().to_degrees());
+                    n += 1;
+                }
+            }
+        }
+    }
+    sum / f64::from(n)
+}
+
+#[test]
+fn screen_space_water_covers_the_ball_and_smoothing_halves_the_roughness() {
+    let miss = miss_distances();
+    let splat = 0.5 * SPACING * tidepool::render::fluid::SPLAT_SCALE;
+    // Well inside: rays that pass through at least a particle spacing of lattice.
+    let inside: Vec<bool> = miss.iter().map(|&d| d < BALL - 2.0 * SPACING).collect();
+    // Outside: beyond the outermost particles' spheres by more than one particle radius.
+    let outside: Vec<bool> = miss
+        .iter()
+        .map(|&d| d > BALL + splat + 0.5 * SPACING)
+        .collect();
+    assert!(inside.iter().filter(|&&b| b).count() > 2000);
+
+    let raw = render(Filter::Bilateral, 0, DebugView::None);
+    let rough_raw = roughness(&raw, &inside);
+    for filter in [Filter::Bilateral, Filter::NarrowRange] {
+        let f = render(filter, 3, DebugView::None);
+        save(&format!("screen-space-{}.png", filter.name()), &f.colour);
+        let holes = (0..inside.len())
+            .filter(|&i| inside[i] && f.depth[i] <= 0.0)
+            .count();
+        let total = inside.iter().filter(|&&b| b).count();
+        assert!(
+            (holes as f64) < 0.01 * total as f64,
+            "{}: {holes} of {total} pixels inside the ball show background",
+            filter.name()
+        );
+        let bleed = (0..outside.len())
+            .filter(|&i| outside[i] && f.depth[i] > 0.0)
+            .count();
+        assert_eq!(bleed, 0, "{}: fluid drawn outside the ball", filter.name());
+        let rough = roughness(&f, &inside);
+        println!(
+            "{}: mean neighbour normal angle {rough_raw:.2}° unsmoothed, {rough:.2}° smoothed",
+            filter.name()
+        );
+        assert!(
+            rough <= 0.5 * rough_raw,
+            "{}: smoothing took the normal roughness from {rough_raw:.2}° only to {rough:.2}°",
+            filter.name()
+        );
+    }
+}
+
+#[test]
+fn every_debug_view_renders_something_different() {
+    let mut images = Vec::new();
+    for debug in DebugView::ALL {
+        let f = render(Filter::Bilateral, 2, *debug);
+        save(
+            &format!("screen-space-debug-{}.png", debug.name()),
+            &f.colour,
+        );
+        images.push(f.colour);
+    }
+    for i in 0..images.len() {
+        for j in i + 1..images.len() {
+            assert_ne!(
+                images[i], images[j],
+                "debug views {i} and {j} look the same"
+            );
+        }
+    }
+}
