@@ -153,3 +153,33 @@ fn bench_reports_every_pass_for_both_sorts() {
         }
     }
 }
+
+#[test]
+fn render_bench_times_both_modes_pass_by_pass() {
+    let out = tidepool(&[
+        "render-bench",
+        "--particles",
+        "1500",
+        "--size",
+        "160x120",
+        "--settle",
+        "2",
+        "--frames",
+        "1",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = report["rows"].as_array().unwrap();
+    assert_eq!(rows[0]["mode"], "particles");
+    assert_eq!(rows[1]["mode"], "screen-space");
+    assert_eq!(rows[1]["passes"].as_array().unwrap().len(), 6);
+    for row in rows {
+        assert!(row["total_ms"].as_f64().unwrap() > 0.0);
+    }
+    refuses(&["render-bench", "--size", "10x0"], "WIDTHxHEIGHT");
+}

@@ -2,6 +2,7 @@
 
 mod bench;
 mod engine;
+mod render_bench;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -23,6 +24,8 @@ enum Command {
     Simulate(simulate::Args),
     /// Time every solver pass on the GPU at several particle counts.
     Bench(bench::Args),
+    /// Time every render pass of both render modes offscreen.
+    RenderBench(render_bench::Args),
 }
 
 fn main() {
@@ -31,6 +34,7 @@ fn main() {
     let result = match cli.command {
         Command::Simulate(args) => simulate::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::RenderBench(args) => render_bench::run(args),
     };
     if let Err(message) = result {
         eprintln!("error: {message}");

@@ -1,0 +1,170 @@
+//! `tidepool render-bench`: per-pass GPU time of both render modes at a fixed particle count
+//! and resolution, offscreen on the default adapter.
+
+use serde::Serialize;
+use tidepool::gpu::GpuContext;
+use tidepool::render::camera::OrbitCamera;
+use tidepool::render::{RenderMode, Renderer, Scene};
+use tidepool::scene::preset;
+use tidepool::sim::Solver;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Particles in the dam break that is drawn.
+    #[arg(long, default_value_t = 16000)]
+    particles: u32,
+    /// Target size, WIDTHxHEIGHT pixels.
+    #[arg(long, default_value = "1280x720")]
+    size: String,
+    /// Simulated frames before drawing, so the water has left its starting box.
+    #[arg(long, default_value_t = 20)]
+    settle: u32,
+    /// Frames timed per mode (after two warm-up frames).
+    #[arg(long, default_value_t = 5)]
+    frames: u32,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct Row {
+    mode: &'static str,
+    /// (pass, mean GPU ms per frame)
+    passes: Vec<(&'static str, f64)>,
+    total_ms: f64,
+}
+
+#[derive(Serialize)]
+struct Report {
+    adapter: String,
+    particles: u32,
+    size: (u32, u32),
+    rows: Vec<Row>,
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("--size must be WIDTHxHEIGHT within 1..=8192, got \"{s}\"");
+    let (w, h) = s.split_once('x').ok_or_else(bad)?;
+    let w: u32 = w.parse().map_err(|_| bad())?;
+    let h: u32 = h.parse().map_err(|_| bad())?;
+    if !(1..=8192).contains(&w) || !(1..=8192).contains(&h) {
+        return Err(bad());
+    }
+    Ok((w, h))
+}
+
+pub fn run(args: Args) -> Result<(), String> {
+    let size = parse_size(&args.size)?;
+    if args.frames == 0 {
+        return Err("--frames must be at least 1".into());
+    }
+    let ctx = GpuContext::native().map_err(|e| e.to_string())?;
+    if !ctx.timestamps {
+        return Err(format!(
+            "{} has no timestamp queries, so render passes cannot be timed",
+            ctx.adapter_name()
+        ));
+    }
+    let mut scene = preset("dam-break").ok_or("the dam-break preset is missing")?;
+    scene.particles = Some(args.particles);
+    let (state, params) = scene.build().map_err(|e| e.to_string())?;
+    let mut solver = Solver::new(&ctx, &state, &params).map_err(|e| e.to_string())?;
+    for _ in 0..args.settle {
+        solver.step(1.0 / 60.0);
+    }
+    solver.wait_idle();
+    let format = wgpu::TextureFormat::Rgba8UnormSrgb;
+    let target = ctx.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("render bench target"),
+        size: wgpu::Extent3d {
+            width: size.0,
+            height: size.1,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+        view_formats: &[],
+    });
+    let view = target.create_view(&Default::default());
+    let camera = OrbitCamera::framing(solver.container(), size.0 as f32 / size.1 as f32);
+    let mut rows = Vec::new();
+    for mode in [RenderMode::Particles, RenderMode::ScreenSpace] {
+        let mut renderer = Renderer::new(&ctx.device, &ctx.queue, format, true);
+        renderer.style.mode = mode;
+        renderer.set_profiling(true);
+        let mut sums: Vec<(&'static str, f64)> = Vec::new();
+        for frame in 0..args.frames + 2 {
+            let (positions, velocities) = solver.current_buffers();
+            let mut encoder = ctx.device.create_command_encoder(&Default::default());
+            renderer.render(
+                &ctx.device,
+                &ctx.queue,
+                &mut encoder,
+                &view,
+                size,
+                &Scene {
+                    camera: &camera,
+                    container: solver.container(),
+                    positions,
+                    velocities,
+                    count: solver.particle_count(),
+                    particle_radius: 0.5 * solver.spacing(),
+                },
+            );
+            ctx.queue.submit([encoder.finish()]);
+            renderer.after_submit();
+            solver.wait_idle();
+            let t = renderer.timings().ok_or("no render timings came back")?;
+            if frame < 2 {
+                continue;
+            }
+            if sums.is_empty() {
+                sums = t.stages.iter().map(|(n, _)| (*n, 0.0)).collect();
+            }
+            for (sum, (_, ms)) in sums.iter_mut().zip(&t.stages) {
+                sum.1 += ms / f64::from(args.frames);
+            }
+        }
+        rows.push(Row {
+            mode: mode.name(),
+            total_ms: sums.iter().map(|(_, ms)| ms).sum(),
+            passes: sums,
+        });
+    }
+    let report = Report {
+        adapter: ctx.adapter_name(),
+        particles: solver.particle_count(),
+        size,
+        rows,
+    };
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?
+        );
+        return Ok(());
+    }
+    println!("adapter: {}", report.adapter);
+    println!(
+        "{} particles at {}x{}, GPU ms per frame (mean of {} frames)",
+        report.particles, size.0, size.1, args.frames
+    );
+    for row in &report.rows {
+        let passes: Vec<String> = row
+            .passes
+            .iter()
+            .map(|(n, ms)| format!("{n} {ms:.2}"))
+            .collect();
+        println!(
+            "{:>12}: {:8.2} ms  ({})",
+            row.mode,
+            row.total_ms,
+            passes.join(", ")
+        );
+    }
+    Ok(())
+}
