@@ -102,6 +102,8 @@ fn gpu_layout_matches_wgsl() {
     check_layout::<ScanParams>();
     check_layout::<BitonicParams>();
     check_layout::<PickParams>();
+    check_layout::<tidepool::sim::layout::Obstacles>();
+    check_layout::<tidepool::sim::layout::ObstacleGpu>();
     check_layout::<tidepool::render::uniforms::ViewUniforms>();
     check_layout::<tidepool::render::uniforms::FluidUniforms>();
     check_layout::<tidepool::render::uniforms::FilterStep>();

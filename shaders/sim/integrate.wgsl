@@ -1,4 +1,5 @@
-// XSPH viscosity, speed clamp, position update, container collision and the NaN guard.
+// XSPH viscosity, speed clamp, position update, the NaN guard, and collision with the
+// container and the static obstacles.
 //   u_i ← u_i + ε Σ_j (m/ρ_j)(u_j − u_i) W_poly6(r_ij)
 // The new position is x + u·dt, written as x* + (u − v*)·dt since x* = x + v*·dt is what the
 // pass has (v* is the predicted velocity the neighbour search used).
@@ -8,6 +9,67 @@
 @group(0) @binding(5) var<storage, read_write> vel_io: array<vec4<f32>>;
 @group(0) @binding(6) var<storage, read_write> pos_out: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read_write> recovered: atomic<u32>;
+
+struct ObstacleGpu {
+    a: vec4<f32>,
+    b: vec4<f32>,
+}
+
+struct Obstacles {
+    count: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+    items: array<ObstacleGpu, MAX_OBSTACLES>,
+}
+
+@group(0) @binding(8) var<uniform> obstacles: Obstacles;
+
+struct Moved {
+    x: vec3<f32>,
+    u: vec3<f32>,
+}
+
+// Pushes a particle that ended inside an obstacle out through the nearest surface, and
+// reflects (damped) the velocity component that points inward.
+fn collide(x_in: vec3<f32>, u_in: vec3<f32>) -> Moved {
+    var x = x_in;
+    var u = u_in;
+    for (var k = 0u; k < obstacles.count; k++) {
+        let o = obstacles.items[k];
+        var normal = vec3<f32>(0.0);
+        if (o.a.w > 0.5) {
+            let d = x - o.a.xyz;
+            let r = length(d);
+            if (r >= o.b.x) {
+                continue;
+            }
+            normal = select(vec3<f32>(0.0, 1.0, 0.0), d / r, r > 1e-6);
+            x = o.a.xyz + normal * o.b.x;
+        } else {
+            if (any(x <= o.a.xyz) || any(x >= o.b.xyz)) {
+                continue;
+            }
+            let to_min = x - o.a.xyz;
+            let to_max = o.b.xyz - x;
+            // The face nearest to the particle, in the order -x, +x, -y, +y, -z, +z.
+            var best = to_min.x;
+            normal = vec3<f32>(-1.0, 0.0, 0.0);
+            var face = vec3<f32>(o.a.x, x.y, x.z);
+            if (to_max.x < best) { best = to_max.x; normal = vec3<f32>(1.0, 0.0, 0.0); face = vec3<f32>(o.b.x, x.y, x.z); }
+            if (to_min.y < best) { best = to_min.y; normal = vec3<f32>(0.0, -1.0, 0.0); face = vec3<f32>(x.x, o.a.y, x.z); }
+            if (to_max.y < best) { best = to_max.y; normal = vec3<f32>(0.0, 1.0, 0.0); face = vec3<f32>(x.x, o.b.y, x.z); }
+            if (to_min.z < best) { best = to_min.z; normal = vec3<f32>(0.0, 0.0, -1.0); face = vec3<f32>(x.x, x.y, o.a.z); }
+            if (to_max.z < best) { best = to_max.z; normal = vec3<f32>(0.0, 0.0, 1.0); face = vec3<f32>(x.x, x.y, o.b.z); }
+            x = face;
+        }
+        let vn = dot(u, normal);
+        if (vn < 0.0) {
+            u -= (1.0 + params.damping) * vn * normal;
+        }
+    }
+    return Moved(x, u);
+}
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -56,7 +118,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let above = x > hi;
     let bounce = -params.damping * u;
     u = select(u, bounce, (below & (u < vec3<f32>(0.0))) | (above & (u > vec3<f32>(0.0))));
-    x = clamp(x, lo, hi);
+    let moved = collide(x, u);
+    x = clamp(moved.x, lo, hi);
+    u = moved.u;
     pos_out[i] = vec4<f32>(x, xi.w);
     vel_io[i] = vec4<f32>(u, 0.0);
 }

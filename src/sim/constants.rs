@@ -18,6 +18,9 @@ pub const PAD_KEY: u32 = u32::MAX;
 /// Rate at which the pull tool damps the velocity of fluid it holds, 1/s.
 pub const PULL_DAMPING: f32 = 6.0;
 
+/// Most static obstacles a scene may hold; the solver keeps them in one uniform block.
+pub const MAX_OBSTACLES: u32 = 16;
+
 /// Bytes of one particle attribute (`vec4<f32>`) in a storage buffer.
 pub const VEC4_BYTES: u64 = 16;
 
@@ -35,6 +38,7 @@ pub fn wgsl_prelude() -> String {
          const PRIME_Z: u32 = {PRIME_Z}u;\n\
          const PAD_KEY: u32 = {PAD_KEY}u;\n\
          const PULL_DAMPING: f32 = {PULL_DAMPING:?};\n\
+         const MAX_OBSTACLES: u32 = {MAX_OBSTACLES}u;\n\
          const COLORMAP_STOPS: u32 = {stops}u;\n\
          const BACKGROUND: vec3<f32> = vec3<f32>({r:?}, {g:?}, {b:?});\n"
     )

@@ -8,8 +8,8 @@ use super::error::SimError;
 use super::grid::{cell_key, cell_of};
 use super::layout::SimParams;
 use super::params::{Params, StepPlan};
-use super::setup::{check_container, check_params, check_state};
-use super::state::{Aabb, Fluid, InitialState, Particle, ParticleState, Pointer};
+use super::setup::{check_container, check_obstacles, check_params, check_state};
+use super::state::{Aabb, Fluid, InitialState, Obstacle, Particle, ParticleState, Pointer};
 use glam::{IVec3, Vec3};
 use rayon::prelude::*;
 
@@ -24,6 +24,7 @@ pub struct CpuSolver {
     density: Vec<[f32; 2]>,
     recovered: u32,
     pointer: Option<Pointer>,
+    obstacles: Vec<Obstacle>,
     time: f64,
     last_plan: StepPlan,
 }
@@ -32,6 +33,7 @@ pub struct CpuSolver {
 /// slots of key `k`.
 pub struct Neighbours<'a> {
     pub u: &'a SimParams,
+    pub obstacles: &'a [Obstacle],
     pub offsets: &'a [u32],
     pub pred: &'a [Vec3],
 }
@@ -97,6 +99,7 @@ impl CpuSolver {
             density: vec![[0.0; 2]; n],
             recovered: 0,
             pointer: None,
+            obstacles: Vec::new(),
             time: 0.0,
             last_plan: StepPlan {
                 substeps: 0,
@@ -136,6 +139,13 @@ impl CpuSolver {
     pub fn set_container(&mut self, container: Aabb) -> Result<(), SimError> {
         check_container(&container)?;
         self.container = container;
+        Ok(())
+    }
+
+    /// Replaces the static obstacles, like [`super::Solver::set_obstacles`].
+    pub fn set_obstacles(&mut self, obstacles: &[Obstacle]) -> Result<(), SimError> {
+        check_obstacles(obstacles)?;
+        self.obstacles = obstacles.to_vec();
         Ok(())
     }
 
@@ -194,6 +204,7 @@ impl CpuSolver {
         self.ids = order.iter().map(|&s| self.ids[s as usize]).collect();
         let nb = Neighbours {
             u: &u,
+            obstacles: &self.obstacles,
             offsets: &offsets,
             pred: &pred,
         };
@@ -340,7 +351,54 @@ fn integrate_at(
             v[a] *= -u.damping;
         }
     }
+    let (x, v) = collide(nb.obstacles, u.damping, x, v);
     (x.clamp(lo, hi), v, recovered)
+}
+
+/// Obstacle collision, as `collide` in `integrate.wgsl`.
+fn collide(obstacles: &[Obstacle], damping: f32, mut x: Vec3, mut v: Vec3) -> (Vec3, Vec3) {
+    for o in obstacles {
+        let normal = match *o {
+            Obstacle::Sphere { centre, radius } => {
+                let d = x - centre;
+                let r = d.length();
+                if r >= radius {
+                    continue;
+                }
+                let n = if r > 1e-6 { d / r } else { Vec3::Y };
+                x = centre + n * radius;
+                n
+            }
+            Obstacle::Box { min, max } => {
+                if x.cmple(min).any() || x.cmpge(max).any() {
+                    continue;
+                }
+                let (to_min, to_max) = (x - min, max - x);
+                let faces = [
+                    (to_min.x, Vec3::NEG_X, Vec3::new(min.x, x.y, x.z)),
+                    (to_max.x, Vec3::X, Vec3::new(max.x, x.y, x.z)),
+                    (to_min.y, Vec3::NEG_Y, Vec3::new(x.x, min.y, x.z)),
+                    (to_max.y, Vec3::Y, Vec3::new(x.x, max.y, x.z)),
+                    (to_min.z, Vec3::NEG_Z, Vec3::new(x.x, x.y, min.z)),
+                    (to_max.z, Vec3::Z, Vec3::new(x.x, x.y, max.z)),
+                ];
+                // The first nearest face wins, in the shader's order.
+                let mut best = faces[0];
+                for f in &faces[1..] {
+                    if f.0 < best.0 {
+                        best = *f;
+                    }
+                }
+                x = best.2;
+                best.1
+            }
+        };
+        let vn = v.dot(normal);
+        if vn < 0.0 {
+            v -= (1.0 + damping) * vn * normal;
+        }
+    }
+    (x, v)
 }
 
 #[cfg(test)]

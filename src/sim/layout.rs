@@ -2,9 +2,10 @@
 //! `gpu_layout_matches_wgsl` test compares every field's offset and size with what naga
 //! reflects from the WGSL declaration of the same name.
 
+use super::constants::MAX_OBSTACLES;
 use super::kernels::KernelCoefficients;
 use super::params::Params;
-use super::state::{Aabb, Fluid, Pointer};
+use super::state::{Aabb, Fluid, Obstacle, Pointer};
 use glam::Vec3;
 
 /// A struct whose field layout must equal the WGSL struct of the same name.
@@ -71,6 +72,48 @@ gpu_struct! {
         pub _pad0: u32,
         pub _pad1: u32,
         pub _pad2: u32,
+    }
+}
+
+gpu_struct! {
+    /// One obstacle as `integrate.wgsl` reads it. Box: `a` = min corner, `b` = max corner,
+    /// `a.w` = 0. Sphere: `a` = centre, `b.x` = radius, `a.w` = 1.
+    pub struct ObstacleGpu {
+        pub a: [f32; 4],
+        pub b: [f32; 4],
+    }
+}
+
+gpu_struct! {
+    /// Every static obstacle of the scene.
+    pub struct Obstacles {
+        pub count: u32,
+        pub _pad0: u32,
+        pub _pad1: u32,
+        pub _pad2: u32,
+        pub items: [ObstacleGpu; MAX_OBSTACLES as usize],
+    }
+}
+
+impl Obstacles {
+    /// The GPU block for `list`, which the caller has checked holds at most
+    /// [`MAX_OBSTACLES`].
+    pub fn new(list: &[Obstacle]) -> Self {
+        let mut out = Self::default();
+        for (slot, o) in out.items.iter_mut().zip(list) {
+            *slot = match *o {
+                Obstacle::Box { min, max } => ObstacleGpu {
+                    a: min.extend(0.0).to_array(),
+                    b: max.extend(0.0).to_array(),
+                },
+                Obstacle::Sphere { centre, radius } => ObstacleGpu {
+                    a: centre.extend(1.0).to_array(),
+                    b: [radius, 0.0, 0.0, 0.0],
+                },
+            };
+        }
+        out.count = list.len().min(MAX_OBSTACLES as usize) as u32;
+        out
     }
 }
 

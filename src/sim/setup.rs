@@ -1,9 +1,10 @@
 //! Checks shared by the GPU solver and the CPU twin before they accept a state, container or
 //! parameter set, so both refuse exactly the same inputs.
 
+use super::constants::MAX_OBSTACLES;
 use super::error::SimError;
 use super::params::Params;
-use super::state::{Aabb, InitialState};
+use super::state::{Aabb, InitialState, Obstacle};
 
 /// Largest coordinate magnitude a container may reach, m. Far enough for any scene, near
 /// enough that f32 positions keep sub-millimetre precision and cell indices fit in i32.
@@ -77,4 +78,30 @@ pub fn check_state(state: &InitialState, params: &Params) -> Result<(), SimError
         ));
     }
     check_params(params, state.spacing)
+}
+
+pub fn check_obstacles(obstacles: &[Obstacle]) -> Result<(), SimError> {
+    if obstacles.len() > MAX_OBSTACLES as usize {
+        return Err(SimError::State(format!(
+            "{} obstacles is more than the {MAX_OBSTACLES} a scene may hold",
+            obstacles.len()
+        )));
+    }
+    for (i, o) in obstacles.iter().enumerate() {
+        let far = match *o {
+            Obstacle::Box { min, max } => min.abs().max(max.abs()).max_element(),
+            Obstacle::Sphere { centre, radius } => centre.abs().max_element() + radius.abs(),
+        };
+        let degenerate = match *o {
+            Obstacle::Box { min, max } => (max - min).min_element() <= 0.0,
+            Obstacle::Sphere { radius, .. } => radius <= 0.0,
+        };
+        if !o.is_finite() || far > MAX_COORDINATE || degenerate {
+            return Err(SimError::State(format!(
+                "obstacle {} must be a finite, non-empty shape within ±{MAX_COORDINATE} m",
+                i + 1
+            )));
+        }
+    }
+    Ok(())
 }

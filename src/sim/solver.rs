@@ -15,12 +15,12 @@
 use super::constants::{VEC4_BYTES, WORKGROUP_SIZE};
 use super::error::SimError;
 use super::gpu_util::{bind, dispatch, groups, pipeline, storage, Readback};
-use super::layout::SimParams;
+use super::layout::{Obstacles, SimParams};
 use super::params::{Params, SortMethod, StepPlan, MAX_SUBSTEPS};
 use super::pick::{GpuPicker, PendingPick, Ray};
-use super::setup::{check_container, check_params, check_state};
+use super::setup::{check_container, check_obstacles, check_params, check_state};
 use super::sort::GpuSort;
-use super::state::{Aabb, Fluid, InitialState, Particle, ParticleState, Pointer};
+use super::state::{Aabb, Fluid, InitialState, Obstacle, Particle, ParticleState, Pointer};
 use super::timing::{GpuTimer, PassTimings, Stage};
 use crate::gpu::GpuContext;
 use crate::shaders;
@@ -39,6 +39,8 @@ pub struct Solver {
     density: wgpu::Buffer,
     recovered: wgpu::Buffer,
     uniforms: wgpu::Buffer,
+    obstacle_block: wgpu::Buffer,
+    obstacles: Vec<Obstacle>,
     sort: GpuSort,
     passes: Passes,
     picker: GpuPicker,
@@ -106,9 +108,19 @@ impl Solver {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
+        let obstacle_block = super::gpu_util::uniform(&device, "obstacles", &Obstacles::new(&[]));
         let mut sort = GpuSort::new(&device, count, count);
         sort.prepare(&device, params.sort);
-        let passes = Passes::new(&device, &uniforms, &pos, &vel, &density, &recovered, &sort);
+        let passes = Passes::new(
+            &device,
+            &uniforms,
+            &obstacle_block,
+            &pos,
+            &vel,
+            &density,
+            &recovered,
+            &sort,
+        );
         let picker = GpuPicker::new(&device, [&pos[0], &pos[1]]);
         let timer = ctx
             .timestamps
@@ -126,6 +138,8 @@ impl Solver {
             density,
             recovered,
             uniforms,
+            obstacle_block,
+            obstacles: Vec::new(),
             sort,
             passes,
             picker,
@@ -183,6 +197,23 @@ impl Solver {
         check_container(&container)?;
         self.container = container;
         Ok(())
+    }
+
+    /// Replaces the static obstacles; refused (nothing changed) if there are more than
+    /// `MAX_OBSTACLES` or one is not a finite, non-empty shape.
+    pub fn set_obstacles(&mut self, obstacles: &[Obstacle]) -> Result<(), SimError> {
+        check_obstacles(obstacles)?;
+        self.queue.write_buffer(
+            &self.obstacle_block,
+            0,
+            bytemuck::bytes_of(&Obstacles::new(obstacles)),
+        );
+        self.obstacles = obstacles.to_vec();
+        Ok(())
+    }
+
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
     }
 
     /// Turns the push/pull tool on at a point, or off with `None`; a non-finite point is
@@ -390,9 +421,11 @@ impl StateReadback {
 }
 
 impl Passes {
+    #[allow(clippy::too_many_arguments)]
     fn new(
         device: &wgpu::Device,
         uniforms: &wgpu::Buffer,
+        obstacles: &wgpu::Buffer,
         pos: &[wgpu::Buffer; 2],
         vel: &[wgpu::Buffer; 2],
         density: &wgpu::Buffer,
@@ -463,6 +496,7 @@ impl Passes {
                         (5, &vel[1 - c]),
                         (6, &pos[1 - c]),
                         (7, recovered),
+                        (8, obstacles),
                     ]
                 }),
             ),

@@ -35,6 +35,33 @@ impl Aabb {
     }
 }
 
+/// A static solid the fluid flows around.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum Obstacle {
+    Box { min: Vec3, max: Vec3 },
+    Sphere { centre: Vec3, radius: f32 },
+}
+
+impl Obstacle {
+    /// Whether `p` lies strictly inside, deeper than `margin`.
+    pub fn contains(&self, p: Vec3, margin: f32) -> bool {
+        match *self {
+            Obstacle::Box { min, max } => {
+                p.cmpgt(min + margin).all() && p.cmplt(max - margin).all()
+            }
+            Obstacle::Sphere { centre, radius } => (p - centre).length() < radius - margin,
+        }
+    }
+
+    pub fn is_finite(&self) -> bool {
+        match *self {
+            Obstacle::Box { min, max } => min.is_finite() && max.is_finite(),
+            Obstacle::Sphere { centre, radius } => centre.is_finite() && radius.is_finite(),
+        }
+    }
+}
+
 /// The push/pull tool as it acts this frame: where it is and which way it acts.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pointer {

@@ -1,0 +1,130 @@
+//! Static obstacles in the GPU solver and the CPU twin: the same collision response, and no
+//! particle ever ends a step inside one.
+
+mod common;
+
+use glam::Vec3;
+use tidepool::scene::preset;
+use tidepool::sim::{CpuSolver, InitialState, Obstacle, Params, ParticleState, Solver};
+
+fn read(solver: &Solver) -> ParticleState {
+    pollster::block_on(solver.read_state()).unwrap()
+}
+
+fn obstacles() -> Vec<Obstacle> {
+    vec![
+        Obstacle::Sphere {
+            centre: Vec3::new(0.55, 0.05, 0.15),
+            radius: 0.07,
+        },
+        Obstacle::Box {
+            min: Vec3::new(0.9, 0.0, 0.05),
+            max: Vec3::new(1.0, 0.15, 0.25),
+        },
+    ]
+}
+
+fn dam_break(particles: u32) -> (InitialState, Params) {
+    let mut scene = preset("dam-break").unwrap();
+    scene.particles = Some(particles);
+    scene.build().unwrap()
+}
+
+fn assert_outside(state: &ParticleState, obstacles: &[Obstacle], when: &str) {
+    for p in &state.particles {
+        for o in obstacles {
+            assert!(
+                !o.contains(p.position, 1e-4),
+                "{when}: particle {} at {} is inside {o:?}",
+                p.id,
+                p.position
+            );
+        }
+    }
+}
+
+#[test]
+fn collision_response_matches_the_cpu_twin() {
+    let ctx = common::gpu();
+    let (state, params) = dam_break(2500);
+    // Obstacles cutting through the resting column, so the first substep pushes particles out.
+    let inside = vec![
+        Obstacle::Sphere {
+            centre: Vec3::new(0.15, 0.15, 0.15),
+            radius: 0.06,
+        },
+        Obstacle::Box {
+            min: Vec3::new(0.0, 0.2, 0.0),
+            max: Vec3::new(0.1, 0.3, 0.1),
+        },
+    ];
+    let mut gpu = Solver::new(&ctx, &state, &params).unwrap();
+    let mut cpu = CpuSolver::new(&state, &params).unwrap();
+    gpu.set_obstacles(&inside).unwrap();
+    cpu.set_obstacles(&inside).unwrap();
+    let dt = params.max_dt();
+    for _ in 0..3 {
+        gpu.substep(dt);
+        cpu.substep(dt);
+    }
+    let (g, c) = (read(&gpu).by_id(), cpu.state().by_id());
+    let mut dx = 0.0f32;
+    for (a, b) in g.iter().zip(&c) {
+        dx = dx.max((a.position - b.position).length() / params.smoothing_radius);
+    }
+    assert!(dx < 1e-3, "positions differ by {dx:e}·h");
+    assert_outside(&read(&gpu), &inside, "GPU");
+    assert_outside(&cpu.state(), &inside, "CPU");
+}
+
+#[test]
+fn a_dam_break_never_enters_the_obstacles_in_its_path() {
+    let ctx = common::gpu();
+    let (state, params) = dam_break(2000);
+    let obstacles = obstacles();
+    let mut gpu = Solver::new(&ctx, &state, &params).unwrap();
+    let mut cpu = CpuSolver::new(&state, &params).unwrap();
+    gpu.set_obstacles(&obstacles).unwrap();
+    cpu.set_obstacles(&obstacles).unwrap();
+    let mut reached = 0.0f32;
+    for frame in 0..60 {
+        gpu.step(1.0 / 60.0);
+        cpu.step(1.0 / 60.0);
+        if frame % 10 == 9 {
+            let g = read(&gpu);
+            assert_outside(&g, &obstacles, &format!("GPU frame {frame}"));
+            assert_outside(&cpu.state(), &obstacles, &format!("CPU frame {frame}"));
+            reached = g
+                .particles
+                .iter()
+                .map(|p| p.position.x)
+                .fold(reached, f32::max);
+        }
+    }
+    assert!(
+        reached > 0.9,
+        "the surge only reached x = {reached} m, short of the box"
+    );
+}
+
+#[test]
+fn bad_obstacle_lists_are_refused_and_change_nothing() {
+    let ctx = common::gpu();
+    let (state, params) = dam_break(500);
+    let mut gpu = Solver::new(&ctx, &state, &params).unwrap();
+    gpu.set_obstacles(&obstacles()).unwrap();
+    let many = vec![obstacles()[0]; 17];
+    let e = gpu.set_obstacles(&many).unwrap_err().to_string();
+    assert!(e.contains("more than the 16"), "{e}");
+    let nan = [Obstacle::Sphere {
+        centre: Vec3::NAN,
+        radius: 1.0,
+    }];
+    assert!(gpu.set_obstacles(&nan).is_err());
+    let inside_out = [Obstacle::Box {
+        min: Vec3::ONE,
+        max: Vec3::ZERO,
+    }];
+    assert!(gpu.set_obstacles(&inside_out).is_err());
+    assert_eq!(gpu.obstacles(), &obstacles()[..]);
+}
