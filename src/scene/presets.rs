@@ -1,12 +1,27 @@
-//! Built-in scenes.
+//! Built-in scenes, each sized to look right on a phone out of the box.
 
-use super::spec::{BoxSpec, Scene};
-use crate::sim::Params;
+use super::spec::{BoxSpec, Scene, SphereSpec};
+use crate::sim::{Obstacle, Params};
+use glam::Vec3;
 
-pub const PRESETS: [&str; 2] = ["dam-break", "pool"];
+pub const PRESETS: [&str; 5] = [
+    "dam-break",
+    "double-dam-break",
+    "drop",
+    "obstacle-course",
+    "pool",
+];
 
 /// Height (and length) of the dam-break water column, m.
 pub const DAM_COLUMN: f32 = 0.3;
+
+fn tank(max: [f32; 3]) -> BoxSpec {
+    BoxSpec { min: [0.0; 3], max }
+}
+
+fn water(min: [f32; 3], max: [f32; 3]) -> BoxSpec {
+    BoxSpec { min, max }
+}
 
 /// The named preset, or `None`.
 pub fn preset(name: &str) -> Option<Scene> {
@@ -15,37 +30,68 @@ pub fn preset(name: &str) -> Option<Scene> {
         smoothing_radius: 2.0 * spacing,
         ..Params::default()
     };
-    match name {
+    let base = Scene {
+        name: name.into(),
+        spacing,
+        params,
+        ..Scene::default()
+    };
+    Some(match name {
         // A square 0.3 m column against the left wall of a 1.6 m tank, the whole tank's
         // width: the laboratory dam break of Martin & Moyce (1952).
-        "dam-break" => Some(Scene {
-            name: name.into(),
-            container: BoxSpec {
-                min: [0.0; 3],
-                max: [1.6, 0.6, 0.3],
-            },
-            fluid: vec![BoxSpec {
-                min: [0.0; 3],
-                max: [DAM_COLUMN, DAM_COLUMN, 0.3],
+        "dam-break" => Scene {
+            container: tank([1.6, 0.6, 0.3]),
+            fluid: vec![water([0.0; 3], [DAM_COLUMN, DAM_COLUMN, 0.3])],
+            ..base
+        },
+        // Two columns released from both ends; the surges meet and leap in the middle.
+        "double-dam-break" => Scene {
+            container: tank([1.6, 0.6, 0.4]),
+            fluid: vec![
+                water([0.0; 3], [0.3, 0.4, 0.4]),
+                water([1.3, 0.0, 0.0], [1.6, 0.4, 0.4]),
+            ],
+            ..base
+        },
+        // A ball of water falling into a shallow pool.
+        "drop" => Scene {
+            container: tank([0.9, 0.8, 0.6]),
+            fluid: vec![water([0.0; 3], [0.9, 0.12, 0.6])],
+            fluid_spheres: vec![SphereSpec {
+                centre: [0.45, 0.5, 0.3],
+                radius: 0.13,
             }],
-            spacing,
-            params,
-            ..Scene::default()
-        }),
-        "pool" => Some(Scene {
-            name: name.into(),
-            container: BoxSpec {
-                min: [0.0; 3],
-                max: [0.6, 0.5, 0.3],
-            },
-            fluid: vec![BoxSpec {
-                min: [0.0; 3],
-                max: [0.6, 0.2, 0.3],
-            }],
-            spacing,
-            params,
-            ..Scene::default()
-        }),
-        _ => None,
-    }
+            ..base
+        },
+        // A dam break that runs into a rock, a weir, a half-wall and a boulder.
+        "obstacle-course" => Scene {
+            container: tank([2.0, 0.6, 0.4]),
+            fluid: vec![water([0.0; 3], [0.35, 0.45, 0.4])],
+            obstacles: vec![
+                Obstacle::Sphere {
+                    centre: Vec3::new(0.7, 0.05, 0.2),
+                    radius: 0.09,
+                },
+                Obstacle::Box {
+                    min: Vec3::new(1.0, 0.0, 0.0),
+                    max: Vec3::new(1.08, 0.12, 0.25),
+                },
+                Obstacle::Box {
+                    min: Vec3::new(1.35, 0.0, 0.15),
+                    max: Vec3::new(1.43, 0.2, 0.4),
+                },
+                Obstacle::Sphere {
+                    centre: Vec3::new(1.72, 0.03, 0.2),
+                    radius: 0.08,
+                },
+            ],
+            ..base
+        },
+        "pool" => Scene {
+            container: tank([0.6, 0.5, 0.3]),
+            fluid: vec![water([0.0; 3], [0.6, 0.2, 0.3])],
+            ..base
+        },
+        _ => return None,
+    })
 }

@@ -1,14 +1,20 @@
-//! The scene description: container, fluid bodies and parameters, in SI units. Versioned and
-//! serde-backed, with a default for every field, so a scene file only names what it changes.
+//! The scene description: container, fluid bodies, obstacles, parameters, camera and render
+//! settings, in SI units. Versioned and serde-backed, with a default for every field, so a
+//! scene file only names what it changes.
 
+use crate::render::colormap::Colormap;
+use crate::render::fluid::style::{Filter, FluidStyle};
+use crate::render::RenderMode;
 use crate::sim::{
-    check_container, Aabb, InitialState, Params, SimError, MAX_COORDINATE, MAX_PARTICLES,
+    check_container, check_obstacles, Aabb, InitialState, Obstacle, Params, SimError,
+    MAX_COORDINATE, MAX_PARTICLES,
 };
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
-/// Scene format version this build writes; it reads this and every older one.
-pub const SCENE_VERSION: u32 = 1;
+/// Scene format version this build writes; it reads this and every older one. Version 2
+/// added fluid spheres, obstacles, the camera and render settings.
+pub const SCENE_VERSION: u32 = 2;
 /// Finest and coarsest particle spacing a scene may ask for, m.
 pub const SPACING_RANGE: (f32, f32) = (1e-3, 1.0);
 
@@ -26,6 +32,58 @@ impl BoxSpec {
     }
 }
 
+/// A ball of fluid: `{"centre": [x, y, z], "radius": r}`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SphereSpec {
+    pub centre: [f32; 3],
+    pub radius: f32,
+}
+
+/// Where the camera looks from; see [`crate::render::camera::OrbitCamera`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraSpec {
+    pub target: [f32; 3],
+    pub yaw: f32,
+    pub pitch: f32,
+    pub distance: f32,
+}
+
+/// How the scene is drawn.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RenderSpec {
+    pub mode: RenderMode,
+    pub colormap: Colormap,
+    /// Speed at the top of the colormap, m/s.
+    pub speed_range: f32,
+    pub filter: Filter,
+    pub filter_radius: f32,
+    pub filter_iterations: u32,
+    pub thickness_scale: f32,
+    /// `#rrggbb`.
+    pub water_colour: String,
+    pub absorption: f32,
+}
+
+impl Default for RenderSpec {
+    fn default() -> Self {
+        let f = FluidStyle::default();
+        Self {
+            mode: RenderMode::default(),
+            colormap: Colormap::default(),
+            speed_range: 2.5,
+            filter: f.filter,
+            filter_radius: f.filter_radius,
+            filter_iterations: f.filter_iterations,
+            thickness_scale: f.thickness_scale,
+            water_colour: crate::render::fluid::style::format_colour(f.water_colour),
+            absorption: f.absorption,
+        }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Scene {
@@ -35,12 +93,20 @@ pub struct Scene {
     pub container: BoxSpec,
     /// Boxes filled with fluid on a cubic lattice at `spacing`.
     pub fluid: Vec<BoxSpec>,
+    /// Balls filled with fluid on the same lattice.
+    pub fluid_spheres: Vec<SphereSpec>,
+    /// Static solids (`{"kind": "box", "min", "max"}` or `{"kind": "sphere", "centre",
+    /// "radius"}`), never filled with fluid; at most 16.
+    pub obstacles: Vec<Obstacle>,
     /// Particle spacing, m.
     pub spacing: f32,
     /// If set, the spacing is chosen so the fluid holds about this many particles, and the
     /// smoothing radius keeps its ratio to the spacing.
     pub particles: Option<u32>,
     pub params: Params,
+    /// The view a shared scene opens with; `None` frames the tank.
+    pub camera: Option<CameraSpec>,
+    pub render: RenderSpec,
 }
 
 impl Default for Scene {
@@ -53,9 +119,13 @@ impl Default for Scene {
                 max: [1.0, 1.0, 1.0],
             },
             fluid: Vec::new(),
+            fluid_spheres: Vec::new(),
+            obstacles: Vec::new(),
             spacing: 0.02,
             particles: None,
             params: Params::default(),
+            camera: None,
+            render: RenderSpec::default(),
         }
     }
 }
@@ -97,6 +167,28 @@ impl Scene {
         Ok(out)
     }
 
+    /// The fluid spheres, refusing non-finite or far-out ones.
+    fn fluid_balls(&self) -> Result<Vec<(Vec3, f32)>, SimError> {
+        self.fluid_spheres
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let c = Vec3::from(s.centre);
+                if !c.is_finite()
+                    || !s.radius.is_finite()
+                    || s.radius <= 0.0
+                    || c.abs().max_element() + s.radius > MAX_COORDINATE
+                {
+                    return Err(fail(format!(
+                        "fluid sphere {} must have a positive radius and lie within ±{MAX_COORDINATE} m",
+                        i + 1
+                    )));
+                }
+                Ok((c, s.radius))
+            })
+            .collect()
+    }
+
     /// The particle spacing and parameters after applying `particles`.
     pub fn resolved(&self) -> Result<(f32, Params), SimError> {
         if self.version > SCENE_VERSION {
@@ -119,7 +211,12 @@ impl Scene {
                     "particle count must be between 1 and {MAX_PARTICLES}, got {n}"
                 )));
             }
-            let volume: f32 = self.fluid_boxes()?.iter().map(Aabb::volume).sum();
+            let volume: f32 = self.fluid_boxes()?.iter().map(Aabb::volume).sum::<f32>()
+                + self
+                    .fluid_balls()?
+                    .iter()
+                    .map(|(_, r)| 4.0 / 3.0 * std::f32::consts::PI * r * r * r)
+                    .sum::<f32>();
             if volume <= 0.0 {
                 return Err(fail("the scene has no fluid inside its container"));
             }
@@ -130,16 +227,33 @@ impl Scene {
         Ok((spacing, params))
     }
 
-    /// The particles and parameters a solver starts from.
+    /// The particles and parameters a solver starts from. Lattice points inside an obstacle
+    /// or outside the container are left empty.
     pub fn build(&self) -> Result<(InitialState, Params), SimError> {
         let (spacing, params) = self.resolved()?;
         let container = self.container.aabb();
         check_container(&container)?;
+        check_obstacles(&self.obstacles)?;
         let boxes = self.fluid_boxes()?;
+        let balls = self.fluid_balls()?;
+        // Every body as the box its lattice spans and a test for membership.
+        let mut bodies: Vec<(Aabb, Box<dyn Fn(Vec3) -> bool>)> = Vec::new();
+        for b in boxes {
+            bodies.push((b, Box::new(move |p| b.contains(p))));
+        }
+        for (c, r) in balls {
+            let bound = Aabb::new(
+                (c - Vec3::splat(r)).max(container.min),
+                (c + Vec3::splat(r)).min(container.max),
+            );
+            if bound.size().min_element() > 0.0 {
+                bodies.push((bound, Box::new(move |p| (p - c).length() <= r)));
+            }
+        }
         let cells = |b: &Aabb| (b.size() / spacing).floor().max(Vec3::ZERO);
-        let estimate: f64 = boxes
+        let estimate: f64 = bodies
             .iter()
-            .map(|b| {
+            .map(|(b, _)| {
                 let c = cells(b);
                 f64::from(c.x) * f64::from(c.y) * f64::from(c.z)
             })
@@ -151,7 +265,7 @@ impl Scene {
             });
         }
         let mut positions = Vec::with_capacity(estimate as usize);
-        for (k, b) in boxes.iter().enumerate() {
+        for (k, (b, inside)) in bodies.iter().enumerate() {
             let c = cells(b);
             let (nx, ny, nz) = (c.x as u32, c.y as u32, c.z as u32);
             for z in 0..nz {
@@ -159,7 +273,9 @@ impl Scene {
                     for x in 0..nx {
                         let lattice = Vec3::new(x as f32, y as f32, z as f32) + 0.5;
                         let p = b.min + lattice * spacing + jitter(positions.len()) * spacing;
-                        if !boxes[..k].iter().any(|earlier| earlier.contains(p)) {
+                        let taken = bodies[..k].iter().any(|(_, earlier)| earlier(p));
+                        let blocked = self.obstacles.iter().any(|o| o.contains(p, -0.5 * spacing));
+                        if inside(p) && !taken && !blocked && container.contains(p) {
                             positions.push(p);
                         }
                     }

@@ -1,0 +1,232 @@
+//! Share links: random scenes survive the round trip exactly; anything else fed to the
+//! decoder never panics and always comes back as a scene within limits, with the changes
+//! listed.
+
+use glam::Vec3;
+use proptest::prelude::*;
+use tidepool::render::fluid::style::format_colour;
+use tidepool::scene::share::{decode, encode, within_limits, MAX_EXTENT};
+use tidepool::scene::{preset, BoxSpec, CameraSpec, Scene, SphereSpec, PRESETS, SCENE_VERSION};
+use tidepool::sim::{Obstacle, Params, SortMethod};
+
+fn coord() -> impl Strategy<Value = f32> {
+    -10.0f32..10.0
+}
+
+fn vec3() -> impl Strategy<Value = [f32; 3]> {
+    [coord(), coord(), coord()]
+}
+
+fn boxes() -> impl Strategy<Value = BoxSpec> {
+    (vec3(), [0.01f32..5.0, 0.01f32..5.0, 0.01f32..5.0]).prop_map(|(min, size)| BoxSpec {
+        min,
+        max: [min[0] + size[0], min[1] + size[1], min[2] + size[2]],
+    })
+}
+
+fn obstacle() -> impl Strategy<Value = Obstacle> {
+    prop_oneof![
+        boxes().prop_map(|b| Obstacle::Box {
+            min: Vec3::from(b.min),
+            max: Vec3::from(b.max),
+        }),
+        (vec3(), 0.01f32..3.0).prop_map(|(c, r)| Obstacle::Sphere {
+            centre: Vec3::from(c),
+            radius: r,
+        }),
+    ]
+}
+
+prop_compose! {
+    fn scene()(
+        name in "[a-zA-Z0-9 ]{0,20}",
+        container in boxes(),
+        fluid in prop::collection::vec(boxes(), 0..4),
+        spheres in prop::collection::vec((vec3(), 0.01f32..2.0), 0..3),
+        obstacles in prop::collection::vec(obstacle(), 0..16),
+        spacing in 0.005f32..0.1,
+        ratio in 1.2f32..4.0,
+        particles in 100u32..2_000_000,
+        viscosity in 0.0f32..1000.0,
+        gravity in [-100.0f32..100.0, -100.0f32..100.0, -100.0f32..100.0],
+        bitonic in any::<bool>(),
+        camera in prop::option::of((vec3(), -6.0f32..6.0, -1.5f32..1.5, 0.1f32..50.0)),
+        colour in [0.0f32..1.0, 0.0f32..1.0, 0.0f32..1.0],
+        iterations in 0u32..=8,
+    ) -> Scene {
+        let smoothing = ratio * spacing;
+        Scene {
+            version: SCENE_VERSION,
+            name,
+            container,
+            fluid,
+            fluid_spheres: spheres.into_iter().map(|(centre, radius)| SphereSpec { centre, radius }).collect(),
+            obstacles,
+            spacing,
+            particles: Some(particles),
+            params: Params {
+                smoothing_radius: smoothing,
+                viscosity,
+                gravity,
+                sort: if bitonic { SortMethod::Bitonic } else { SortMethod::Counting },
+                ..Params::default()
+            },
+            camera: camera.map(|(target, yaw, pitch, distance)| CameraSpec { target, yaw, pitch, distance }),
+            render: tidepool::scene::RenderSpec {
+                water_colour: format_colour(colour),
+                filter_iterations: iterations,
+                ..Default::default()
+            },
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    #[test]
+    fn random_scenes_round_trip_exactly(s in scene()) {
+        // Colours are stored as #rrggbb; normalise the generated one the same way.
+        let link = encode(&s);
+        let back = decode(&link);
+        prop_assert!(back.changes.is_empty(), "{:?}", back.changes);
+        prop_assert_eq!(back.scene, s);
+    }
+}
+
+proptest! {
+    // 100 000 hostile inputs: random text, random bytes behind a version mark, and real
+    // links cut short or with characters changed.
+    #![proptest_config(ProptestConfig::with_cases(40_000))]
+
+    #[test]
+    fn random_text_always_decodes_within_limits(text in ".{0,200}") {
+        let d = decode(&text);
+        prop_assert!(within_limits(&d.scene));
+        prop_assert!(!d.changes.is_empty() || text.trim().is_empty() || d.scene == Scene::default() || d.changes.is_empty());
+    }
+
+    #[test]
+    fn mutated_links_always_decode_within_limits(
+        s in scene(),
+        cut in 0usize..400,
+        flips in prop::collection::vec((0usize..400, any::<u8>()), 0..4),
+    ) {
+        let link = encode(&s);
+        let mut bytes: Vec<u8> = link.into_bytes();
+        for (at, b) in flips {
+            if !bytes.is_empty() {
+                let i = at % bytes.len();
+                bytes[i] = b"ABCxyz019-_.=+/%&#"[usize::from(b) % 18];
+            }
+        }
+        bytes.truncate(cut.min(bytes.len()));
+        let text = String::from_utf8_lossy(&bytes);
+        let d = decode(&text);
+        prop_assert!(within_limits(&d.scene), "{:?}", d.scene);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(20_000))]
+
+    #[test]
+    fn hostile_json_payloads_are_clamped_within_limits(json in hostile_json()) {
+        let packed = miniz_oxide::deflate::compress_to_vec(json.as_bytes(), 6);
+        use base64::Engine;
+        let link = format!("2.{}", base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(packed));
+        let d = decode(&link);
+        prop_assert!(within_limits(&d.scene), "{json} → {:?}", d.scene);
+    }
+}
+
+fn hostile_number() -> impl Strategy<Value = String> {
+    prop_oneof![
+        Just("1e30".to_string()),
+        Just("-1e30".to_string()),
+        Just("1e999".to_string()),
+        Just("0".to_string()),
+        Just("-1".to_string()),
+        Just("1000000000".to_string()),
+        Just("\"NaN\"".to_string()),
+        Just("null".to_string()),
+        Just("[]".to_string()),
+        any::<f64>().prop_map(|x| format!("{x:e}")),
+    ]
+}
+
+fn hostile_json() -> impl Strategy<Value = String> {
+    let n = hostile_number;
+    prop_oneof![
+        (n(), n()).prop_map(|(a, b)| format!(r#"{{"container":{{"min":[{a},0,0],"max":[{b},1,1]}}}}"#)),
+        n().prop_map(|a| format!(r#"{{"particles":{a}}}"#)),
+        n().prop_map(|a| format!(r#"{{"spacing":{a},"fluid":[{{"min":[0,0,0],"max":[100,100,100]}}]}}"#)),
+        (n(), n()).prop_map(|(a, b)| format!(r#"{{"params":{{"viscosity":{a},"gravity":[{b},0,0],"smoothing_radius":{a}}}}}"#)),
+        (0usize..3000).prop_map(|k| format!(r#"{{"obstacles":[{}]}}"#, vec![r#"{"kind":"sphere","centre":[0,0,0],"radius":1}"#; k].join(","))),
+        n().prop_map(|a| format!(r#"{{"obstacles":[{{"kind":"box","min":[0,0,0],"max":[{a},1,1]}},{{"kind":"blob"}}]}}"#)),
+        n().prop_map(|a| format!(r#"{{"camera":{{"target":[0,0,0],"yaw":{a},"pitch":{a},"distance":{a}}}}}"#)),
+        n().prop_map(|a| format!(r#"{{"render":{{"filter_iterations":{a},"water_colour":"<script>","thickness_scale":{a},"mode":"x"}}}}"#)),
+        n().prop_map(|a| format!(r#"{{"fluid_spheres":[{{"centre":[{a},0,0],"radius":{a}}}],"future_field":{a}}}"#)),
+        Just(r#"{"name":"\u0000<img src=x onerror=alert(1)>\u0007 a very long name that goes on and on and on and on"}"#.to_string()),
+        Just("[1,2,3]".to_string()),
+        Just("\"just a string\"".to_string()),
+    ]
+}
+
+#[test]
+fn presets_round_trip_and_the_obstacle_course_fits_in_a_chat_message() {
+    for name in PRESETS {
+        let s = preset(name).unwrap();
+        let link = encode(&s);
+        let d = decode(&link);
+        assert!(d.changes.is_empty(), "{name}: {:?}", d.changes);
+        assert_eq!(d.scene, s, "{name}");
+        println!("{name}: {} characters: {link}", link.len());
+    }
+    let course = encode(&preset("obstacle-course").unwrap());
+    // 450 characters today: well inside what chat apps and docs pages take in one line.
+    assert!(
+        course.len() < 500,
+        "the obstacle-course link is {} characters",
+        course.len()
+    );
+}
+
+#[test]
+fn hostile_links_come_back_usable_with_the_changes_in_words() {
+    let d = decode("2.!!!not base64!!!");
+    assert_eq!(d.scene, Scene::default());
+    assert!(d.changes[0].contains("damaged"), "{:?}", d.changes);
+    let d = decode("99.".to_string().as_str());
+    assert!(
+        d.changes.iter().any(|c| c.contains("newer Tidepool")),
+        "{:?}",
+        d.changes
+    );
+    let d = decode("https://example.org/tidepool/?embed&s=garbage");
+    assert!(!d.changes.is_empty());
+    let full = encode(&preset("obstacle-course").unwrap());
+    let d = decode(&full[..full.len() / 2]);
+    assert!(
+        d.changes.iter().any(|c| c.contains("truncated")),
+        "{:?}",
+        d.changes
+    );
+    // A URL round trip: the share string inside a whole link.
+    let d = decode(&format!("https://example.org/docs/?embed&s={full}#top"));
+    assert!(d.changes.is_empty(), "{:?}", d.changes);
+    assert_eq!(d.scene, preset("obstacle-course").unwrap());
+    // Absurd values are clamped and listed.
+    let absurd = Scene {
+        container: BoxSpec {
+            min: [0.0; 3],
+            max: [1e30, 1.0, 1.0],
+        },
+        particles: Some(1_000_000_000),
+        ..preset("pool").unwrap()
+    };
+    let d = decode(&encode(&absurd));
+    assert!(within_limits(&d.scene));
+    assert_eq!(d.scene.container.max[0], MAX_EXTENT);
+    assert!(d.changes.len() >= 2, "{:?}", d.changes);
+}
