@@ -51,9 +51,11 @@ pub const PRESSURE: ShaderModuleSource = ShaderModuleSource {
     label: "pressure",
     files: &[COMMON, NEIGHBOURS, wgsl!("sim/pressure.wgsl")],
 };
+const OBSTACLES: (&str, &str) = wgsl!("sim/obstacles.wgsl");
+
 pub const INTEGRATE: ShaderModuleSource = ShaderModuleSource {
     label: "integrate",
-    files: &[COMMON, NEIGHBOURS, wgsl!("sim/integrate.wgsl")],
+    files: &[COMMON, NEIGHBOURS, OBSTACLES, wgsl!("sim/integrate.wgsl")],
 };
 
 pub const PICK: ShaderModuleSource = ShaderModuleSource {
@@ -70,6 +72,10 @@ pub const PARTICLES: ShaderModuleSource = ShaderModuleSource {
 pub const CONTAINER: ShaderModuleSource = ShaderModuleSource {
     label: "container",
     files: &[VIEW, wgsl!("render/container.wgsl")],
+};
+pub const SOLIDS: ShaderModuleSource = ShaderModuleSource {
+    label: "obstacles",
+    files: &[VIEW, OBSTACLES, wgsl!("render/obstacles.wgsl")],
 };
 pub const FLOOR: ShaderModuleSource = ShaderModuleSource {
     label: "floor",
@@ -139,6 +145,7 @@ pub const ALL: &[ShaderModuleSource] = &[
     PARTICLES,
     CONTAINER,
     FLOOR,
+    SOLIDS,
     FLUID_SPLAT,
     SMOOTH_BILATERAL,
     SMOOTH_NARROW_RANGE,

@@ -137,6 +137,7 @@ fn render(filter: Filter, iterations: u32, debug: DebugView) -> Frame {
             velocities: &positions,
             count: particles.len() as u32,
             particle_radius: 0.5 * SPACING,
+            obstacles: &[],
         },
     );
     ctx.queue.submit([encoder.finish()]);

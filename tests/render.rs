@@ -14,11 +14,20 @@ const W: u32 = 320;
 const H: u32 = 256;
 
 fn render(format: wgpu::TextureFormat) -> (Vec<[u8; 4]>, OrbitCamera, Vec<Vec3>) {
+    render_scene(format, "dam-break", RenderMode::Particles)
+}
+
+fn render_scene(
+    format: wgpu::TextureFormat,
+    name: &str,
+    mode: RenderMode,
+) -> (Vec<[u8; 4]>, OrbitCamera, Vec<Vec3>) {
     let ctx = common::gpu();
-    let mut scene = preset("dam-break").unwrap();
+    let mut scene = preset(name).unwrap();
     scene.particles = Some(3000);
     let (state, params) = scene.build().unwrap();
-    let solver = Solver::new(&ctx, &state, &params).unwrap();
+    let mut solver = Solver::new(&ctx, &state, &params).unwrap();
+    solver.set_obstacles(&scene.obstacles).unwrap();
     let camera = OrbitCamera::framing(state.container, W as f32 / H as f32);
     let target = ctx.device.create_texture(&wgpu::TextureDescriptor {
         label: Some("offscreen"),
@@ -36,7 +45,7 @@ fn render(format: wgpu::TextureFormat) -> (Vec<[u8; 4]>, OrbitCamera, Vec<Vec3>)
     });
     let view = target.create_view(&Default::default());
     let mut renderer = Renderer::new(&ctx.device, &ctx.queue, format, false);
-    renderer.style.mode = RenderMode::Particles;
+    renderer.style.mode = mode;
     let (pos, vel) = solver.current_buffers();
     let mut encoder = ctx.device.create_command_encoder(&Default::default());
     renderer.render(
@@ -52,6 +61,7 @@ fn render(format: wgpu::TextureFormat) -> (Vec<[u8; 4]>, OrbitCamera, Vec<Vec3>)
             velocities: vel,
             count: solver.particle_count(),
             particle_radius: 0.5 * state.spacing,
+            obstacles: solver.obstacles(),
         },
     );
     let out = tidepool::sim::gpu_util::storage(&ctx.device, "pixels", u64::from(W * H * 4));
@@ -156,4 +166,33 @@ fn non_srgb_targets_get_the_same_image() {
         .max()
         .unwrap();
     assert!(worst <= 2, "images differ by up to {worst} levels");
+}
+
+#[test]
+fn obstacles_are_drawn_in_every_render_mode() {
+    let scene = preset("obstacle-course").unwrap();
+    for mode in [RenderMode::Particles, RenderMode::ScreenSpace] {
+        let (pixels, camera, _) =
+            render_scene(wgpu::TextureFormat::Rgba8UnormSrgb, "obstacle-course", mode);
+        save(&format!("obstacles-{}.png", mode.name()), &pixels);
+        let size = Vec2::new(W as f32, H as f32);
+        for o in &scene.obstacles {
+            let top = match *o {
+                tidepool::sim::Obstacle::Sphere { centre, radius } => {
+                    centre + Vec3::Y * radius * 0.7
+                }
+                tidepool::sim::Obstacle::Box { min, max } => {
+                    Vec3::new(0.5 * (min.x + max.x), max.y - 0.01, 0.5 * (min.z + max.z))
+                }
+            };
+            let px = from_ndc(camera.project(top, W as f32 / H as f32).unwrap(), size);
+            let p = pixels[(px.y as u32 * W + px.x as u32) as usize];
+            // Stone is warm: red above blue, unlike the water, floor and sky.
+            assert!(
+                p[0] > p[2] + 10,
+                "{}: obstacle {o:?} at {px} shows {p:?}",
+                mode.name()
+            );
+        }
+    }
 }

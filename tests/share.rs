@@ -230,3 +230,20 @@ fn hostile_links_come_back_usable_with_the_changes_in_words() {
     assert_eq!(d.scene.container.max[0], MAX_EXTENT);
     assert!(d.changes.len() >= 2, "{:?}", d.changes);
 }
+
+#[test]
+fn scene_files_read_like_links() {
+    let s = preset("drop").unwrap();
+    let d = tidepool::scene::share::from_json(&s.to_json());
+    assert!(d.changes.is_empty(), "{:?}", d.changes);
+    assert_eq!(d.scene, s);
+    let d = tidepool::scene::share::from_json("{not json");
+    assert!(d.changes[0].contains("not valid JSON"));
+    let d = tidepool::scene::share::from_json(r#"{"version": 7, "particles": -5}"#);
+    assert!(
+        d.changes.iter().any(|c| c.contains("newer")),
+        "{:?}",
+        d.changes
+    );
+    assert!(within_limits(&d.scene));
+}

@@ -10,19 +10,6 @@
 @group(0) @binding(6) var<storage, read_write> pos_out: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read_write> recovered: atomic<u32>;
 
-struct ObstacleGpu {
-    a: vec4<f32>,
-    b: vec4<f32>,
-}
-
-struct Obstacles {
-    count: u32,
-    _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
-    items: array<ObstacleGpu, MAX_OBSTACLES>,
-}
-
 @group(0) @binding(8) var<uniform> obstacles: Obstacles;
 
 struct Moved {

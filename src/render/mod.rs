@@ -85,11 +85,13 @@ pub struct Scene<'a> {
     pub count: u32,
     /// Drawn radius of a particle, m.
     pub particle_radius: f32,
+    pub obstacles: &'a [crate::sim::Obstacle],
 }
 
 pub struct Renderer {
     format: wgpu::TextureFormat,
     uniforms: wgpu::Buffer,
+    obstacle_block: wgpu::Buffer,
     particles: ParticleView,
     environment: Environment,
     /// Made on first use of the screen-space mode.
@@ -175,11 +177,17 @@ impl Renderer {
         timestamps: bool,
     ) -> Self {
         let uniforms = crate::sim::gpu_util::uniform(device, "view", &ViewUniforms::default());
+        let obstacle_block = crate::sim::gpu_util::uniform(
+            device,
+            "obstacles to draw",
+            &crate::sim::layout::Obstacles::new(&[]),
+        );
         Self {
             format,
             particles: ParticleView::new(device, format),
-            environment: Environment::new(device, format, &uniforms),
+            environment: Environment::new(device, format, &uniforms, &obstacle_block),
             uniforms,
+            obstacle_block,
             fluid: None,
             depth: None,
             timers: timestamps.then(|| {
@@ -275,6 +283,11 @@ impl Renderer {
             self.format,
         );
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
+        queue.write_buffer(
+            &self.obstacle_block,
+            0,
+            bytemuck::bytes_of(&crate::sim::layout::Obstacles::new(scene.obstacles)),
+        );
         let depth = (!screen_space).then(|| self.depth_view(device, size));
         let mode = self.mode_index();
         let timed = self.profiling && self.timers.as_mut().is_some_and(|t| t[mode].can_record());
@@ -284,9 +297,9 @@ impl Renderer {
             None
         };
         if screen_space {
-            let fluid = self
-                .fluid
-                .get_or_insert_with(|| FluidSurface::new(device, self.format));
+            let fluid = self.fluid.get_or_insert_with(|| {
+                FluidSurface::new(device, self.format, &self.obstacle_block)
+            });
             fluid.render(
                 device,
                 queue,
@@ -339,6 +352,7 @@ impl Renderer {
                 multiview_mask: None,
             });
             self.environment.draw_floor(&mut pass);
+            self.environment.draw_obstacles(&mut pass);
             self.particles.draw(&mut pass, &group, scene.count);
             self.environment.draw_edges(&mut pass);
         }

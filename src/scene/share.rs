@@ -83,6 +83,48 @@ pub fn decode(text: &str) -> Decoded {
     Decoded { scene, changes }
 }
 
+/// Reads a scene file's JSON (an export, or one written by hand) with the same care as a
+/// link: never fails, and lists what it changed.
+pub fn from_json(text: &str) -> Decoded {
+    let mut changes = Vec::new();
+    let value = if text.len() > MAX_INFLATED {
+        changes.push(format!(
+            "The scene file is larger than {MAX_INFLATED} bytes; showing the default scene."
+        ));
+        None
+    } else {
+        match serde_json::from_str::<Value>(text) {
+            Ok(v @ Value::Object(_)) => Some(v),
+            Ok(_) => {
+                changes.push(
+                    "The file is JSON but not a scene description; showing the default scene."
+                        .into(),
+                );
+                None
+            }
+            Err(e) => {
+                changes.push(format!(
+                    "The file is not valid JSON ({e}); showing the default scene."
+                ));
+                None
+            }
+        }
+    };
+    if let Some(v) = value
+        .as_ref()
+        .and_then(|v| v.get("version"))
+        .and_then(Value::as_u64)
+    {
+        if v > u64::from(SCENE_VERSION) {
+            changes.push(format!(
+                "The file comes from a newer Tidepool (format {v}); what this version understands was used."
+            ));
+        }
+    }
+    let scene = sanitize(value.unwrap_or(Value::Object(Map::new())), &mut changes);
+    Decoded { scene, changes }
+}
+
 fn shown(text: &str) -> String {
     let clean: String = text.chars().filter(|c| !c.is_control()).take(40).collect();
     if text.chars().count() > 40 {

@@ -352,6 +352,7 @@ impl App {
                 velocities,
                 count: self.solver.particle_count(),
                 particle_radius: 0.5 * self.solver.spacing(),
+                obstacles: self.solver.obstacles(),
             },
         );
         self.ctx.queue.submit([encoder.finish()]);

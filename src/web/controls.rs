@@ -8,7 +8,7 @@ use crate::render::fluid::style::{
     THICKNESS_SCALES,
 };
 use crate::render::RenderMode;
-use crate::scene::{preset, Scene, PRESETS};
+use crate::scene::{preset, RenderSpec, Scene, PRESETS};
 use crate::sim::params::{range_of, GRAVITY_RANGE};
 use crate::sim::{Params, SortMethod, H_OVER_SPACING};
 use glam::Vec3;
@@ -28,7 +28,10 @@ pub const DEFAULT_MAX_PIXEL_RATIO: f64 = 1.5;
 #[derive(Clone, Debug, PartialEq)]
 pub struct Settings {
     pub params: Params,
+    /// The preset the scene came from, or the name a link or file gave it.
     pub scene: String,
+    /// The bodies, obstacles and tank position the scene is built from.
+    pub layout: Scene,
     pub particles: u32,
     /// Container edge lengths, m; its min corner stays at the origin.
     pub container: [f32; 3],
@@ -481,32 +484,58 @@ impl Settings {
 impl Settings {
     /// Settings for a preset at a particle budget, with the preset's own tank and parameters.
     pub fn for_preset(name: &str, particles: u32, render_scale: f32) -> Option<Self> {
-        let scene = preset(name)?;
-        Some(Self {
+        Some(Self::from_scene(preset(name)?, particles, render_scale))
+    }
+
+    /// Settings for any scene (a preset, a share link, a file) at a particle budget.
+    pub fn from_scene(scene: Scene, particles: u32, render_scale: f32) -> Self {
+        let r = &scene.render;
+        Self {
             params: scene.params.clone(),
-            scene: name.into(),
+            scene: scene.name.clone(),
             particles,
             container: scene.container.aabb().size().to_array(),
             pull: false,
-            colormap: Colormap::default(),
-            speed_range: 2.5,
+            colormap: r.colormap,
+            speed_range: r.speed_range,
             render_scale,
-            mode: RenderMode::default(),
-            fluid: FluidStyle::default(),
-        })
+            mode: r.mode,
+            fluid: FluidStyle {
+                filter: r.filter,
+                filter_radius: r.filter_radius,
+                filter_iterations: r.filter_iterations,
+                thickness_scale: r.thickness_scale,
+                water_colour: parse_colour(&r.water_colour)
+                    .unwrap_or(FluidStyle::default().water_colour),
+                absorption: r.absorption,
+                debug: DebugView::None,
+            },
+            layout: scene,
+        }
     }
 
     /// The scene these settings describe. `spacing` is the running scene's particle spacing,
     /// to which the current smoothing radius is relative: a rebuild at another particle count
     /// keeps their ratio.
     pub fn scene(&self, spacing: f32) -> Scene {
-        let mut scene =
-            preset(&self.scene).unwrap_or_else(|| preset(PRESETS[0]).expect("presets exist"));
+        let mut scene = self.layout.clone();
         let min = Vec3::from(scene.container.min);
         scene.container.max = (min + Vec3::from(self.container)).to_array();
         scene.spacing = spacing;
         scene.particles = Some(self.particles);
         scene.params = self.params.clone();
+        scene.name = self.scene.clone();
+        scene.render = RenderSpec {
+            mode: self.mode,
+            colormap: self.colormap,
+            speed_range: self.speed_range,
+            filter: self.fluid.filter,
+            filter_radius: self.fluid.filter_radius,
+            filter_iterations: self.fluid.filter_iterations,
+            thickness_scale: self.fluid.thickness_scale,
+            water_colour: format_colour(self.fluid.water_colour),
+            absorption: self.fluid.absorption,
+        };
         scene
     }
 }
@@ -533,21 +562,9 @@ mod tests {
     use super::*;
 
     fn settings() -> Settings {
-        Settings {
-            params: Params {
-                smoothing_radius: 0.03,
-                ..Params::default()
-            },
-            scene: "dam-break".into(),
-            particles: 4000,
-            container: [1.6, 0.6, 0.3],
-            pull: false,
-            colormap: Colormap::Ocean,
-            speed_range: 2.5,
-            render_scale: 0.5,
-            mode: RenderMode::default(),
-            fluid: FluidStyle::default(),
-        }
+        let mut s = Settings::for_preset("dam-break", 4000, 0.5).unwrap();
+        s.params.smoothing_radius = 0.03;
+        s
     }
 
     const LIMITS: Limits = Limits {

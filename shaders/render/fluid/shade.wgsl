@@ -8,6 +8,7 @@
 @group(0) @binding(6) var thickness: texture_2d<f32>;
 @group(0) @binding(7) var raw_depth: texture_2d<f32>;
 @group(0) @binding(8) var linear_clamp: sampler;
+@group(0) @binding(9) var scene_depth: texture_depth_2d;
 
 const PI: f32 = 3.14159265;
 // Water's reflectance at normal incidence.
@@ -67,8 +68,13 @@ fn fs_main(in: FullScreen) -> @location(0) vec4<f32> {
     if (z <= 0.0) {
         return output(behind, 1.0);
     }
-    let n_view = textureLoad(normals, px, 0).xyz;
     let p_view = view_position(vec2<f32>(px), z);
+    // Something solid in front of the water (an obstacle) hides it.
+    let fluid_clip = view.proj * vec4<f32>(p_view, 1.0);
+    if (textureLoad(scene_depth, px, 0) < fluid_clip.z / fluid_clip.w) {
+        return output(behind, 1.0);
+    }
+    let n_view = textureLoad(normals, px, 0).xyz;
     let n = normalize((fluid.inv_view * vec4<f32>(n_view, 0.0)).xyz);
     let p = (fluid.inv_view * vec4<f32>(p_view, 1.0)).xyz;
     let v = normalize(view.eye.xyz - p);

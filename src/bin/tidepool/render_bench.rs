@@ -113,6 +113,7 @@ pub fn run(args: Args) -> Result<(), String> {
                     velocities,
                     count: solver.particle_count(),
                     particle_radius: 0.5 * solver.spacing(),
+                    obstacles: solver.obstacles(),
                 },
             );
             ctx.queue.submit([encoder.finish()]);

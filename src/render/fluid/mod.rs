@@ -167,7 +167,11 @@ pub struct FluidFrame<'a> {
 }
 
 impl FluidSurface {
-    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
+    pub fn new(
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        obstacles: &wgpu::Buffer,
+    ) -> Self {
         use targets::{DEPTH, NORMALS, SCENE, THICKNESS};
         let splat = shaders::FLUID_SPLAT.create(device);
         let fullscreen = |source: shaders::ShaderModuleSource, format| {
@@ -223,7 +227,7 @@ impl FluidSurface {
             )
         };
         Self {
-            environment: Environment::new(device, SCENE, &linear_view),
+            environment: Environment::new(device, SCENE, &linear_view, obstacles),
             pipelines,
             linear_view,
             uniforms: crate::sim::gpu_util::uniform(device, "fluid", &FluidUniforms::default()),
@@ -333,6 +337,7 @@ impl FluidSurface {
                 (6, R::TextureView(&t.thickness.view)),
                 (7, R::TextureView(&t.raw.view)),
                 (8, R::Sampler(&self.sampler)),
+                (9, R::TextureView(&t.scene_depth)),
             ],
         )
     }
@@ -452,6 +457,7 @@ impl FluidSurface {
             time(0, true, true),
             &mut |rp| {
                 env.draw_floor(rp);
+                env.draw_obstacles(rp);
                 env.draw_edges(rp);
             },
         );
@@ -554,6 +560,8 @@ fn begin<'e>(
     depth: Option<&wgpu::TextureView>,
     timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
 ) -> wgpu::RenderPass<'e> {
+    // The scene pass's depth is read again by the shade pass; the splats' is not.
+    let keep_depth = label == "scene";
     encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some(label),
         color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -569,7 +577,11 @@ fn begin<'e>(
             view,
             depth_ops: Some(wgpu::Operations {
                 load: wgpu::LoadOp::Clear(1.0),
-                store: wgpu::StoreOp::Discard,
+                store: if keep_depth {
+                    wgpu::StoreOp::Store
+                } else {
+                    wgpu::StoreOp::Discard
+                },
             }),
             stencil_ops: None,
         }),

@@ -50,7 +50,8 @@ pub struct Targets {
     pub thickness_temp: Target,
     /// Everything but the fluid, in linear RGB: what refraction looks through.
     pub scene: Target,
-    /// Hardware depth for the splats (nearest surface) and for the scene pass.
+    /// Hardware depth for the splats (nearest surface) and for the scene pass; the shade
+    /// pass reads the scene's, so obstacles in front of the water hide it.
     pub splat_depth: wgpu::TextureView,
     pub scene_depth: wgpu::TextureView,
 }
