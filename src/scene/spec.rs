@@ -237,7 +237,7 @@ impl Scene {
         let boxes = self.fluid_boxes()?;
         let balls = self.fluid_balls()?;
         // Every body as the box its lattice spans and a test for membership.
-        let mut bodies: Vec<(Aabb, Box<dyn Fn(Vec3) -> bool>)> = Vec::new();
+        let mut bodies: Vec<(Aabb, Membership)> = Vec::new();
         for b in boxes {
             bodies.push((b, Box::new(move |p| b.contains(p))));
         }
@@ -288,6 +288,9 @@ impl Scene {
         Ok((InitialState::at_rest(positions, container, spacing), params))
     }
 }
+
+/// Whether a point belongs to a fluid body.
+type Membership = Box<dyn Fn(Vec3) -> bool>;
 
 /// A small deterministic offset that breaks the perfect lattice's symmetry, which would
 /// otherwise collapse in unnaturally straight layers.
