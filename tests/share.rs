@@ -103,7 +103,10 @@ proptest! {
     fn random_text_always_decodes_within_limits(text in ".{0,200}") {
         let d = decode(&text);
         prop_assert!(within_limits(&d.scene));
-        prop_assert!(!d.changes.is_empty() || text.trim().is_empty() || d.scene == Scene::default() || d.changes.is_empty());
+        // Only a real link decodes without a word of change.
+        if d.changes.is_empty() {
+            prop_assert!(text.contains('.'));
+        }
     }
 
     #[test]
@@ -195,7 +198,7 @@ fn presets_round_trip_and_the_obstacle_course_fits_in_a_chat_message() {
 #[test]
 fn hostile_links_come_back_usable_with_the_changes_in_words() {
     let d = decode("2.!!!not base64!!!");
-    assert_eq!(d.scene, Scene::default());
+    assert_eq!(d.scene, tidepool::scene::share::fallback());
     assert!(d.changes[0].contains("damaged"), "{:?}", d.changes);
     let d = decode("99.".to_string().as_str());
     assert!(

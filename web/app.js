@@ -20,12 +20,29 @@ function toast(text) {
   toastTimer = setTimeout(() => { el.hidden = true; }, 6000);
 }
 
+const query = new URLSearchParams(location.search);
+const embedded = query.has('embed');
+
 function startOptions() {
-  const q = new URLSearchParams(location.search);
   const options = {};
-  if (q.has('scene')) options.scene = q.get('scene');
-  if (q.has('particles')) options.particles = Number(q.get('particles'));
+  if (query.has('s')) options.link = query.get('s');
+  if (query.has('scene')) options.scene = query.get('scene');
+  if (query.has('particles')) options.particles = Number(query.get('particles'));
   return options;
+}
+
+// This page's address for a share string, without the page's own query.
+function shareUrl(share, { embed = false } = {}) {
+  const url = new URL(location.href);
+  url.search = '';
+  url.hash = '';
+  if (embed) url.searchParams.set('embed', '');
+  url.searchParams.set('s', share);
+  return url.toString().replace('embed=&', 'embed&');
+}
+
+function showNotices(list) {
+  if (list.length) toast(`Some of the scene was changed to fit: ${list.join(' ')}`);
 }
 
 function format(value, spec) {
@@ -199,6 +216,64 @@ function wirePanel(sim, refresh) {
   pause.addEventListener('click', togglePause);
   $('tp-step').addEventListener('click', step);
   $('tp-reset').addEventListener('click', reset);
+  $('tp-share').addEventListener('click', async () => {
+    const url = shareUrl(sim.shareString());
+    if (navigator.share) {
+      try {
+        await navigator.share({ title: 'Tidepool scene', url });
+        return;
+      } catch (e) {
+        if (e && e.name === 'AbortError') return;
+      }
+    }
+    try {
+      await navigator.clipboard.writeText(url);
+      toast(`Link copied (${url.length} characters).`);
+    } catch {
+      toast(`Copy this link: ${url}`);
+    }
+    $('tp-share-url').value = url;
+  });
+  $('tp-embed').addEventListener('click', async () => {
+    const url = shareUrl(sim.shareString(), { embed: true });
+    const snippet = `<iframe src="${url}" width="640" height="400" style="border:0" loading="lazy" allow="fullscreen" title="Tidepool fluid simulation"></iframe>`;
+    $('tp-share-url').value = snippet;
+    try {
+      await navigator.clipboard.writeText(snippet);
+      toast('Embed snippet copied.');
+    } catch {
+      toast('Copy the embed snippet from the box below.');
+    }
+  });
+  $('tp-export').addEventListener('click', () => {
+    const blob = new Blob([sim.exportScene()], { type: 'application/json' });
+    const a = document.createElement('a');
+    a.href = URL.createObjectURL(blob);
+    a.download = 'tidepool-scene.json';
+    a.click();
+    setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+  });
+  const importText = (text) => {
+    try {
+      const changes = sim.importScene(text);
+      message('Scene loaded.');
+      showNotices(changes);
+    } catch (e) {
+      message(e.message, true);
+    }
+    refresh();
+  };
+  $('tp-import-file').addEventListener('change', async (e) => {
+    const file = e.target.files[0];
+    if (file) importText(await file.text());
+    e.target.value = '';
+  });
+  document.addEventListener('dragover', (e) => e.preventDefault());
+  document.addEventListener('drop', async (e) => {
+    e.preventDefault();
+    const file = e.dataTransfer && e.dataTransfer.files[0];
+    if (file) importText(await file.text());
+  });
   $('tp-defaults').addEventListener('click', () => {
     try { sim.resetDefaults(); message('Every control is back to its default.'); } catch (e) { message(e.message, true); }
     refresh();
@@ -219,8 +294,52 @@ function wirePanel(sim, refresh) {
   showStats(sim);
 }
 
+// Embed mode: canvas only, a play/pause button and an "open full" link; the simulation
+// starts once the canvas is on screen and pauses whenever it leaves it or the tab is hidden.
+function wireEmbed(sim) {
+  const bar = $('tp-embed-bar');
+  const play = $('tp-embed-play');
+  const full = $('tp-embed-full');
+  const u = new URL(location.href);
+  u.searchParams.delete('embed');
+  full.href = u.toString();
+  bar.hidden = false;
+  let userPaused = false;
+  let visible = true;
+  const sync = () => {
+    const run = visible && !userPaused && document.visibilityState === 'visible';
+    if (run) sim.resume(); else sim.pause();
+    play.textContent = userPaused ? 'Play' : 'Pause';
+    play.setAttribute('aria-pressed', String(!userPaused));
+    document.documentElement.dataset.running = String(run);
+  };
+  play.addEventListener('click', () => { userPaused = !userPaused; sync(); });
+  new IntersectionObserver((entries) => {
+    visible = entries.some((e) => e.isIntersecting);
+    sync();
+  }).observe($('tp-canvas'));
+  document.addEventListener('visibilitychange', sync);
+  sync();
+}
+
+function whenVisible(el) {
+  return new Promise((resolve) => {
+    const io = new IntersectionObserver((entries) => {
+      if (entries.some((e) => e.isIntersecting)) {
+        io.disconnect();
+        resolve();
+      }
+    });
+    io.observe(el);
+  });
+}
+
 async function start(bindings) {
   const canvas = $('tp-canvas');
+  if (embedded) {
+    document.body.classList.add('tp-embedded');
+    await whenVisible(canvas);
+  }
   let sim;
   try {
     sim = await bindings.Tidepool.create(canvas, startOptions());
@@ -239,9 +358,13 @@ async function start(bindings) {
   }
   window.tidepool = sim;
   $('tp-loading').hidden = true;
-  const refresh = buildPanel(sim);
-  wirePanel(sim, refresh);
-  for (const n of sim.notices()) toast(n);
+  if (embedded) {
+    wireEmbed(sim);
+  } else {
+    const refresh = buildPanel(sim);
+    wirePanel(sim, refresh);
+  }
+  showNotices(sim.notices());
   document.documentElement.dataset.state = 'running';
 }
 

@@ -19,12 +19,14 @@ use crate::sim::params::{range_of, GRAVITY_RANGE};
 use crate::sim::{Obstacle, Params, SortMethod, H_OVER_SPACING};
 use base64::Engine;
 use glam::Vec3;
-use serde_json::{Map, Value};
+use serde_json::Value;
 
 /// Longest link text the decoder reads; the rest is cut off.
 pub const MAX_LINK_CHARS: usize = 16 * 1024;
 /// Most bytes a payload may inflate to (a deflate bomb stops here).
 pub const MAX_INFLATED: usize = 64 * 1024;
+/// Largest scene file the importer reads.
+pub const MAX_FILE_BYTES: usize = 4 * 1024 * 1024;
 /// Coordinates a shared scene may use, m on every axis.
 pub const MAX_EXTENT: f32 = 100.0;
 /// Most fluid boxes, and separately fluid spheres, a shared scene may hold.
@@ -79,17 +81,30 @@ pub struct Decoded {
 pub fn decode(text: &str) -> Decoded {
     let mut changes = Vec::new();
     let value = read_payload(text, &mut changes);
-    let scene = sanitize(value.unwrap_or(Value::Object(Map::new())), &mut changes);
+    finish(value, changes)
+}
+
+/// The scene from what could be read, or the default preset when nothing could.
+fn finish(value: Option<Value>, mut changes: Vec<String>) -> Decoded {
+    let scene = match value {
+        Some(v) => sanitize(v, &mut changes),
+        None => fallback(),
+    };
     Decoded { scene, changes }
+}
+
+/// What a link or file that could not be read at all shows instead.
+pub fn fallback() -> Scene {
+    super::preset(super::PRESETS[0]).expect("the default preset exists")
 }
 
 /// Reads a scene file's JSON (an export, or one written by hand) with the same care as a
 /// link: never fails, and lists what it changed.
 pub fn from_json(text: &str) -> Decoded {
     let mut changes = Vec::new();
-    let value = if text.len() > MAX_INFLATED {
+    let value = if text.len() > MAX_FILE_BYTES {
         changes.push(format!(
-            "The scene file is larger than {MAX_INFLATED} bytes; showing the default scene."
+            "The scene file is larger than {MAX_FILE_BYTES} bytes; showing the default scene."
         ));
         None
     } else {
@@ -121,8 +136,7 @@ pub fn from_json(text: &str) -> Decoded {
             ));
         }
     }
-    let scene = sanitize(value.unwrap_or(Value::Object(Map::new())), &mut changes);
-    Decoded { scene, changes }
+    finish(value, changes)
 }
 
 fn shown(text: &str) -> String {

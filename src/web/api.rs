@@ -63,6 +63,7 @@ fn read_options(options: &JsValue) -> Options {
     }
     Options {
         scene: get("scene").and_then(|v| v.as_string()),
+        link: get("link").and_then(|v| v.as_string()),
         particles: get("particles").and_then(|v| {
             if v.is_undefined() || v.is_null() {
                 None
@@ -334,6 +335,36 @@ impl Tidepool {
     pub fn container(&self) -> JsValue {
         let c = self.inner.app.borrow().solver().container();
         to_js(&serde_json::json!({ "min": c.min.to_array(), "max": c.max.to_array() }))
+    }
+
+    /// The running scene (tank, bodies, obstacles, parameters, camera, render settings) as
+    /// pretty JSON, for export.
+    #[wasm_bindgen(js_name = exportScene)]
+    pub fn export_scene(&self) -> String {
+        self.inner.app.borrow().scene().to_json()
+    }
+
+    /// The share string of the running scene: put it in a URL as `?s=<string>`.
+    #[wasm_bindgen(js_name = shareString)]
+    pub fn share_string(&self) -> String {
+        crate::scene::share::encode(&self.inner.app.borrow().scene())
+    }
+
+    /// Loads a scene from a share string (or a whole share URL). Anything unreadable or out
+    /// of range is replaced or clamped; returns the list of what was changed, in words.
+    #[wasm_bindgen(js_name = loadShare)]
+    pub fn load_share(&self, text: &str) -> Result<JsValue, JsValue> {
+        let decoded = crate::scene::share::decode(text);
+        let changes = self.inner.app.borrow_mut().load(decoded).map_err(error)?;
+        Ok(to_js(&changes))
+    }
+
+    /// Loads a scene from JSON (an exported file); like `loadShare`, returns what was changed.
+    #[wasm_bindgen(js_name = importScene)]
+    pub fn import_scene(&self, json: &str) -> Result<JsValue, JsValue> {
+        let decoded = crate::scene::share::from_json(json);
+        let changes = self.inner.app.borrow_mut().load(decoded).map_err(error)?;
+        Ok(to_js(&changes))
     }
 
     /// What was changed from the start-up options, in words.

@@ -7,6 +7,7 @@ use super::input::{Action, Gestures};
 use crate::gpu::GpuContext;
 use crate::render::camera::{from_ndc, to_ndc, OrbitCamera};
 use crate::render::{Renderer, Scene, Style};
+use crate::scene::share;
 use crate::sim::pick::PendingPick;
 use crate::sim::{Aabb, PassTimings, Pointer, Solver, MAX_PARTICLES};
 use glam::{Vec2, Vec3};
@@ -17,6 +18,8 @@ use web_sys::HtmlCanvasElement;
 const PARTICLES_CPU_ADAPTER: u32 = 3_000;
 const PARTICLES_PHONE: u32 = 12_000;
 const PARTICLES_DESKTOP: u32 = 40_000;
+/// How many times its default particle count a device accepts from a scene.
+const BUDGET_CAP_FACTOR: u32 = 4;
 /// Frames the fps and frame-time figures average over.
 const FRAME_WINDOW: usize = 60;
 /// Frame times that grow or shrink the substep budget, s: above the first the device is
@@ -61,6 +64,9 @@ pub struct App {
     /// What was changed from the options the page asked for, in words.
     pub notices: Vec<String>,
     adapter_name: String,
+    /// Largest particle budget a loaded scene gets on this device: a few times the default,
+    /// so a link asking for millions cannot stall a phone.
+    budget_cap: u32,
 }
 
 /// Start-up choices a host page may pass; anything out of range is clamped with a notice.
@@ -68,6 +74,43 @@ pub struct App {
 pub struct Options {
     pub scene: Option<String>,
     pub particles: Option<f64>,
+    /// A share string (or a whole share URL); it wins over `scene`.
+    pub link: Option<String>,
+}
+
+fn default_scene() -> crate::scene::Scene {
+    crate::scene::preset(crate::scene::PRESETS[0]).expect("the default preset exists")
+}
+
+/// A solver for `settings`, whose smoothing radius is relative to `spacing`, with the
+/// scene's obstacles in place.
+fn build(
+    ctx: &GpuContext,
+    settings: &Settings,
+    spacing: f32,
+) -> Result<(Solver, crate::sim::Params), String> {
+    let scene = settings.scene(spacing);
+    let (state, params) = scene.build().map_err(|e| e.to_string())?;
+    let mut solver = Solver::new(ctx, &state, &params).map_err(|e| e.to_string())?;
+    solver
+        .set_obstacles(&scene.obstacles)
+        .map_err(|e| e.to_string())?;
+    Ok((solver, params))
+}
+
+/// The camera a scene names, with the zoom limits of the framing for its tank.
+fn camera_from(c: crate::scene::CameraSpec, tank: Aabb, aspect: f32) -> OrbitCamera {
+    let framing = OrbitCamera::framing(tank, aspect);
+    OrbitCamera {
+        target: Vec3::from(c.target),
+        yaw: c.yaw,
+        pitch: c.pitch.clamp(
+            -crate::render::camera::MAX_PITCH,
+            crate::render::camera::MAX_PITCH,
+        ),
+        distance: c.distance.clamp(framing.min_distance, framing.max_distance),
+        ..framing
+    }
 }
 
 /// A software adapter (SwiftShader, llvmpipe): far slower than any GPU.
@@ -147,27 +190,47 @@ impl App {
                 default_particles
             }
         };
-        let scene_name = match options.scene {
-            Some(s) if crate::scene::PRESETS.contains(&s.as_str()) => s,
-            Some(s) => {
-                let shown: String = s.chars().take(40).collect();
+        let scene = match (options.link.as_deref(), options.scene) {
+            (Some(link), _) => {
+                let decoded = share::decode(link);
+                notices.extend(decoded.changes);
+                decoded.scene
+            }
+            (None, Some(s)) => crate::scene::preset(&s).unwrap_or_else(|| {
+                let shown: String = s.chars().filter(|c| !c.is_control()).take(40).collect();
                 notices.push(format!(
                     "There is no scene called \"{shown}\"; showing the dam break."
                 ));
-                crate::scene::PRESETS[0].into()
+                default_scene()
+            }),
+            (None, None) => default_scene(),
+        };
+        // A link's own budget, within what this device runs, unless the page asked for one.
+        let cap = (default_particles * BUDGET_CAP_FACTOR).min(max_particles);
+        let particles = match (options.particles, scene.particles) {
+            (None, Some(n)) if n > cap => {
+                notices.push(format!(
+                    "The scene asks for {n} particles; this device runs at most {cap}, so it uses that many."
+                ));
+                cap
             }
-            None => crate::scene::PRESETS[0].into(),
+            (None, Some(n)) => n.max(controls::MIN_PARTICLES),
+            _ => particles,
         };
         let render_scale = controls::default_render_scale(dom::device_pixel_ratio());
-        let settings = Settings::for_preset(&scene_name, particles, render_scale)
-            .ok_or("the default scene is missing")?;
-        let preset = crate::scene::preset(&scene_name).ok_or("the default scene is missing")?;
-        let (state, params) = settings
-            .scene(preset.spacing)
-            .build()
-            .map_err(|e| e.to_string())?;
-        let solver = Solver::new(&ctx, &state, &params).map_err(|e| e.to_string())?;
-        let mut settings = settings;
+        let camera_spec = scene.camera;
+        let spacing = scene.spacing;
+        let mut settings = Settings::from_scene(scene, particles, render_scale);
+        let (mut solver, params) = match build(&ctx, &settings, spacing) {
+            Ok(built) => built,
+            Err(e) => {
+                notices.push(format!(
+                    "The scene could not be built ({e}); showing the dam break."
+                ));
+                settings = Settings::from_scene(default_scene(), particles, render_scale);
+                build(&ctx, &settings, default_scene().spacing)?
+            }
+        };
         settings.params = params;
 
         let caps = surface.get_capabilities(&adapter);
@@ -185,13 +248,15 @@ impl App {
         config.present_mode = wgpu::PresentMode::Fifo;
         let mut renderer = Renderer::new(&ctx.device, &ctx.queue, format, ctx.timestamps);
         renderer.set_profiling(true);
-        let mut solver = solver;
         solver.set_profiling(true);
         let limits = Limits {
             spacing: solver.spacing(),
             max_particles,
         };
-        let camera = OrbitCamera::framing(solver.container(), dom::aspect(&canvas));
+        let camera = camera_spec.map_or_else(
+            || OrbitCamera::framing(solver.container(), dom::aspect(&canvas)),
+            |c| camera_from(c, solver.container(), dom::aspect(&canvas)),
+        );
         Ok(Self {
             ctx,
             surface,
@@ -200,7 +265,7 @@ impl App {
             solver,
             renderer,
             camera,
-            auto_framed: true,
+            auto_framed: camera_spec.is_none(),
             gestures: Gestures::default(),
             pick: None,
             tool: None,
@@ -219,6 +284,7 @@ impl App {
             timings: None,
             render_timings: None,
             notices,
+            budget_cap: (default_particles * BUDGET_CAP_FACTOR).min(max_particles),
             adapter_name: if adapter_name.is_empty() {
                 "WebGPU adapter".into()
             } else {
@@ -443,12 +509,7 @@ impl App {
     /// A new solver for the current settings; `spacing` is what the smoothing radius in the
     /// settings is relative to.
     fn rebuild(&mut self, spacing: f32) -> Result<(), String> {
-        let (state, params) = self
-            .settings
-            .scene(spacing)
-            .build()
-            .map_err(|e| e.to_string())?;
-        let mut solver = Solver::new(&self.ctx, &state, &params).map_err(|e| e.to_string())?;
+        let (mut solver, params) = build(&self.ctx, &self.settings, spacing)?;
         solver.set_profiling(true);
         self.solver = solver;
         self.settings.params = params;
@@ -472,6 +533,7 @@ impl App {
             .spacing;
         self.settings.container = fresh.container;
         self.settings.params = fresh.params;
+        self.settings.layout = fresh.layout;
         self.rebuild(spacing)?;
         self.reset_view();
         Ok(())
@@ -518,6 +580,61 @@ impl App {
             .ok_or("the scene is missing")?;
         self.gestures.pull_by_default = false;
         self.load_preset()
+    }
+
+    /// The running scene as a description: what a share link or an export holds, camera
+    /// included.
+    pub fn scene(&self) -> crate::scene::Scene {
+        let mut scene = self.settings.scene(self.solver.spacing());
+        let c = &self.camera;
+        scene.camera = Some(crate::scene::CameraSpec {
+            target: c.target.to_array(),
+            yaw: c.yaw,
+            pitch: c.pitch,
+            distance: c.distance,
+        });
+        scene
+    }
+
+    /// Replaces the running scene with one from a link or a file; returns what was changed
+    /// from what it asked for.
+    pub fn load(&mut self, decoded: share::Decoded) -> Result<Vec<String>, String> {
+        let mut changes = decoded.changes;
+        let scene = decoded.scene;
+        let particles = scene
+            .particles
+            .unwrap_or(self.settings.particles)
+            .clamp(controls::MIN_PARTICLES, self.budget_cap);
+        if scene.particles.is_some_and(|n| n != particles) {
+            changes.push(format!(
+                "Using {particles} particles, the most this device runs well."
+            ));
+        }
+        let before = self.settings.clone();
+        let mut camera = scene.camera;
+        let spacing = scene.spacing;
+        self.settings = Settings::from_scene(scene, particles, self.settings.render_scale);
+        if let Err(e) = self.rebuild(spacing) {
+            changes.push(format!(
+                "The scene could not be built ({e}); showing the dam break."
+            ));
+            let fallback = share::fallback();
+            camera = None;
+            let spacing = fallback.spacing;
+            self.settings = Settings::from_scene(fallback, particles, self.settings.render_scale);
+            if let Err(e) = self.rebuild(spacing) {
+                self.settings = before;
+                return Err(format!("the scene could not be built: {e}"));
+            }
+        }
+        match camera {
+            Some(c) => {
+                self.camera = camera_from(c, self.solver.container(), self.aspect());
+                self.auto_framed = false;
+            }
+            None => self.reset_view(),
+        }
+        Ok(changes)
     }
 
     /// Where a world point shows on the canvas, CSS pixels from its top left.

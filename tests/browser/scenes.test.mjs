@@ -1,0 +1,128 @@
+// Share links, hostile links and embed mode, end to end in headless Chromium.
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import http from 'node:http';
+import path from 'node:path';
+import { serve, launch, watchErrors, openApp, waitFrames, ensureArtifacts } from './harness.mjs';
+
+const TIMEOUT = { timeout: 300_000 };
+let server;
+let browser;
+
+before(async () => {
+  server = await serve();
+  browser = await launch();
+});
+
+after(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+test('a share link restores the scene, its parameters and its camera', TIMEOUT, async (t) => {
+  const context = await browser.newContext({ viewport: { width: 1100, height: 700 } });
+  t.after(() => context.close());
+  const page = await context.newPage();
+  const errors = watchErrors(page);
+  assert.equal(await openApp(page, server.url, '?scene=obstacle-course&particles=1200'), 'running');
+  await page.evaluate(() => {
+    window.tidepool.setParam('viscosity', 4.5);
+    window.tidepool.setParam('colormap', 'magma');
+  });
+  const original = JSON.parse(await page.evaluate(() => window.tidepool.exportScene()));
+  const share = await page.evaluate(() => window.tidepool.shareString());
+  console.log(`obstacle-course share link: ${share.length} characters`);
+
+  const other = await context.newPage();
+  const otherErrors = watchErrors(other);
+  assert.equal(await openApp(other, server.url, `?s=${share}`), 'running');
+  const restored = JSON.parse(await other.evaluate(() => window.tidepool.exportScene()));
+  assert.deepEqual(restored.obstacles, original.obstacles);
+  assert.deepEqual(restored.fluid, original.fluid);
+  assert.deepEqual(restored.container, original.container);
+  assert.deepEqual(restored.camera, original.camera);
+  assert.equal(restored.params.viscosity, 4.5);
+  // The panel shows the scene's values.
+  assert.equal(await other.locator('#tp-p-viscosity').inputValue(), '4.5');
+  assert.equal(await other.locator('#tp-p-colormap').inputValue(), 'magma');
+  assert.equal(await other.evaluate(() => window.tidepool.notices().length), 0);
+  await waitFrames(other, 2);
+  assert.deepEqual([...errors, ...otherErrors], []);
+});
+
+test('a hostile link shows a notice and the app runs', TIMEOUT, async (t) => {
+  const context = await browser.newContext({ viewport: { width: 900, height: 600 } });
+  t.after(() => context.close());
+  const page = await context.newPage();
+  const errors = watchErrors(page);
+  const hostile = encodeURIComponent('2.<img src=x onerror=alert(1)>');
+  assert.equal(await openApp(page, server.url, `?s=${hostile}&particles=800`), 'running');
+  const toast = page.locator('#tp-toast');
+  await toast.waitFor({ state: 'visible' });
+  assert.match(await toast.innerText(), /damaged/);
+  // Nothing from the link became markup.
+  assert.equal(await page.locator('#tp-toast img').count(), 0);
+  await waitFrames(page, 2);
+  // An absurd scene through the API is clamped and listed, and the simulation goes on.
+  const changes = await page.evaluate(() => window.tidepool.importScene(JSON.stringify({
+    container: { min: [0, 0, 0], max: [1e30, 1, 1] },
+    fluid: [{ min: [0, 0, 0], max: [0.3, 0.3, 0.3] }],
+    particles: 1e9,
+    obstacles: Array.from({ length: 3000 }, () => ({ kind: 'sphere', centre: [5, 5, 5], radius: 0.1 })),
+  })));
+  assert.ok(changes.some((c) => c.includes('16')), changes.join(' | '));
+  assert.ok(changes.some((c) => c.includes('particles')), changes.join(' | '));
+  await waitFrames(page, 1);
+  assert.deepEqual(errors, []);
+});
+
+test('embedded in an iframe on another origin, it renders and pauses when scrolled away', TIMEOUT, async (t) => {
+  const share = await (async () => {
+    const context = await browser.newContext();
+    const page = await context.newPage();
+    await openApp(page, server.url, '?scene=drop&particles=600');
+    const s = await page.evaluate(() => window.tidepool.shareString());
+    await context.close();
+    return s;
+  })();
+  const src = `${server.url}?embed&particles=600&s=${share}`;
+  const host = http.createServer((req, res) => {
+    res.writeHead(200, { 'content-type': 'text/html; charset=utf-8' });
+    res.end(`<!doctype html><title>docs</title><h1>Docs page</h1>
+      <iframe id="sim" src="${src}" width="480" height="320" style="border:0"></iframe>
+      <div style="height:3000px"></div><p id="end">end</p>`);
+  });
+  await new Promise((r) => host.listen(0, '127.0.0.1', r));
+  t.after(() => new Promise((r) => host.close(r)));
+  const context = await browser.newContext({ viewport: { width: 800, height: 600 } });
+  t.after(() => context.close());
+  const page = await context.newPage();
+  const errors = watchErrors(page);
+  await page.goto(`http://127.0.0.1:${host.address().port}/`);
+  const frame = await (await page.locator('#sim').elementHandle()).contentFrame();
+  await frame.waitForFunction(() => document.documentElement.dataset.state === 'running', null, { timeout: 120_000 });
+  assert.equal(await frame.locator('#tp-panel').isVisible(), false);
+  assert.equal(await frame.locator('#tp-embed-play').isVisible(), true);
+  assert.match(await frame.locator('#tp-embed-full').getAttribute('href'), /^http:\/\/127\.0\.0\.1:\d+\/docs\/tidepool\/\?/);
+  await frame.waitForFunction(() => window.tidepool.stats().simTime > 0.01, null, { timeout: 120_000 });
+  fs.writeFileSync(path.join(ensureArtifacts(), 'browser-embed.png'), await page.locator('#sim').screenshot());
+  assert.equal(await frame.evaluate(() => window.tidepool.isPaused()), false);
+
+  await page.locator('#end').scrollIntoViewIfNeeded();
+  // Out of view the app pauses itself (and Chromium also stops an offscreen frame's
+  // animation frames): no simulated time passes over many host frames.
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  const t0 = await frame.evaluate(() => window.tidepool.stats().simTime);
+  await page.evaluate(() => new Promise((r) => { let n = 0; const f = () => (++n < 30 ? requestAnimationFrame(f) : r()); requestAnimationFrame(f); }));
+  const t1 = await frame.evaluate(() => window.tidepool.stats().simTime);
+  console.log(`embed out of view: paused=${await frame.evaluate(() => window.tidepool.isPaused())}, sim time ${t0} → ${t1}`);
+  assert.equal(t1, t0);
+  await page.locator('#sim').scrollIntoViewIfNeeded();
+  await frame.waitForFunction(() => !window.tidepool.isPaused(), null, { timeout: 30_000 });
+  // The play/pause button overrides.
+  await frame.locator('#tp-embed-play').click();
+  assert.equal(await frame.evaluate(() => window.tidepool.isPaused()), true);
+  assert.deepEqual(errors, []);
+});
