@@ -53,6 +53,8 @@ prop_compose! {
         camera in prop::option::of((vec3(), -6.0f32..6.0, -1.5f32..1.5, 0.1f32..50.0)),
         colour in [0.0f32..1.0, 0.0f32..1.0, 0.0f32..1.0],
         iterations in 0u32..=8,
+        emitters in prop::collection::vec((vec3(), vec3(), 0.0f32..1e5, 0.1f32..20.0, 0.01f32..1.0), 0..3),
+        wall in prop::option::of((0usize..=2, -1.0f32..1.0, 0.1f32..10.0)),
     ) -> Scene {
         let smoothing = ratio * spacing;
         Scene {
@@ -62,6 +64,14 @@ prop_compose! {
             fluid,
             fluid_spheres: spheres.into_iter().map(|(centre, radius)| SphereSpec { centre, radius }).collect(),
             obstacles,
+            emitters: emitters.into_iter().map(|(position, d, rate, speed, radius)| tidepool::sim::emitter::Emitter {
+                position,
+                direction: if glam::Vec3::from(d).length() > 1e-3 { d } else { [0.0, 1.0, 0.0] },
+                rate,
+                speed,
+                radius,
+            }).collect(),
+            moving_wall: wall.map(|(axis, amplitude, period)| tidepool::sim::MovingWall { axis, amplitude, period }),
             spacing,
             particles: Some(particles),
             params: Params {

@@ -1,13 +1,16 @@
 //! Built-in scenes, each sized to look right on a phone out of the box.
 
 use super::spec::{BoxSpec, Scene, SphereSpec};
-use crate::sim::{Obstacle, Params};
+use crate::sim::emitter::Emitter;
+use crate::sim::{MovingWall, Obstacle, Params};
 use glam::Vec3;
 
-pub const PRESETS: [&str; 5] = [
+pub const PRESETS: [&str; 7] = [
     "dam-break",
     "double-dam-break",
     "drop",
+    "wave-tank",
+    "fountain",
     "obstacle-course",
     "pool",
 ];
@@ -85,6 +88,31 @@ pub fn preset(name: &str) -> Option<Scene> {
                     radius: 0.08,
                 },
             ],
+            ..base
+        },
+        // The far wall swings back and forth and raises waves that run up the tank.
+        "wave-tank" => Scene {
+            container: tank([1.6, 0.7, 0.3]),
+            fluid: vec![water([0.0; 3], [1.6, 0.2, 0.3])],
+            moving_wall: Some(MovingWall {
+                axis: 0,
+                amplitude: 0.12,
+                period: 1.4,
+            }),
+            ..base
+        },
+        // A jet from the floor of a shallow basin, filling it up to the particle budget.
+        "fountain" => Scene {
+            container: tank([0.9, 1.0, 0.6]),
+            fluid: vec![water([0.0; 3], [0.9, 0.05, 0.6])],
+            emitters: vec![Emitter {
+                position: [0.45, 0.08, 0.3],
+                direction: [0.0, 1.0, 0.05],
+                rate: 3000.0,
+                speed: 3.0,
+                radius: 0.035,
+            }],
+            particles: Some(24_000),
             ..base
         },
         "pool" => Scene {

@@ -15,8 +15,9 @@ use crate::render::colormap::Colormap;
 use crate::render::fluid::style::{parse_colour, Filter, MAX_FILTER_ITERATIONS};
 use crate::render::RenderMode;
 use crate::sim::constants::MAX_OBSTACLES;
+use crate::sim::emitter::{Emitter, MAX_EMITTERS};
 use crate::sim::params::{range_of, GRAVITY_RANGE};
-use crate::sim::{Obstacle, Params, SortMethod, H_OVER_SPACING};
+use crate::sim::{MovingWall, Obstacle, Params, SortMethod, H_OVER_SPACING};
 use base64::Engine;
 use glam::Vec3;
 use serde_json::Value;
@@ -271,6 +272,20 @@ fn sanitize(value: Value, changes: &mut Vec<String>) -> Scene {
                     |o: Obstacle, ch| clamp_obstacle(o, ch),
                 )
             }
+            "emitters" => {
+                scene.emitters = list(v, "emitter", MAX_EMITTERS, &mut ch, |e: Emitter, ch| {
+                    clamp_emitter(e, ch)
+                })
+            }
+            "moving_wall" => match v {
+                Value::Null => scene.moving_wall = None,
+                v => match serde_json::from_value::<MovingWall>(v) {
+                    Ok(w) => scene.moving_wall = clamp_wall(w, &mut ch),
+                    Err(_) => {
+                        ch("Ignored the moving wall: it is not {axis, amplitude, period}.".into())
+                    }
+                },
+            },
             "spacing" => match v.as_f64() {
                 Some(x) => {
                     scene.spacing = clamp_f32(
@@ -433,6 +448,50 @@ fn clamp_obstacle(o: Obstacle, ch: &mut dyn FnMut(String)) -> Option<Obstacle> {
                 radius: s.radius,
             }
         }
+    })
+}
+
+fn clamp_emitter(e: Emitter, ch: &mut dyn FnMut(String)) -> Option<Emitter> {
+    let mut direction = e.direction;
+    if !direction.iter().all(|x| x.is_finite()) || Vec3::from(direction).length() < 1e-6 {
+        ch("An emitter had no direction; it points up.".into());
+        direction = [0.0, 1.0, 0.0];
+    }
+    Some(Emitter {
+        position: clamp_vec(e.position, "emitter position", ch),
+        direction,
+        rate: clamp_f32(
+            f64::from(e.rate),
+            0.0,
+            1e6,
+            "emitter rate",
+            "particles/s",
+            ch,
+        ),
+        speed: clamp_f32(f64::from(e.speed), 0.01, 50.0, "emitter speed", "m/s", ch),
+        radius: clamp_f32(f64::from(e.radius), 0.005, 5.0, "emitter radius", "m", ch),
+    })
+}
+
+fn clamp_wall(w: MovingWall, ch: &mut dyn FnMut(String)) -> Option<MovingWall> {
+    if w.axis > 2 {
+        ch(format!(
+            "Ignored the moving wall: axis {} is not 0, 1 or 2.",
+            w.axis
+        ));
+        return None;
+    }
+    Some(MovingWall {
+        axis: w.axis,
+        amplitude: clamp_f32(
+            f64::from(w.amplitude),
+            -10.0,
+            10.0,
+            "wall amplitude",
+            "m",
+            ch,
+        ),
+        period: clamp_f32(f64::from(w.period), 0.05, 1000.0, "wall period", "s", ch),
     })
 }
 
@@ -648,6 +707,9 @@ pub fn within_limits(scene: &Scene) -> bool {
             .iter()
             .all(|s| coords_ok(&s.centre) && s.radius > 0.0 && s.radius <= MAX_EXTENT)
         && crate::sim::check_obstacles(&scene.obstacles).is_ok()
+        && scene.emitters.len() <= MAX_EMITTERS
+        && scene.emitters.iter().all(Emitter::is_valid)
+        && scene.moving_wall.is_none_or(|w| w.is_valid())
         && (SPACING_RANGE.0..=SPACING_RANGE.1).contains(&scene.spacing)
         && scene
             .particles

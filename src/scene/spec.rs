@@ -5,15 +5,16 @@
 use crate::render::colormap::Colormap;
 use crate::render::fluid::style::{Filter, FluidStyle};
 use crate::render::RenderMode;
+use crate::sim::emitter::Emitter;
 use crate::sim::{
-    check_container, check_obstacles, Aabb, InitialState, Obstacle, Params, SimError,
+    check_container, check_obstacles, Aabb, InitialState, MovingWall, Obstacle, Params, SimError,
     MAX_COORDINATE, MAX_PARTICLES,
 };
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
 /// Scene format version this build writes; it reads this and every older one. Version 2
-/// added fluid spheres, obstacles, the camera and render settings.
+/// added fluid spheres, obstacles, emitters, a moving wall, the camera and render settings.
 pub const SCENE_VERSION: u32 = 2;
 /// Finest and coarsest particle spacing a scene may ask for, m.
 pub const SPACING_RANGE: (f32, f32) = (1e-3, 1.0);
@@ -98,10 +99,15 @@ pub struct Scene {
     /// Static solids (`{"kind": "box", "min", "max"}` or `{"kind": "sphere", "centre",
     /// "radius"}`), never filled with fluid; at most 16.
     pub obstacles: Vec<Obstacle>,
+    /// Nozzles that add fluid while the scene runs, up to `particles`; at most 8.
+    pub emitters: Vec<Emitter>,
+    /// A tank wall that moves back and forth.
+    pub moving_wall: Option<MovingWall>,
     /// Particle spacing, m.
     pub spacing: f32,
     /// If set, the spacing is chosen so the fluid holds about this many particles, and the
-    /// smoothing radius keeps its ratio to the spacing.
+    /// smoothing radius keeps its ratio to the spacing. With emitters it is the budget
+    /// instead: the spacing stays, and the emitters add fluid up to this many particles.
     pub particles: Option<u32>,
     pub params: Params,
     /// The view a shared scene opens with; `None` frames the tank.
@@ -121,6 +127,8 @@ impl Default for Scene {
             fluid: Vec::new(),
             fluid_spheres: Vec::new(),
             obstacles: Vec::new(),
+            emitters: Vec::new(),
+            moving_wall: None,
             spacing: 0.02,
             particles: None,
             params: Params::default(),
@@ -205,7 +213,7 @@ impl Scene {
                 "particle spacing must be between {lo} m and {hi} m, got {spacing}"
             )));
         }
-        if let Some(n) = self.particles {
+        if let Some(n) = self.particles.filter(|_| self.emitters.is_empty()) {
             if n == 0 || n as usize > MAX_PARTICLES {
                 return Err(fail(format!(
                     "particle count must be between 1 and {MAX_PARTICLES}, got {n}"
@@ -225,6 +233,16 @@ impl Scene {
             params.smoothing_radius = ratio * spacing;
         }
         Ok((spacing, params))
+    }
+
+    /// How many particles the solver must hold: the budget with emitters, else what the
+    /// scene starts with.
+    pub fn capacity(&self, initial: usize) -> usize {
+        if self.emitters.is_empty() {
+            initial
+        } else {
+            (self.particles.unwrap_or(DEFAULT_BUDGET) as usize).clamp(initial, MAX_PARTICLES)
+        }
     }
 
     /// The particles and parameters a solver starts from. Lattice points inside an obstacle
@@ -288,6 +306,9 @@ impl Scene {
         Ok((InitialState::at_rest(positions, container, spacing), params))
     }
 }
+
+/// Particle budget of a scene with emitters that names none.
+pub const DEFAULT_BUDGET: u32 = 20_000;
 
 /// Whether a point belongs to a fluid body.
 type Membership = Box<dyn Fn(Vec3) -> bool>;

@@ -9,7 +9,9 @@ use super::grid::{cell_key, cell_of};
 use super::layout::SimParams;
 use super::params::{Params, StepPlan};
 use super::setup::{check_container, check_obstacles, check_params, check_state};
-use super::state::{Aabb, Fluid, InitialState, Obstacle, Particle, ParticleState, Pointer};
+use super::state::{
+    Aabb, Fluid, InitialState, MovingWall, Obstacle, Particle, ParticleState, Pointer,
+};
 use glam::{IVec3, Vec3};
 use rayon::prelude::*;
 
@@ -25,6 +27,8 @@ pub struct CpuSolver {
     recovered: u32,
     pointer: Option<Pointer>,
     obstacles: Vec<Obstacle>,
+    wall: Option<(MovingWall, Aabb)>,
+    capacity: usize,
     time: f64,
     last_plan: StepPlan,
 }
@@ -100,6 +104,8 @@ impl CpuSolver {
             recovered: 0,
             pointer: None,
             obstacles: Vec::new(),
+            wall: None,
+            capacity: n,
             time: 0.0,
             last_plan: StepPlan {
                 substeps: 0,
@@ -138,7 +144,58 @@ impl CpuSolver {
 
     pub fn set_container(&mut self, container: Aabb) -> Result<(), SimError> {
         check_container(&container)?;
+        if let Some((_, rest)) = &mut self.wall {
+            *rest = container;
+        }
         self.container = container;
+        Ok(())
+    }
+
+    /// Room for `capacity` particles, like [`super::Solver::with_capacity`].
+    pub fn with_capacity(
+        state: &InitialState,
+        params: &Params,
+        capacity: usize,
+    ) -> Result<Self, SimError> {
+        let mut s = Self::new(state, params)?;
+        s.capacity = capacity.max(state.len());
+        Ok(s)
+    }
+
+    pub fn capacity(&self) -> u32 {
+        self.capacity as u32
+    }
+
+    /// Adds particles up to the capacity, like [`super::Solver::emit`].
+    pub fn emit(&mut self, positions: &[Vec3], velocities: &[Vec3]) -> usize {
+        let room = self.capacity - self.pos.len();
+        let mut added = 0;
+        for (p, v) in positions
+            .iter()
+            .zip(velocities)
+            .filter(|(p, v)| p.is_finite() && v.is_finite())
+            .take(room)
+        {
+            self.ids.push(self.pos.len() as u32);
+            self.pos.push(*p);
+            self.vel.push(*v);
+            self.density.push([0.0; 2]);
+            added += 1;
+        }
+        added
+    }
+
+    /// Moves one tank wall, like [`super::Solver::set_moving_wall`].
+    pub fn set_moving_wall(&mut self, wall: Option<MovingWall>) -> Result<(), SimError> {
+        if let Some((_, rest)) = self.wall.take() {
+            self.container = rest;
+        }
+        if let Some(w) = wall {
+            if !w.is_valid() {
+                return Err(SimError::State("the moving wall is not valid".into()));
+            }
+            self.wall = Some((w, self.container));
+        }
         Ok(())
     }
 
@@ -156,6 +213,9 @@ impl CpuSolver {
     }
 
     pub fn step(&mut self, frame_seconds: f32) -> StepPlan {
+        if let Some((wall, rest)) = self.wall {
+            self.container = wall.container_at(rest, self.time);
+        }
         let plan = self.params.plan(frame_seconds);
         for _ in 0..plan.substeps {
             self.substep_unchecked(plan.dt);
@@ -351,22 +411,44 @@ fn integrate_at(
             v[a] *= -u.damping;
         }
     }
-    let (x, v) = collide(nb.obstacles, u.damping, x, v);
+    let (x, v) = collide(nb.obstacles, u.damping, (lo, hi), x, v);
     (x.clamp(lo, hi), v, recovered)
 }
 
 /// Obstacle collision, as `collide` in `integrate.wgsl`.
-fn collide(obstacles: &[Obstacle], damping: f32, mut x: Vec3, mut v: Vec3) -> (Vec3, Vec3) {
+fn collide(
+    obstacles: &[Obstacle],
+    damping: f32,
+    (lo, hi): (Vec3, Vec3),
+    x: Vec3,
+    mut v: Vec3,
+) -> (Vec3, Vec3) {
+    let mut x = x.clamp(lo, hi);
     for o in obstacles {
         let normal = match *o {
-            Obstacle::Sphere { centre, radius } => {
-                let d = x - centre;
+            Obstacle::Sphere { centre: c, radius } => {
+                let d = x - c;
                 let r = d.length();
                 if r >= radius {
                     continue;
                 }
-                let n = if r > 1e-6 { d / r } else { Vec3::Y };
-                x = centre + n * radius;
+                let mut n = if r > 1e-6 { d / r } else { Vec3::Y };
+                let mut p = c + n * radius;
+                let out = p.cmplt(lo) | p.cmpgt(hi);
+                if out.any() {
+                    p = p.clamp(lo, hi);
+                    let fixed = Vec3::select(out, p - c, Vec3::ZERO);
+                    let mut free = Vec3::select(out, Vec3::ZERO, p - c);
+                    if free.dot(free) < 1e-12 {
+                        free = if out.x { Vec3::Z } else { Vec3::X };
+                    }
+                    let left = radius * radius - fixed.dot(fixed);
+                    if left > 0.0 {
+                        p = c + fixed + free * (left / free.dot(free)).sqrt();
+                    }
+                    n = (p - c).normalize();
+                }
+                x = p;
                 n
             }
             Obstacle::Box { min, max } => {
@@ -375,22 +457,41 @@ fn collide(obstacles: &[Obstacle], damping: f32, mut x: Vec3, mut v: Vec3) -> (V
                 }
                 let (to_min, to_max) = (x - min, max - x);
                 let faces = [
-                    (to_min.x, Vec3::NEG_X, Vec3::new(min.x, x.y, x.z)),
-                    (to_max.x, Vec3::X, Vec3::new(max.x, x.y, x.z)),
-                    (to_min.y, Vec3::NEG_Y, Vec3::new(x.x, min.y, x.z)),
-                    (to_max.y, Vec3::Y, Vec3::new(x.x, max.y, x.z)),
-                    (to_min.z, Vec3::NEG_Z, Vec3::new(x.x, x.y, min.z)),
-                    (to_max.z, Vec3::Z, Vec3::new(x.x, x.y, max.z)),
+                    (
+                        min.x >= lo.x,
+                        to_min.x,
+                        Vec3::NEG_X,
+                        Vec3::new(min.x, x.y, x.z),
+                    ),
+                    (max.x <= hi.x, to_max.x, Vec3::X, Vec3::new(max.x, x.y, x.z)),
+                    (
+                        min.y >= lo.y,
+                        to_min.y,
+                        Vec3::NEG_Y,
+                        Vec3::new(x.x, min.y, x.z),
+                    ),
+                    (max.y <= hi.y, to_max.y, Vec3::Y, Vec3::new(x.x, max.y, x.z)),
+                    (
+                        min.z >= lo.z,
+                        to_min.z,
+                        Vec3::NEG_Z,
+                        Vec3::new(x.x, x.y, min.z),
+                    ),
+                    (max.z <= hi.z, to_max.z, Vec3::Z, Vec3::new(x.x, x.y, max.z)),
                 ];
-                // The first nearest face wins, in the shader's order.
-                let mut best = faces[0];
-                for f in &faces[1..] {
-                    if f.0 < best.0 {
-                        best = *f;
+                // The first nearest face that keeps the particle in the tank, in the
+                // shader's order.
+                let mut best: Option<(f32, Vec3, Vec3)> = None;
+                for (ok, dist, n, at) in faces {
+                    if ok && best.is_none_or(|b| dist < b.0) {
+                        best = Some((dist, n, at));
                     }
                 }
-                x = best.2;
-                best.1
+                let Some((_, n, at)) = best else {
+                    continue;
+                };
+                x = at;
+                n
             }
         };
         let vn = v.dot(normal);

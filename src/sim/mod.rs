@@ -2,6 +2,7 @@
 
 pub mod constants;
 pub mod cpu;
+pub mod emitter;
 mod error;
 pub mod gpu_util;
 pub mod grid;
@@ -21,5 +22,5 @@ pub use params::{ParamError, Params, SortMethod, StepPlan};
 pub use pick::Ray;
 pub use setup::{check_container, check_obstacles, H_OVER_SPACING, MAX_COORDINATE, MAX_PARTICLES};
 pub use solver::{Solver, StateReadback};
-pub use state::{Aabb, InitialState, Obstacle, Particle, ParticleState, Pointer};
+pub use state::{Aabb, InitialState, MovingWall, Obstacle, Particle, ParticleState, Pointer};
 pub use timing::PassTimings;

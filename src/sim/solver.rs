@@ -20,7 +20,9 @@ use super::params::{Params, SortMethod, StepPlan, MAX_SUBSTEPS};
 use super::pick::{GpuPicker, PendingPick, Ray};
 use super::setup::{check_container, check_obstacles, check_params, check_state};
 use super::sort::GpuSort;
-use super::state::{Aabb, Fluid, InitialState, Obstacle, Particle, ParticleState, Pointer};
+use super::state::{
+    Aabb, Fluid, InitialState, MovingWall, Obstacle, Particle, ParticleState, Pointer,
+};
 use super::timing::{GpuTimer, PassTimings, Stage};
 use crate::gpu::GpuContext;
 use crate::shaders;
@@ -34,6 +36,7 @@ pub struct Solver {
     spacing: f32,
     fluid: Fluid,
     count: u32,
+    capacity: u32,
     pos: [wgpu::Buffer; 2],
     vel: [wgpu::Buffer; 2],
     density: wgpu::Buffer,
@@ -41,6 +44,8 @@ pub struct Solver {
     uniforms: wgpu::Buffer,
     obstacle_block: wgpu::Buffer,
     obstacles: Vec<Obstacle>,
+    /// The moving wall and the tank's rest shape it moves from.
+    wall: Option<(MovingWall, Aabb)>,
     sort: GpuSort,
     passes: Passes,
     picker: GpuPicker,
@@ -68,19 +73,33 @@ fn vec4s(v: &[Vec3], w: impl Fn(usize) -> f32) -> Vec<Vec4> {
 
 impl Solver {
     pub fn new(ctx: &GpuContext, state: &InitialState, params: &Params) -> Result<Self, SimError> {
+        Self::with_capacity(ctx, state, params, state.len())
+    }
+
+    /// A solver with room for `capacity` particles, so that [`Self::emit`] can add more to the
+    /// ones `state` starts with.
+    pub fn with_capacity(
+        ctx: &GpuContext,
+        state: &InitialState,
+        params: &Params,
+        capacity: usize,
+    ) -> Result<Self, SimError> {
         check_state(state, params)?;
         let device = ctx.device.clone();
         let queue = ctx.queue.clone();
         let limits = device.limits();
-        let max = (limits.max_storage_buffer_binding_size / (2 * VEC4_BYTES)) as usize;
-        if state.len() > max {
+        let max = ((limits.max_storage_buffer_binding_size / (2 * VEC4_BYTES)) as usize)
+            .min(super::setup::MAX_PARTICLES);
+        let capacity = capacity.max(state.len());
+        if capacity > max {
             return Err(SimError::TooManyParticles {
-                requested: state.len(),
+                requested: capacity,
                 max,
             });
         }
         let count = state.len() as u32;
-        let bytes = u64::from(count) * VEC4_BYTES;
+        let capacity = capacity as u32;
+        let bytes = u64::from(capacity) * VEC4_BYTES;
         let pos = [
             storage(&device, "pos 0", bytes),
             storage(&device, "pos 1", bytes),
@@ -100,7 +119,7 @@ impl Solver {
             0,
             bytemuck::cast_slice(&vec4s(&state.velocities, |_| 0.0)),
         );
-        let density = storage(&device, "density", u64::from(count) * 8);
+        let density = storage(&device, "density", u64::from(capacity) * 8);
         let recovered = storage(&device, "recovered", 4);
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("sim params"),
@@ -109,7 +128,8 @@ impl Solver {
             mapped_at_creation: false,
         });
         let obstacle_block = super::gpu_util::uniform(&device, "obstacles", &Obstacles::new(&[]));
-        let mut sort = GpuSort::new(&device, count, count);
+        let mut sort = GpuSort::new(&device, capacity, capacity);
+        sort.set_count(&queue, count);
         sort.prepare(&device, params.sort);
         let passes = Passes::new(
             &device,
@@ -133,6 +153,7 @@ impl Solver {
             container: state.container,
             spacing: state.spacing,
             count,
+            capacity,
             pos,
             vel,
             density,
@@ -140,6 +161,7 @@ impl Solver {
             uniforms,
             obstacle_block,
             obstacles: Vec::new(),
+            wall: None,
             sort,
             passes,
             picker,
@@ -195,7 +217,63 @@ impl Solver {
     /// Moves or resizes the container; particles left outside are pushed back in.
     pub fn set_container(&mut self, container: Aabb) -> Result<(), SimError> {
         check_container(&container)?;
+        if let Some((_, rest)) = &mut self.wall {
+            *rest = container;
+        }
         self.container = container;
+        Ok(())
+    }
+
+    /// Most particles this solver holds.
+    pub fn capacity(&self) -> u32 {
+        self.capacity
+    }
+
+    /// Adds particles (up to the capacity) at rest positions and velocities given; returns how
+    /// many were added. Non-finite ones are skipped.
+    pub fn emit(&mut self, positions: &[Vec3], velocities: &[Vec3]) -> usize {
+        let room = (self.capacity - self.count) as usize;
+        let new: Vec<(Vec3, Vec3)> = positions
+            .iter()
+            .zip(velocities)
+            .filter(|(p, v)| p.is_finite() && v.is_finite())
+            .take(room)
+            .map(|(p, v)| (*p, *v))
+            .collect();
+        if new.is_empty() {
+            return 0;
+        }
+        let first = self.count;
+        let pos: Vec<Vec4> = new
+            .iter()
+            .enumerate()
+            .map(|(i, (p, _))| p.extend((first as usize + i) as f32))
+            .collect();
+        let vel: Vec<Vec4> = new.iter().map(|(_, v)| v.extend(0.0)).collect();
+        let at = u64::from(first) * VEC4_BYTES;
+        self.queue
+            .write_buffer(&self.pos[self.cur], at, bytemuck::cast_slice(&pos));
+        self.queue
+            .write_buffer(&self.vel[self.cur], at, bytemuck::cast_slice(&vel));
+        self.count += new.len() as u32;
+        self.sort.set_count(&self.queue, self.count);
+        new.len()
+    }
+
+    /// Moves one tank wall back and forth from the current container, or stops it (the tank
+    /// returns to its rest shape).
+    pub fn set_moving_wall(&mut self, wall: Option<MovingWall>) -> Result<(), SimError> {
+        if let Some((_, rest)) = self.wall.take() {
+            self.container = rest;
+        }
+        if let Some(w) = wall {
+            if !w.is_valid() {
+                return Err(SimError::State(
+                    "a moving wall needs axis 0..=2, a finite amplitude within ±100 m and a period of at least 0.05 s".into(),
+                ));
+            }
+            self.wall = Some((w, self.container));
+        }
         Ok(())
     }
 
@@ -265,6 +343,9 @@ impl Solver {
 
     /// Advances one frame of `frame_seconds` wall time, split into substeps by the CFL plan.
     pub fn step(&mut self, frame_seconds: f32) -> StepPlan {
+        if let Some((wall, rest)) = self.wall {
+            self.container = wall.container_at(rest, self.time);
+        }
         let plan = self.params.plan(frame_seconds);
         self.run(plan.substeps, plan.dt);
         self.last_plan = plan;
@@ -287,7 +368,7 @@ impl Solver {
             &self.fluid,
             &self.container,
             self.count,
-            self.count,
+            self.capacity,
             dt,
             self.pointer,
         );

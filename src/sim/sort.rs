@@ -8,9 +8,12 @@ use super::layout::{BitonicParams, ScanParams, SortParams};
 use super::params::SortMethod;
 use crate::shaders;
 
-/// Keys in, neighbour structure out, for a fixed key count and table size.
+/// Keys in, neighbour structure out, for up to a fixed key count and a fixed table size.
 pub struct GpuSort {
+    /// Keys sorted now.
     pub count: u32,
+    /// Keys the buffers hold.
+    pub capacity: u32,
     pub table_size: u32,
     /// One key per item, `< table_size`; written by the caller (the predict pass).
     pub keys: wgpu::Buffer,
@@ -49,6 +52,7 @@ struct BitonicSort {
 }
 
 impl GpuSort {
+    /// Room for `count` keys; [`Self::set_count`] may lower the number sorted later.
     pub fn new(device: &wgpu::Device, count: u32, table_size: u32) -> Self {
         let keys = storage(device, "keys", u64::from(count) * 4);
         let order = storage(device, "order", u64::from(count) * 4);
@@ -67,6 +71,7 @@ impl GpuSort {
             CountingSort::new(device, &params, &keys, &order, &offsets, count, table_size);
         Self {
             count,
+            capacity: count,
             table_size,
             keys,
             order,
@@ -80,15 +85,27 @@ impl GpuSort {
     /// Bytes of GPU memory per item the sort holds now: keys, order, the start table, the
     /// counting sort's ranks and scan sums, and the bitonic pairs once bitonic was chosen.
     pub fn bytes_per_item(&self) -> f64 {
-        let n = f64::from(self.count);
+        let n = f64::from(self.capacity);
         let table = f64::from(self.table_size + 1) * 4.0;
         let counting = n * 4.0 + table / f64::from(SCAN_BLOCK) * 1.01;
         let bitonic = if self.bitonic.is_some() {
-            f64::from(self.count.next_power_of_two()) * 8.0
+            f64::from(self.capacity.next_power_of_two()) * 8.0
         } else {
             0.0
         };
         (n * 8.0 + table + counting + bitonic) / n
+    }
+
+    /// Sorts only the first `count` keys from now on (at most the capacity it was made with).
+    pub fn set_count(&mut self, queue: &wgpu::Queue, count: u32) {
+        self.count = count.min(self.capacity);
+        let params = SortParams {
+            count: self.count,
+            table_size: self.table_size,
+            padded: self.capacity.next_power_of_two(),
+            _pad0: 0,
+        };
+        queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
     }
 
     /// Creates the bitonic sort's buffers the first time it is chosen.
@@ -234,7 +251,7 @@ impl Scan {
 impl BitonicSort {
     fn new(device: &wgpu::Device, sort: &GpuSort) -> Self {
         let module = shaders::BITONIC_SORT.create(device);
-        let padded = sort.count.next_power_of_two();
+        let padded = sort.capacity.next_power_of_two();
         let pairs = storage(device, "bitonic pairs", u64::from(padded) * 8);
         let init = pipeline(device, &module, "init");
         let compare = pipeline(device, &module, "compare_exchange");

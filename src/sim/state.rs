@@ -62,6 +62,39 @@ impl Obstacle {
     }
 }
 
+/// A tank wall that moves back and forth, making waves: the container's max face on `axis`
+/// (0 = x, 2 = z) sits at its rest position plus `amplitude · sin(2π t / period)`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MovingWall {
+    pub axis: usize,
+    /// m.
+    pub amplitude: f32,
+    /// s.
+    pub period: f32,
+}
+
+impl MovingWall {
+    /// The container at time `t` for a tank whose rest shape is `rest`.
+    pub fn container_at(&self, rest: Aabb, t: f64) -> Aabb {
+        let phase = (std::f64::consts::TAU * t / f64::from(self.period)).sin() as f32;
+        let mut c = rest;
+        let axis = self.axis.min(2);
+        // Never closer to the opposite wall than a tenth of the tank.
+        let lowest = rest.min[axis] + 0.1 * (rest.max[axis] - rest.min[axis]);
+        c.max[axis] = (rest.max[axis] + self.amplitude * phase).max(lowest);
+        c
+    }
+
+    pub fn is_valid(&self) -> bool {
+        self.axis <= 2
+            && self.amplitude.is_finite()
+            && self.period.is_finite()
+            && self.period >= 0.05
+            && self.amplitude.abs() <= 100.0
+    }
+}
+
 /// The push/pull tool as it acts this frame: where it is and which way it acts.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pointer {

@@ -8,6 +8,7 @@ use crate::gpu::GpuContext;
 use crate::render::camera::{from_ndc, to_ndc, OrbitCamera};
 use crate::render::{Renderer, Scene, Style};
 use crate::scene::share;
+use crate::sim::emitter::Nozzles;
 use crate::sim::pick::PendingPick;
 use crate::sim::{Aabb, PassTimings, Pointer, Solver, MAX_PARTICLES};
 use glam::{Vec2, Vec3};
@@ -41,6 +42,8 @@ pub struct App {
     /// re-framed when the canvas changes shape.
     auto_framed: bool,
     pub gestures: Gestures,
+    /// The scene's emitters while they run.
+    nozzles: Nozzles,
     pick: Option<PendingPick>,
     /// The tool's finger position (CSS px) and the point it holds at that depth.
     tool: Option<(Vec2, Vec3)>,
@@ -83,19 +86,25 @@ fn default_scene() -> crate::scene::Scene {
 }
 
 /// A solver for `settings`, whose smoothing radius is relative to `spacing`, with the
-/// scene's obstacles in place.
+/// scene's obstacles, moving wall and emitters in place.
 fn build(
     ctx: &GpuContext,
     settings: &Settings,
     spacing: f32,
-) -> Result<(Solver, crate::sim::Params), String> {
+) -> Result<(Solver, crate::sim::Params, Nozzles), String> {
     let scene = settings.scene(spacing);
     let (state, params) = scene.build().map_err(|e| e.to_string())?;
-    let mut solver = Solver::new(ctx, &state, &params).map_err(|e| e.to_string())?;
+    let capacity = scene.capacity(state.len());
+    let mut solver =
+        Solver::with_capacity(ctx, &state, &params, capacity).map_err(|e| e.to_string())?;
     solver
         .set_obstacles(&scene.obstacles)
         .map_err(|e| e.to_string())?;
-    Ok((solver, params))
+    solver
+        .set_moving_wall(scene.moving_wall)
+        .map_err(|e| e.to_string())?;
+    let nozzles = Nozzles::new(&scene.emitters, state.spacing);
+    Ok((solver, params, nozzles))
 }
 
 /// The camera a scene names, with the zoom limits of the framing for its tank.
@@ -221,7 +230,7 @@ impl App {
         let camera_spec = scene.camera;
         let spacing = scene.spacing;
         let mut settings = Settings::from_scene(scene, particles, render_scale);
-        let (mut solver, params) = match build(&ctx, &settings, spacing) {
+        let (mut solver, params, nozzles) = match build(&ctx, &settings, spacing) {
             Ok(built) => built,
             Err(e) => {
                 notices.push(format!(
@@ -267,6 +276,7 @@ impl App {
             camera,
             auto_framed: camera_spec.is_none(),
             gestures: Gestures::default(),
+            nozzles,
             pick: None,
             tool: None,
             press_pull: false,
@@ -327,14 +337,24 @@ impl App {
         self.render_timings = self.renderer.timings();
         if !self.paused {
             let seconds = self.budgeted(elapsed);
-            self.solver.step(seconds as f32);
+            self.advance(seconds as f32);
             self.realtime =
                 seconds * f64::from(self.solver.params().time_scale) / elapsed.max(1e-6);
         } else if self.steps_queued > 0 {
             self.steps_queued -= 1;
-            self.solver.step(1.0 / 60.0);
+            self.advance(1.0 / 60.0);
         }
         self.draw();
+    }
+
+    /// One solver frame, then whatever the emitters add for the time it covered.
+    fn advance(&mut self, seconds: f32) {
+        let plan = self.solver.step(seconds);
+        if !self.nozzles.is_empty() {
+            let dt = f64::from(plan.dt) * f64::from(plan.substeps);
+            let (p, v) = self.nozzles.spawn(dt, self.solver.spacing());
+            self.solver.emit(&p, &v);
+        }
     }
 
     /// Wall time this frame may integrate, within the substep budget; adapts the budget to
@@ -509,9 +529,10 @@ impl App {
     /// A new solver for the current settings; `spacing` is what the smoothing radius in the
     /// settings is relative to.
     fn rebuild(&mut self, spacing: f32) -> Result<(), String> {
-        let (mut solver, params) = build(&self.ctx, &self.settings, spacing)?;
+        let (mut solver, params, nozzles) = build(&self.ctx, &self.settings, spacing)?;
         solver.set_profiling(true);
         self.solver = solver;
+        self.nozzles = nozzles;
         self.settings.params = params;
         self.limits.spacing = self.solver.spacing();
         self.tool = None;

@@ -48,7 +48,7 @@ pub fn run(args: Args) -> Result<(), String> {
         scene.particles = Some(n);
     }
     let (state, params) = scene.build().map_err(|e| e.to_string())?;
-    let (mut engine, adapter) = Engine::new(args.cpu, &state, &params)?;
+    let (mut engine, adapter) = Engine::new(args.cpu, &scene, &state, &params)?;
     eprintln!("tidepool: {} particles on {adapter}", state.len());
     let plan = params.plan(FRAME);
     let meta = json!({

@@ -1,0 +1,185 @@
+//! Emitters: nozzles that add fluid to a running simulation, layer by layer, up to the
+//! solver's capacity. Plain Rust, so the GPU solver and the CPU twin get the same particles.
+
+use glam::{Vec2, Vec3};
+use serde::{Deserialize, Serialize};
+
+/// Most emitters a scene may hold.
+pub const MAX_EMITTERS: usize = 8;
+
+/// A nozzle: a disc of `radius` at `position` facing `direction`, shooting fluid at `speed`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Emitter {
+    pub position: [f32; 3],
+    pub direction: [f32; 3],
+    /// Particles per second it adds at most.
+    pub rate: f32,
+    /// m/s.
+    pub speed: f32,
+    /// m.
+    pub radius: f32,
+}
+
+impl Emitter {
+    pub fn is_valid(&self) -> bool {
+        let finite = |v: &[f32; 3]| v.iter().all(|x| x.is_finite());
+        finite(&self.position)
+            && finite(&self.direction)
+            && Vec3::from(self.direction).length() > 1e-6
+            && self.rate.is_finite()
+            && self.rate >= 0.0
+            && self.speed.is_finite()
+            && self.speed > 0.0
+            && self.radius.is_finite()
+            && self.radius > 0.0
+    }
+
+    /// Points of one layer: the nozzle's disc on a square lattice of `spacing`.
+    fn layer(&self, spacing: f32) -> Vec<Vec3> {
+        let d = Vec3::from(self.direction).normalize_or(Vec3::NEG_Y);
+        let u = d.any_orthonormal_vector();
+        let w = d.cross(u);
+        let n = (self.radius / spacing).floor() as i32;
+        let mut out = Vec::new();
+        for i in -n..=n {
+            for j in -n..=n {
+                let offset = Vec2::new(i as f32, j as f32) * spacing;
+                if offset.length() <= self.radius {
+                    out.push(Vec3::from(self.position) + u * offset.x + w * offset.y);
+                }
+            }
+        }
+        if out.is_empty() {
+            out.push(Vec3::from(self.position));
+        }
+        out
+    }
+}
+
+/// An emitter while it runs: how many particles it owes and how far its last layer has
+/// travelled.
+#[derive(Clone, Debug)]
+pub struct Nozzle {
+    emitter: Emitter,
+    layer: Vec<Vec3>,
+    owed: f64,
+    since_layer: f64,
+}
+
+impl Nozzle {
+    pub fn new(emitter: Emitter, spacing: f32) -> Self {
+        Self {
+            layer: emitter.layer(spacing),
+            emitter,
+            owed: 0.0,
+            since_layer: f64::INFINITY,
+        }
+    }
+
+    /// Positions and velocities to add after `dt` simulated seconds: whole layers, each a
+    /// particle spacing downstream of the one before (so new fluid never lands on the last
+    /// layer), no faster than the emitter's rate.
+    pub fn spawn(&mut self, dt: f64, spacing: f32) -> (Vec<Vec3>, Vec<Vec3>) {
+        let (mut pos, mut vel) = (Vec::new(), Vec::new());
+        if !dt.is_finite() || dt <= 0.0 {
+            return (pos, vel);
+        }
+        let e = &self.emitter;
+        let d = Vec3::from(e.direction).normalize_or(Vec3::NEG_Y);
+        let per_layer = self.layer.len() as f64;
+        let interval = f64::from(spacing) / f64::from(e.speed);
+        // Bursts after a stall are capped at what one frame could emit plus a layer.
+        let most = (dt / interval).ceil() + 1.0;
+        self.owed = (self.owed + f64::from(e.rate) * dt).min(most * per_layer);
+        self.since_layer = (self.since_layer + dt).min(dt + interval);
+        while self.since_layer >= interval && self.owed >= per_layer {
+            self.since_layer -= interval;
+            self.owed -= per_layer;
+            // A layer made `since_layer` ago has travelled that far already.
+            let travelled = d * (e.speed * self.since_layer as f32);
+            for p in &self.layer {
+                pos.push(*p + travelled);
+                vel.push(d * e.speed);
+            }
+        }
+        (pos, vel)
+    }
+}
+
+/// Every emitter of a scene.
+#[derive(Clone, Debug, Default)]
+pub struct Nozzles(Vec<Nozzle>);
+
+impl Nozzles {
+    pub fn new(emitters: &[Emitter], spacing: f32) -> Self {
+        Self(emitters.iter().map(|e| Nozzle::new(*e, spacing)).collect())
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    pub fn spawn(&mut self, dt: f64, spacing: f32) -> (Vec<Vec3>, Vec<Vec3>) {
+        let (mut pos, mut vel) = (Vec::new(), Vec::new());
+        for n in &mut self.0 {
+            let (p, v) = n.spawn(dt, spacing);
+            pos.extend(p);
+            vel.extend(v);
+        }
+        (pos, vel)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fountain(rate: f32) -> Emitter {
+        Emitter {
+            position: [0.5, 0.1, 0.3],
+            direction: [0.0, 1.0, 0.0],
+            rate,
+            speed: 2.0,
+            radius: 0.03,
+        }
+    }
+
+    #[test]
+    fn emits_at_its_rate_in_whole_layers_one_spacing_apart() {
+        let spacing = 0.01;
+        let mut n = Nozzle::new(fountain(1000.0), spacing);
+        let per_layer = n.layer.len();
+        assert!(per_layer > 20, "{per_layer}");
+        let mut total = 0;
+        for _ in 0..120 {
+            let (p, v) = n.spawn(1.0 / 60.0, spacing);
+            assert_eq!(p.len() % per_layer, 0);
+            assert!(v.iter().all(|v| (v.length() - 2.0).abs() < 1e-5));
+            total += p.len();
+        }
+        // 2 s at 1000 per second, give or take a layer.
+        assert!((total as f64 - 2000.0).abs() <= per_layer as f64, "{total}");
+    }
+
+    #[test]
+    fn the_speed_limits_how_often_layers_come() {
+        let spacing = 0.01;
+        let mut n = Nozzle::new(fountain(1e6), spacing);
+        let per_layer = n.layer.len();
+        let mut total = 0;
+        for _ in 0..60 {
+            total += n.spawn(1.0 / 60.0, spacing).0.len();
+        }
+        // 1 s at 2 m/s: 200 layers of one spacing each.
+        let layers = total / per_layer;
+        assert!((199..=201).contains(&layers), "{layers} layers");
+    }
+
+    #[test]
+    fn nonsense_time_steps_add_nothing() {
+        let mut n = Nozzle::new(fountain(1000.0), 0.01);
+        assert!(n.spawn(f64::NAN, 0.01).0.is_empty());
+        assert!(n.spawn(-1.0, 0.01).0.is_empty());
+    }
+}

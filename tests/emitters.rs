@@ -1,0 +1,105 @@
+//! Emitters add particles at their rate until the budget and then stop, the same in the GPU
+//! solver and the CPU twin; a moving wall makes waves and keeps the fluid inside.
+
+mod common;
+
+use tidepool::scene::preset;
+use tidepool::sim::emitter::Nozzles;
+use tidepool::sim::{CpuSolver, Solver};
+
+#[test]
+fn an_emitter_fills_to_the_budget_and_stops() {
+    let ctx = common::gpu();
+    // The fountain preset shrunk to a small basin, so both solvers run it quickly.
+    let mut scene = preset("fountain").unwrap();
+    scene.container.max = [0.3, 0.8, 0.3];
+    scene.fluid[0].max = [0.3, 0.03, 0.3];
+    scene.emitters[0].position = [0.15, 0.06, 0.15];
+    scene.emitters[0].rate = 1000.0;
+    let rate = scene.emitters[0].rate;
+    let (state, params) = scene.build().unwrap();
+    let start = state.len();
+    // Room for 0.8 s of emission.
+    scene.particles = Some((start as f32 + 0.8 * rate) as u32);
+    let capacity = scene.capacity(start);
+    let mut gpu = Solver::with_capacity(&ctx, &state, &params, capacity).unwrap();
+    let mut cpu = CpuSolver::with_capacity(&state, &params, capacity).unwrap();
+    let mut nozzles = Nozzles::new(&scene.emitters, state.spacing);
+    let mut t = 0.0f64;
+    let mut full_at = None;
+    let mut top = 0.0f32;
+    for frame in 0..70 {
+        let plan = gpu.step(1.0 / 60.0);
+        cpu.step(1.0 / 60.0);
+        let dt = f64::from(plan.dt) * f64::from(plan.substeps);
+        t += dt;
+        let (p, v) = nozzles.spawn(dt, state.spacing);
+        let added = gpu.emit(&p, &v);
+        assert_eq!(cpu.emit(&p, &v), added);
+        assert_eq!(gpu.particle_count(), cpu.particle_count());
+        let emitted = gpu.particle_count() as usize - start;
+        if frame == 40 {
+            let s = pollster::block_on(gpu.read_state()).unwrap();
+            top = s.particles.iter().map(|p| p.position.y).fold(0.0, f32::max);
+        }
+        if full_at.is_none() {
+            if gpu.particle_count() as usize == capacity {
+                full_at = Some(t);
+            } else {
+                // At its rate, give or take a layer of the nozzle (about 40 particles).
+                let expected = f64::from(rate) * t;
+                assert!(
+                    (emitted as f64 - expected).abs() < 60.0,
+                    "frame {frame}: {emitted} emitted after {t:.3} s, expected {expected:.0}"
+                );
+            }
+        }
+    }
+    let full_at = full_at.expect("the budget was never reached");
+    assert!((full_at - 0.8).abs() < 0.1, "full after {full_at:.2} s");
+    assert_eq!(gpu.particle_count() as usize, capacity);
+    assert!(gpu.emit(&[glam::Vec3::ONE], &[glam::Vec3::ZERO]) == 0);
+    // While it ran, the jet rose well above the basin's 3 cm.
+    assert!(top > 0.2, "the fountain reached only {top} m");
+    let s = pollster::block_on(gpu.read_state()).unwrap();
+    assert_eq!(s.particles.len(), capacity);
+    assert!(s.particles.iter().all(|p| p.position.is_finite()));
+    let mut ids: Vec<u32> = s.particles.iter().map(|p| p.id).collect();
+    ids.sort_unstable();
+    assert!(
+        ids.iter().enumerate().all(|(i, id)| *id as usize == i),
+        "ids are not 0..n"
+    );
+}
+
+#[test]
+fn a_moving_wall_makes_waves_and_keeps_the_water_in() {
+    let ctx = common::gpu();
+    let mut scene = preset("wave-tank").unwrap();
+    scene.particles = Some(2500);
+    let (state, params) = scene.build().unwrap();
+    let mut gpu = Solver::new(&ctx, &state, &params).unwrap();
+    gpu.set_moving_wall(scene.moving_wall).unwrap();
+    let rest = state.container;
+    let mut widths = Vec::new();
+    for _ in 0..60 {
+        gpu.step(1.0 / 60.0);
+        widths.push(gpu.container().max.x);
+    }
+    let (lo, hi) = widths
+        .iter()
+        .fold((f32::MAX, f32::MIN), |(a, b), w| (a.min(*w), b.max(*w)));
+    assert!(hi - lo > 0.15, "the wall moved only between {lo} and {hi}");
+    let s = pollster::block_on(gpu.read_state()).unwrap();
+    let c = gpu.container();
+    assert!(s.particles.iter().all(|p| c.contains(p.position)));
+    gpu.set_moving_wall(None).unwrap();
+    assert_eq!(gpu.container(), rest);
+    assert!(gpu
+        .set_moving_wall(Some(tidepool::sim::MovingWall {
+            axis: 7,
+            amplitude: 1.0,
+            period: 1.0
+        }))
+        .is_err());
+}
