@@ -126,3 +126,52 @@ test('embedded in an iframe on another origin, it renders and pauses when scroll
   assert.equal(await frame.evaluate(() => window.tidepool.isPaused()), true);
   assert.deepEqual(errors, []);
 });
+
+test('the builder adds an obstacle by touch, drags it, and Share round-trips it', TIMEOUT, async (t) => {
+  const context = await browser.newContext({ viewport: { width: 1100, height: 700 }, hasTouch: true });
+  t.after(() => context.close());
+  const page = await context.newPage();
+  const errors = watchErrors(page);
+  assert.equal(await openApp(page, server.url, '?scene=pool&particles=800'), 'running');
+  await page.locator('#tp-edit').tap();
+  assert.equal(await page.evaluate(() => window.tidepool.isPaused()), true);
+  await page.locator('[data-add="sphere"]').tap();
+  const added = JSON.parse(await page.evaluate(() => window.tidepool.exportScene())).obstacles;
+  assert.equal(added.length, 1);
+  assert.equal(added[0].kind, 'sphere');
+
+  // Drag the rock's move handle with a real touch, 60 px to the right.
+  const handle = page.locator('.tp-handle[data-list="obstacles"][data-mode="move"]');
+  const box = await handle.boundingBox();
+  const [x, y] = [box.x + box.width / 2, box.y + box.height / 2];
+  const cdp = await context.newCDPSession(page);
+  const touch = (type, points) => cdp.send('Input.dispatchTouchEvent', {
+    type, touchPoints: points.map(([px, py], id) => ({ x: px, y: py, id })),
+  });
+  await touch('touchStart', [[x, y]]);
+  for (let i = 1; i <= 6; i++) await touch('touchMove', [[x + 10 * i, y]]);
+  await touch('touchEnd', []);
+  const moved = JSON.parse(await page.evaluate(() => window.tidepool.exportScene())).obstacles[0];
+  const dx = Math.hypot(moved.centre[0] - added[0].centre[0], moved.centre[2] - added[0].centre[2]);
+  assert.ok(dx > 0.02, `the rock moved ${dx} m`);
+  assert.equal(moved.centre[1], added[0].centre[1], 'a floor drag keeps the height');
+
+  await page.screenshot({ path: path.join(ensureArtifacts(), 'browser-builder.png') });
+  // Undo puts it back; redo moves it again.
+  await page.locator('#tp-undo').tap();
+  assert.deepEqual(JSON.parse(await page.evaluate(() => window.tidepool.exportScene())).obstacles[0].centre, added[0].centre);
+  await page.locator('#tp-redo').tap();
+  assert.deepEqual(JSON.parse(await page.evaluate(() => window.tidepool.exportScene())).obstacles[0].centre, moved.centre);
+  // Its numbers are in the list too.
+  assert.equal(Number(await page.getByLabel('Rock 1 radius m').inputValue()), moved.radius);
+
+  await page.locator('#tp-play').tap();
+  assert.equal(await page.evaluate(() => window.tidepool.isPaused()), false);
+  const share = await page.evaluate(() => window.tidepool.shareString());
+  const other = await context.newPage();
+  assert.equal(await openApp(other, server.url, `?s=${share}`), 'running');
+  const restored = JSON.parse(await other.evaluate(() => window.tidepool.exportScene())).obstacles;
+  assert.deepEqual(restored, [moved]);
+  await waitFrames(other, 1);
+  assert.deepEqual(errors, []);
+});
