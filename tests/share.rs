@@ -260,3 +260,21 @@ fn scene_files_read_like_links() {
     );
     assert!(within_limits(&d.scene));
 }
+
+#[test]
+fn a_link_in_an_older_format_still_opens() {
+    // Format 1 knew only the tank, fluid boxes, spacing, particle count and parameters.
+    let v1 = r#"{"name":"old tank","container":{"min":[0,0,0],"max":[1,0.5,0.3]},"fluid":[{"min":[0,0,0],"max":[0.3,0.4,0.3]}],"spacing":0.015,"params":{"smoothing_radius":0.03,"viscosity":3}}"#;
+    use base64::Engine;
+    let packed = miniz_oxide::deflate::compress_to_vec(v1.as_bytes(), 9);
+    let link = format!(
+        "1.{}",
+        base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(packed)
+    );
+    let d = decode(&link);
+    assert!(d.changes.is_empty(), "{:?}", d.changes);
+    assert_eq!(d.scene.name, "old tank");
+    assert_eq!(d.scene.params.viscosity, 3.0);
+    assert!(d.scene.obstacles.is_empty() && d.scene.emitters.is_empty());
+    assert!(d.scene.build().is_ok());
+}
