@@ -103,10 +103,10 @@ pub fn preset(name: &str) -> Option<Scene> {
         },
         // A jet from the floor of a shallow basin, filling it up to the particle budget.
         "fountain" => Scene {
-            container: tank([0.9, 1.0, 0.6]),
-            fluid: vec![water([0.0; 3], [0.9, 0.05, 0.6])],
+            container: tank([0.6, 1.0, 0.4]),
+            fluid: vec![water([0.0; 3], [0.6, 0.03, 0.4])],
             emitters: vec![Emitter {
-                position: [0.45, 0.08, 0.3],
+                position: [0.3, 0.06, 0.2],
                 direction: [0.0, 1.0, 0.05],
                 rate: 3000.0,
                 speed: 3.0,
