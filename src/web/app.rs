@@ -81,10 +81,6 @@ pub struct Options {
     pub link: Option<String>,
 }
 
-fn default_scene() -> crate::scene::Scene {
-    crate::scene::preset(crate::scene::PRESETS[0]).expect("the default preset exists")
-}
-
 /// A solver for `settings`, whose smoothing radius is relative to `spacing`, with the
 /// scene's obstacles, moving wall and emitters in place.
 fn build(
@@ -210,9 +206,9 @@ impl App {
                 notices.push(format!(
                     "There is no scene called \"{shown}\"; showing the dam break."
                 ));
-                default_scene()
+                share::fallback()
             }),
-            (None, None) => default_scene(),
+            (None, None) => share::fallback(),
         };
         // A link's own budget, within what this device runs, unless the page asked for one.
         let cap = (default_particles * BUDGET_CAP_FACTOR).min(max_particles);
@@ -236,8 +232,8 @@ impl App {
                 notices.push(format!(
                     "The scene could not be built ({e}); showing the dam break."
                 ));
-                settings = Settings::from_scene(default_scene(), particles, render_scale);
-                build(&ctx, &settings, default_scene().spacing)?
+                settings = Settings::from_scene(share::fallback(), particles, render_scale);
+                build(&ctx, &settings, share::fallback().spacing)?
             }
         };
         settings.params = params;
