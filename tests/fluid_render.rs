@@ -2,12 +2,13 @@
 //! the floor, through the whole chain, read back and checked for coverage and smoothness.
 
 mod common;
+#[path = "common/offscreen.rs"]
+mod offscreen;
 
 use glam::{Vec2, Vec3, Vec4};
 use tidepool::render::camera::{to_ndc, OrbitCamera};
 use tidepool::render::fluid::style::{DebugView, Filter};
 use tidepool::render::{RenderMode, Renderer, Scene};
-use tidepool::sim::gpu_util::read_buffer;
 use tidepool::sim::Aabb;
 
 const W: u32 = 256;
@@ -60,35 +61,6 @@ fn half(bits: u16) -> f32 {
     }
 }
 
-fn read_texture<T: bytemuck::Pod>(
-    ctx: &tidepool::gpu::GpuContext,
-    texture: &wgpu::Texture,
-    bytes_per_texel: u32,
-) -> Vec<T> {
-    let (w, h) = (texture.width(), texture.height());
-    let buffer = tidepool::sim::gpu_util::storage(
-        &ctx.device,
-        "readback",
-        u64::from(w * h * bytes_per_texel),
-    );
-    let mut encoder = ctx.device.create_command_encoder(&Default::default());
-    encoder.copy_texture_to_buffer(
-        texture.as_image_copy(),
-        wgpu::TexelCopyBufferInfo {
-            buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(w * bytes_per_texel),
-                rows_per_image: Some(h),
-            },
-        },
-        texture.size(),
-    );
-    ctx.queue.submit([encoder.finish()]);
-    let elems = (w * h * bytes_per_texel) as usize / std::mem::size_of::<T>();
-    pollster::block_on(read_buffer(&ctx.device, &ctx.queue, &buffer, elems)).unwrap()
-}
-
 fn render(filter: Filter, iterations: u32, debug: DebugView) -> Frame {
     let ctx = common::gpu();
     let particles = ball();
@@ -102,21 +74,7 @@ fn render(filter: Filter, iterations: u32, debug: DebugView) -> Frame {
             })
     };
     let format = wgpu::TextureFormat::Rgba8UnormSrgb;
-    let target = ctx.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("offscreen"),
-        size: wgpu::Extent3d {
-            width: W,
-            height: H,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
-    let view = target.create_view(&Default::default());
+    let (target, view) = offscreen::target(&ctx, (W, H), format);
     let mut renderer = Renderer::new(&ctx.device, &ctx.queue, format, ctx.timestamps);
     renderer.set_profiling(true);
     renderer.style.mode = RenderMode::ScreenSpace;
@@ -150,10 +108,10 @@ fn render(filter: Filter, iterations: u32, debug: DebugView) -> Frame {
         assert!(t.stages.iter().all(|(_, ms)| ms.is_finite() && *ms >= 0.0));
     }
     let targets = renderer.fluid_surface().unwrap().targets().unwrap();
-    let normals: Vec<u16> = read_texture(&ctx, &targets.normals.texture, 8);
+    let normals: Vec<u16> = offscreen::read_texture(&ctx, &targets.normals.texture, 8);
     Frame {
-        colour: read_texture(&ctx, &target, 4),
-        depth: read_texture(&ctx, &targets.smoothed.texture, 4),
+        colour: offscreen::read_texture(&ctx, &target, 4),
+        depth: offscreen::read_texture(&ctx, &targets.smoothed.texture, 4),
         normals: normals
             .chunks(4)
             .map(|c| Vec3::new(half(c[0]), half(c[1]), half(c[2])))
@@ -176,16 +134,7 @@ fn miss_distances() -> Vec<f32> {
 }
 
 fn save(name: &str, pixels: &[[u8; 4]]) {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("artifacts");
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = std::fs::File::create(dir.join(name)).unwrap();
-    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), W, H);
-    enc.set_color(png::ColorType::Rgba);
-    enc.set_depth(png::BitDepth::Eight);
-    enc.write_header()
-        .unwrap()
-        .write_image_data(bytemuck::cast_slice(pixels))
-        .unwrap();
+    offscreen::save_png(name, (W, H), pixels);
 }
 
 /// Mean angle, degrees, between the normals of horizontally and vertically neighbouring

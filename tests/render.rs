@@ -2,12 +2,13 @@
 //! camera's CPU projection of the same particles.
 
 mod common;
+#[path = "common/offscreen.rs"]
+mod offscreen;
 
 use glam::{Vec2, Vec3};
 use tidepool::render::camera::{from_ndc, OrbitCamera};
 use tidepool::render::{RenderMode, Renderer, Scene, BACKGROUND};
 use tidepool::scene::preset;
-use tidepool::sim::gpu_util::read_buffer;
 use tidepool::sim::Solver;
 
 const W: u32 = 320;
@@ -29,21 +30,7 @@ fn render_scene(
     let mut solver = Solver::new(&ctx, &state, &params).unwrap();
     solver.set_obstacles(&scene.obstacles).unwrap();
     let camera = OrbitCamera::framing(state.container, W as f32 / H as f32);
-    let target = ctx.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("offscreen"),
-        size: wgpu::Extent3d {
-            width: W,
-            height: H,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
-    let view = target.create_view(&Default::default());
+    let (target, view) = offscreen::target(&ctx, (W, H), format);
     let mut renderer = Renderer::new(&ctx.device, &ctx.queue, format, false);
     renderer.style.mode = mode;
     let (pos, vel) = solver.current_buffers();
@@ -64,22 +51,8 @@ fn render_scene(
             obstacles: solver.obstacles(),
         },
     );
-    let out = tidepool::sim::gpu_util::storage(&ctx.device, "pixels", u64::from(W * H * 4));
-    encoder.copy_texture_to_buffer(
-        target.as_image_copy(),
-        wgpu::TexelCopyBufferInfo {
-            buffer: &out,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(W * 4),
-                rows_per_image: Some(H),
-            },
-        },
-        target.size(),
-    );
     ctx.queue.submit([encoder.finish()]);
-    let mut pixels: Vec<[u8; 4]> =
-        pollster::block_on(read_buffer(&ctx.device, &ctx.queue, &out, (W * H) as usize)).unwrap();
+    let mut pixels: Vec<[u8; 4]> = offscreen::read_texture(&ctx, &target, 4);
     if format == wgpu::TextureFormat::Bgra8Unorm {
         for p in &mut pixels {
             p.swap(0, 2);
@@ -88,18 +61,8 @@ fn render_scene(
     (pixels, camera, state.positions)
 }
 
-/// Writes the image under `artifacts/` for a person to look at.
 fn save(name: &str, pixels: &[[u8; 4]]) {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("artifacts");
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = std::fs::File::create(dir.join(name)).unwrap();
-    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), W, H);
-    enc.set_color(png::ColorType::Rgba);
-    enc.set_depth(png::BitDepth::Eight);
-    enc.write_header()
-        .unwrap()
-        .write_image_data(bytemuck::cast_slice(pixels))
-        .unwrap();
+    offscreen::save_png(name, (W, H), pixels);
 }
 
 fn is_fluid(p: [u8; 4]) -> bool {

@@ -1,0 +1,67 @@
+//! Shared by the offscreen render tests: a colour target, reading a texture back, and
+//! writing an image under `artifacts/` for a person to look at.
+
+use tidepool::gpu::GpuContext;
+use tidepool::sim::gpu_util::{read_buffer, storage};
+
+pub fn target(
+    ctx: &GpuContext,
+    (width, height): (u32, u32),
+    format: wgpu::TextureFormat,
+) -> (wgpu::Texture, wgpu::TextureView) {
+    let texture = ctx.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("offscreen"),
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let view = texture.create_view(&Default::default());
+    (texture, view)
+}
+
+/// Every texel of `texture` (rows must be a multiple of 256 bytes), as `T`s.
+pub fn read_texture<T: bytemuck::Pod>(
+    ctx: &GpuContext,
+    texture: &wgpu::Texture,
+    bytes_per_texel: u32,
+) -> Vec<T> {
+    let (w, h) = (texture.width(), texture.height());
+    let buffer = storage(&ctx.device, "readback", u64::from(w * h * bytes_per_texel));
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(w * bytes_per_texel),
+                rows_per_image: Some(h),
+            },
+        },
+        texture.size(),
+    );
+    ctx.queue.submit([encoder.finish()]);
+    let elems = (w * h * bytes_per_texel) as usize / std::mem::size_of::<T>();
+    pollster::block_on(read_buffer(&ctx.device, &ctx.queue, &buffer, elems)).unwrap()
+}
+
+pub fn save_png(name: &str, (width, height): (u32, u32), pixels: &[[u8; 4]]) {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("artifacts");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = std::fs::File::create(dir.join(name)).unwrap();
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), width, height);
+    enc.set_color(png::ColorType::Rgba);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.write_header()
+        .unwrap()
+        .write_image_data(bytemuck::cast_slice(pixels))
+        .unwrap();
+}
