@@ -1,28 +1,16 @@
 // End-to-end tests of the built app (dist/) in headless Chromium with SwiftShader WebGPU.
 // Every wait is on a condition, never a fixed sleep.
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import { PNG } from 'pngjs';
 import {
-  serve, launch, watchErrors, openApp, waitFrames, readParticles, ensureArtifacts, PHONE,
+  launch, watchErrors, openApp, waitFrames, readParticles, ensureArtifacts, PHONE, TIMEOUT, sharedBrowser,
 } from './harness.mjs';
 
-const TIMEOUT = { timeout: 300_000 };
-let server;
-let browser;
-
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const env = sharedBrowser();
 
 // How many particles lie within `radius` of `centre`, and the fastest of them, m/s.
 function under({ positions, velocities }, centre, radius) {
@@ -38,11 +26,11 @@ function under({ positions, velocities }, centre, radius) {
 }
 
 test('the page loads without errors and the simulation advances', TIMEOUT, async (t) => {
-  const context = await browser.newContext({ viewport: { width: 960, height: 640 } });
+  const context = await env.browser.newContext({ viewport: { width: 960, height: 640 } });
   t.after(() => context.close());
   const page = await context.newPage();
   const errors = watchErrors(page);
-  assert.equal(await openApp(page, server.url, '?particles=1500'), 'running');
+  assert.equal(await openApp(page, env.server.url, '?particles=1500'), 'running');
   const n = await page.evaluate(() => window.tidepool.particleCount());
   assert.ok(n > 1000 && n < 2000, `${n} particles`);
   const a = await readParticles(page);
@@ -77,11 +65,11 @@ test('the page loads without errors and the simulation advances', TIMEOUT, async
 });
 
 test('a panel slider sets the parameter; bad API values throw and the app runs on', TIMEOUT, async (t) => {
-  const context = await browser.newContext({ viewport: { width: 1200, height: 800 } });
+  const context = await env.browser.newContext({ viewport: { width: 1200, height: 800 } });
   t.after(() => context.close());
   const page = await context.newPage();
   const errors = watchErrors(page);
-  assert.equal(await openApp(page, server.url, '?particles=1000'), 'running');
+  assert.equal(await openApp(page, env.server.url, '?particles=1000'), 'running');
   await page.locator('#tp-p-viscosity').fill('7.5');
   assert.equal(await page.evaluate(() => window.tidepool.params().viscosity), 7.5);
   await page.getByLabel('Viscosity value', { exact: true }).fill('3.25');
@@ -119,11 +107,11 @@ test('a panel slider sets the parameter; bad API values throw and the app runs o
 });
 
 test('on a phone, a touch drag pushes the water and a pinch zooms', TIMEOUT, async (t) => {
-  const context = await browser.newContext(PHONE);
+  const context = await env.browser.newContext(PHONE);
   t.after(() => context.close());
   const page = await context.newPage();
   const errors = watchErrors(page);
-  assert.equal(await openApp(page, server.url, '?scene=pool&particles=1500'), 'running');
+  assert.equal(await openApp(page, env.server.url, '?scene=pool&particles=1500'), 'running');
   await waitFrames(page, 4);
   const cdp = await context.newCDPSession(page);
   const touch = (type, points) => cdp.send('Input.dispatchTouchEvent', {
@@ -179,10 +167,10 @@ test('on a phone, a touch drag pushes the water and a pinch zooms', TIMEOUT, asy
 });
 
 test('on a phone the panel is a collapsible sheet and the canvas stays visible', TIMEOUT, async (t) => {
-  const context = await browser.newContext(PHONE);
+  const context = await env.browser.newContext(PHONE);
   t.after(() => context.close());
   const page = await context.newPage();
-  assert.equal(await openApp(page, server.url, '?particles=800'), 'running');
+  assert.equal(await openApp(page, env.server.url, '?particles=800'), 'running');
   const toggle = page.locator('#tp-panel-toggle');
   const body = page.locator('#tp-panel-body');
   await toggle.waitFor();
@@ -219,10 +207,10 @@ test('on a phone the panel is a collapsible sheet and the canvas stays visible',
 });
 
 test('the keyboard pauses, steps and hides the panel', TIMEOUT, async (t) => {
-  const context = await browser.newContext({ viewport: { width: 1000, height: 700 } });
+  const context = await env.browser.newContext({ viewport: { width: 1000, height: 700 } });
   t.after(() => context.close());
   const page = await context.newPage();
-  assert.equal(await openApp(page, server.url, '?particles=600'), 'running');
+  assert.equal(await openApp(page, env.server.url, '?particles=600'), 'running');
   await page.locator('#tp-canvas').click({ position: { x: 20, y: 20 } });
   await page.keyboard.press('Space');
   assert.equal(await page.evaluate(() => window.tidepool.isPaused()), true);
@@ -241,7 +229,7 @@ test('without WebGPU the page says so and names browsers that have it', TIMEOUT,
   t.after(() => plain.close());
   const page = await plain.newPage();
   const errors = watchErrors(page);
-  assert.equal(await openApp(page, server.url), 'no-webgpu');
+  assert.equal(await openApp(page, env.server.url), 'no-webgpu');
   const notice = page.locator('#tp-no-webgpu');
   assert.equal(await notice.isVisible(), true);
   const text = await notice.innerText();
@@ -252,11 +240,11 @@ test('without WebGPU the page says so and names browsers that have it', TIMEOUT,
 });
 
 test('screen-space water and every debug view render without errors', TIMEOUT, async (t) => {
-  const context = await browser.newContext({ viewport: { width: 900, height: 600 } });
+  const context = await env.browser.newContext({ viewport: { width: 900, height: 600 } });
   t.after(() => context.close());
   const page = await context.newPage();
   const errors = watchErrors(page);
-  assert.equal(await openApp(page, server.url, '?particles=1500'), 'running');
+  assert.equal(await openApp(page, env.server.url, '?particles=1500'), 'running');
   assert.equal(await page.evaluate(() => window.tidepool.params().render_mode), 'screen-space');
   const dir = ensureArtifacts();
   const shots = new Map();

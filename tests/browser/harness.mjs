@@ -4,6 +4,7 @@
 import http from 'node:http';
 import fs from 'node:fs';
 import path from 'node:path';
+import { before, after } from 'node:test';
 import { chromium } from 'playwright-core';
 
 export const ROOT = path.resolve(import.meta.dirname, '../..');
@@ -70,6 +71,24 @@ export async function launch({ webgpu = true } = {}) {
     headless: true,
     args: [...COMMON_FLAGS, ...(webgpu ? WEBGPU_FLAGS : [])],
   });
+}
+
+// Per-test limit: SwiftShader is slow.
+export const TIMEOUT = { timeout: 300_000 };
+
+// One static server and one WebGPU browser for a test file, closed when it ends. The
+// returned object's `server` and `browser` are set once the file's tests start.
+export function sharedBrowser() {
+  const env = {};
+  before(async () => {
+    env.server = await serve();
+    env.browser = await launch();
+  });
+  after(async () => {
+    await env.browser?.close();
+    await env.server?.close();
+  });
+  return env;
 }
 
 export const PHONE = {

@@ -1,32 +1,20 @@
 // Share links, hostile links and embed mode, end to end in headless Chromium.
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import http from 'node:http';
 import path from 'node:path';
-import { serve, launch, watchErrors, openApp, waitFrames, ensureArtifacts } from './harness.mjs';
+import { watchErrors, openApp, waitFrames, ensureArtifacts, TIMEOUT, sharedBrowser } from './harness.mjs';
 
-const TIMEOUT = { timeout: 300_000 };
-let server;
-let browser;
-
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const env = sharedBrowser();
 
 test('a share link restores the scene, its parameters and its camera', TIMEOUT, async (t) => {
-  const context = await browser.newContext({ viewport: { width: 1100, height: 700 } });
+  const context = await env.browser.newContext({ viewport: { width: 1100, height: 700 } });
   t.after(() => context.close());
   const page = await context.newPage();
   const errors = watchErrors(page);
-  assert.equal(await openApp(page, server.url, '?scene=obstacle-course&particles=1200'), 'running');
+  assert.equal(await openApp(page, env.server.url, '?scene=obstacle-course&particles=1200'), 'running');
   await page.evaluate(() => {
     window.tidepool.setParam('viscosity', 4.5);
     window.tidepool.setParam('colormap', 'magma');
@@ -37,7 +25,7 @@ test('a share link restores the scene, its parameters and its camera', TIMEOUT, 
 
   const other = await context.newPage();
   const otherErrors = watchErrors(other);
-  assert.equal(await openApp(other, server.url, `?s=${share}`), 'running');
+  assert.equal(await openApp(other, env.server.url, `?s=${share}`), 'running');
   const restored = JSON.parse(await other.evaluate(() => window.tidepool.exportScene()));
   assert.deepEqual(restored.obstacles, original.obstacles);
   assert.deepEqual(restored.fluid, original.fluid);
@@ -53,12 +41,12 @@ test('a share link restores the scene, its parameters and its camera', TIMEOUT, 
 });
 
 test('a hostile link shows a notice and the app runs', TIMEOUT, async (t) => {
-  const context = await browser.newContext({ viewport: { width: 900, height: 600 } });
+  const context = await env.browser.newContext({ viewport: { width: 900, height: 600 } });
   t.after(() => context.close());
   const page = await context.newPage();
   const errors = watchErrors(page);
   const hostile = encodeURIComponent('2.<img src=x onerror=alert(1)>');
-  assert.equal(await openApp(page, server.url, `?s=${hostile}&particles=800`), 'running');
+  assert.equal(await openApp(page, env.server.url, `?s=${hostile}&particles=800`), 'running');
   const toast = page.locator('#tp-toast');
   await toast.waitFor({ state: 'visible' });
   assert.match(await toast.innerText(), /damaged/);
@@ -80,14 +68,14 @@ test('a hostile link shows a notice and the app runs', TIMEOUT, async (t) => {
 
 test('embedded in an iframe on another origin, it renders and pauses when scrolled away', TIMEOUT, async (t) => {
   const share = await (async () => {
-    const context = await browser.newContext();
+    const context = await env.browser.newContext();
     const page = await context.newPage();
-    await openApp(page, server.url, '?scene=drop&particles=600');
+    await openApp(page, env.server.url, '?scene=drop&particles=600');
     const s = await page.evaluate(() => window.tidepool.shareString());
     await context.close();
     return s;
   })();
-  const src = `${server.url}?embed&particles=600&s=${share}`;
+  const src = `${env.server.url}?embed&particles=600&s=${share}`;
   const host = http.createServer((req, res) => {
     res.writeHead(200, { 'content-type': 'text/html; charset=utf-8' });
     res.end(`<!doctype html><title>docs</title><h1>Docs page</h1>
@@ -96,7 +84,7 @@ test('embedded in an iframe on another origin, it renders and pauses when scroll
   });
   await new Promise((r) => host.listen(0, '127.0.0.1', r));
   t.after(() => new Promise((r) => host.close(r)));
-  const context = await browser.newContext({ viewport: { width: 800, height: 600 } });
+  const context = await env.browser.newContext({ viewport: { width: 800, height: 600 } });
   t.after(() => context.close());
   const page = await context.newPage();
   const errors = watchErrors(page);
@@ -128,11 +116,11 @@ test('embedded in an iframe on another origin, it renders and pauses when scroll
 });
 
 test('the builder adds an obstacle by touch, drags it, and Share round-trips it', TIMEOUT, async (t) => {
-  const context = await browser.newContext({ viewport: { width: 1100, height: 700 }, hasTouch: true });
+  const context = await env.browser.newContext({ viewport: { width: 1100, height: 700 }, hasTouch: true });
   t.after(() => context.close());
   const page = await context.newPage();
   const errors = watchErrors(page);
-  assert.equal(await openApp(page, server.url, '?scene=pool&particles=800'), 'running');
+  assert.equal(await openApp(page, env.server.url, '?scene=pool&particles=800'), 'running');
   await page.locator('#tp-edit').tap();
   assert.equal(await page.evaluate(() => window.tidepool.isPaused()), true);
   await page.locator('[data-add="sphere"]').tap();
@@ -169,7 +157,7 @@ test('the builder adds an obstacle by touch, drags it, and Share round-trips it'
   assert.equal(await page.evaluate(() => window.tidepool.isPaused()), false);
   const share = await page.evaluate(() => window.tidepool.shareString());
   const other = await context.newPage();
-  assert.equal(await openApp(other, server.url, `?s=${share}`), 'running');
+  assert.equal(await openApp(other, env.server.url, `?s=${share}`), 'running');
   const restored = JSON.parse(await other.evaluate(() => window.tidepool.exportScene())).obstacles;
   assert.deepEqual(restored, [moved]);
   await waitFrames(other, 1);
