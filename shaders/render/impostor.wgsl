@@ -18,6 +18,20 @@ fn impostor_point(c: vec3<f32>, corner: vec2<f32>, r: f32) -> vec3<f32> {
     return c + vec3<f32>(corner * r * QUAD_SCALE, 0.0) + normalize(-c) * r;
 }
 
+// The quad corner `v` of the impostor for a particle at world position `world`, in clip and
+// view space, with the sphere's view-space centre. Needs the view uniforms.
+struct ImpostorQuad {
+    clip: vec4<f32>,
+    on_quad: vec3<f32>,
+    centre: vec3<f32>,
+}
+
+fn impostor_quad(world: vec3<f32>, v: u32) -> ImpostorQuad {
+    let c = (view.view * vec4<f32>(world, 1.0)).xyz;
+    let q = impostor_point(c, impostor_corner(v), view.particle_radius);
+    return ImpostorQuad(view.proj * vec4<f32>(q, 1.0), q, c);
+}
+
 // For the ray from the eye along unit `dir`: the distance to the sphere's near side and the
 // chord length through it, or a negative chord when the ray misses.
 fn sphere_hit(dir: vec3<f32>, c: vec3<f32>, r: f32) -> vec2<f32> {

@@ -14,14 +14,9 @@ struct Impostor {
 
 @vertex
 fn vs_main(@builtin(vertex_index) v: u32, @builtin(instance_index) i: u32) -> Impostor {
-    let c = (view.view * vec4<f32>(pos[i].xyz, 1.0)).xyz;
-    let q = impostor_point(c, impostor_corner(v), view.particle_radius);
-    var out: Impostor;
-    out.clip = view.proj * vec4<f32>(q, 1.0);
-    out.on_quad = q;
-    out.centre = c;
-    out.colour = colormap(length(vel[i].xyz) / view.speed_range);
-    return out;
+    let quad = impostor_quad(pos[i].xyz, v);
+    let colour = colormap(length(vel[i].xyz) / view.speed_range);
+    return Impostor(quad.clip, quad.on_quad, quad.centre, colour);
 }
 
 struct Shaded {

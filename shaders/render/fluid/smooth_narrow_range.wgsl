@@ -12,8 +12,7 @@ fn fs_main(in: FullScreen) -> @location(0) f32 {
         return 0.0;
     }
     let radius = filter_pixels(zc);
-    let sigma = max(f32(radius) * 0.5, 0.5);
-    let inv_two_sigma2 = 1.0 / (2.0 * sigma * sigma);
+    let inv_two_sigma2 = spatial_falloff(radius);
     let far_edge = zc + fluid.depth_range;
     let near_edge = zc - fluid.depth_range;
     var sum = 0.0;

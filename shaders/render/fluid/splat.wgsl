@@ -11,13 +11,8 @@ struct Splat {
 
 @vertex
 fn vs_main(@builtin(vertex_index) v: u32, @builtin(instance_index) i: u32) -> Splat {
-    let c = (view.view * vec4<f32>(pos[i].xyz, 1.0)).xyz;
-    let q = impostor_point(c, impostor_corner(v), view.particle_radius);
-    var out: Splat;
-    out.clip = view.proj * vec4<f32>(q, 1.0);
-    out.on_quad = q;
-    out.centre = c;
-    return out;
+    let quad = impostor_quad(pos[i].xyz, v);
+    return Splat(quad.clip, quad.on_quad, quad.centre);
 }
 
 struct DepthOut {
