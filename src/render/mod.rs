@@ -92,6 +92,8 @@ pub struct Renderer {
     format: wgpu::TextureFormat,
     uniforms: wgpu::Buffer,
     obstacle_block: wgpu::Buffer,
+    /// What `obstacle_block` holds.
+    drawn_obstacles: Vec<crate::sim::Obstacle>,
     particles: ParticleView,
     environment: Environment,
     /// Made on first use of the screen-space mode.
@@ -152,6 +154,33 @@ fn render_pipeline(
     })
 }
 
+/// A 2D texture of at least 1×1 pixels and its default view: render targets here, offscreen
+/// targets in the CLI and tests.
+pub fn texture(
+    device: &wgpu::Device,
+    label: &str,
+    (width, height): (u32, u32),
+    format: wgpu::TextureFormat,
+    usage: wgpu::TextureUsages,
+) -> (wgpu::Texture, wgpu::TextureView) {
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width: width.max(1),
+            height: height.max(1),
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage,
+        view_formats: &[],
+    });
+    let view = texture.create_view(&Default::default());
+    (texture, view)
+}
+
 fn uniform_group(
     device: &wgpu::Device,
     pipeline: &wgpu::RenderPipeline,
@@ -188,6 +217,7 @@ impl Renderer {
             environment: Environment::new(device, format, &uniforms, &obstacle_block),
             uniforms,
             obstacle_block,
+            drawn_obstacles: Vec::new(),
             fluid: None,
             depth: None,
             timers: timestamps.then(|| {
@@ -236,21 +266,13 @@ impl Renderer {
                 return view.clone();
             }
         }
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("depth"),
-            size: wgpu::Extent3d {
-                width: size.0.max(1),
-                height: size.1.max(1),
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: DEPTH_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            view_formats: &[],
-        });
-        let view = texture.create_view(&Default::default());
+        let (_, view) = texture(
+            device,
+            "depth",
+            size,
+            DEPTH_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        );
         self.depth = Some((view.clone(), size));
         view
     }
@@ -283,11 +305,15 @@ impl Renderer {
             self.format,
         );
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
-        queue.write_buffer(
-            &self.obstacle_block,
-            0,
-            bytemuck::bytes_of(&crate::sim::layout::Obstacles::new(scene.obstacles)),
-        );
+        // Obstacles are static: upload them only when the scene's list changes.
+        if self.drawn_obstacles != scene.obstacles {
+            queue.write_buffer(
+                &self.obstacle_block,
+                0,
+                bytemuck::bytes_of(&crate::sim::layout::Obstacles::new(scene.obstacles)),
+            );
+            self.drawn_obstacles = scene.obstacles.to_vec();
+        }
         let depth = (!screen_space).then(|| self.depth_view(device, size));
         let mode = self.mode_index();
         let timed = self.profiling && self.timers.as_mut().is_some_and(|t| t[mode].can_record());

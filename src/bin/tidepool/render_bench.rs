@@ -75,21 +75,13 @@ pub fn run(args: Args) -> Result<(), String> {
     }
     solver.wait_idle();
     let format = wgpu::TextureFormat::Rgba8UnormSrgb;
-    let target = ctx.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("render bench target"),
-        size: wgpu::Extent3d {
-            width: size.0,
-            height: size.1,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
+    let (_target, view) = tidepool::render::texture(
+        &ctx.device,
+        "render bench target",
+        size,
         format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-        view_formats: &[],
-    });
-    let view = target.create_view(&Default::default());
+        wgpu::TextureUsages::RENDER_ATTACHMENT,
+    );
     let camera = OrbitCamera::framing(solver.container(), size.0 as f32 / size.1 as f32);
     let mut rows = Vec::new();
     for mode in [RenderMode::Particles, RenderMode::ScreenSpace] {
