@@ -10,6 +10,17 @@ fn tidepool(args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
+/// Runs a command that must succeed and print JSON.
+fn json_report(args: &[&str]) -> serde_json::Value {
+    let out = tidepool(args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 fn refuses(args: &[&str], expect: &str) {
     let out = tidepool(args);
     let err = String::from_utf8_lossy(&out.stderr);
@@ -126,7 +137,7 @@ fn simulate_writes_csv_and_sidecar() {
 
 #[test]
 fn bench_reports_every_pass_for_both_sorts() {
-    let out = tidepool(&[
+    let report = json_report(&[
         "bench",
         "--particles",
         "2000",
@@ -136,12 +147,6 @@ fn bench_reports_every_pass_for_both_sorts() {
         "1",
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let rows = report["rows"].as_array().unwrap();
     assert_eq!(rows.len(), 2);
     for (row, sort) in rows.iter().zip(["counting", "bitonic"]) {
@@ -156,7 +161,7 @@ fn bench_reports_every_pass_for_both_sorts() {
 
 #[test]
 fn render_bench_times_both_modes_pass_by_pass() {
-    let out = tidepool(&[
+    let report = json_report(&[
         "render-bench",
         "--particles",
         "1500",
@@ -168,12 +173,6 @@ fn render_bench_times_both_modes_pass_by_pass() {
         "1",
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let rows = report["rows"].as_array().unwrap();
     assert_eq!(rows[0]["mode"], "particles");
     assert_eq!(rows[1]["mode"], "screen-space");
