@@ -160,7 +160,7 @@ fn bench_reports_every_pass_for_both_sorts() {
 }
 
 #[test]
-fn render_bench_times_both_modes_pass_by_pass() {
+fn render_bench_times_every_method_pass_by_pass() {
     let report = json_report(&[
         "render-bench",
         "--particles",
@@ -174,9 +174,15 @@ fn render_bench_times_both_modes_pass_by_pass() {
         "--json",
     ]);
     let rows = report["rows"].as_array().unwrap();
-    assert_eq!(rows[0]["mode"], "particles");
-    assert_eq!(rows[1]["mode"], "screen-space");
-    assert_eq!(rows[1]["passes"].as_array().unwrap().len(), 6);
+    let modes: Vec<_> = rows.iter().map(|r| r["mode"].as_str().unwrap()).collect();
+    assert_eq!(modes, tidepool::render::method::RenderMode::names());
+    let passes = |mode: &str| {
+        let row = rows.iter().find(|r| r["mode"] == mode).unwrap();
+        row["passes"].as_array().unwrap().len()
+    };
+    // The shared scene pass, then the method's own.
+    assert_eq!(passes("screen-space"), 6);
+    assert_eq!(passes("particles"), 2);
     for row in rows {
         assert!(row["total_ms"].as_f64().unwrap() > 0.0);
     }

@@ -4,8 +4,7 @@
 mod common;
 
 use tidepool::scene::preset;
-use tidepool::sim::emitter::Nozzles;
-use tidepool::sim::{CpuSolver, Solver};
+use tidepool::sim::Simulation;
 
 #[test]
 fn an_emitter_fills_to_the_budget_and_stops() {
@@ -17,25 +16,20 @@ fn an_emitter_fills_to_the_budget_and_stops() {
     scene.emitters[0].position = [0.15, 0.06, 0.15];
     scene.emitters[0].rate = 1000.0;
     let rate = scene.emitters[0].rate;
-    let (state, params) = scene.build().unwrap();
-    let start = state.len();
+    let start = scene.build().unwrap().0.len();
     // Room for 0.8 s of emission.
     scene.particles = Some((start as f32 + 0.8 * rate) as u32);
-    let capacity = scene.capacity(start);
-    let mut gpu = Solver::with_capacity(&ctx, &state, &params, capacity).unwrap();
-    let mut cpu = CpuSolver::with_capacity(&state, &params, capacity).unwrap();
-    let mut nozzles = Nozzles::new(&scene.emitters, state.spacing);
+    let setup = scene.setup().unwrap();
+    let capacity = setup.capacity;
+    let mut gpu = Simulation::gpu(&ctx, &setup).unwrap();
+    let mut cpu = Simulation::cpu(&setup).unwrap();
     let mut t = 0.0f64;
     let mut full_at = None;
     let mut top = 0.0f32;
     for frame in 0..70 {
         let plan = gpu.step(1.0 / 60.0);
         cpu.step(1.0 / 60.0);
-        let dt = f64::from(plan.dt) * f64::from(plan.substeps);
-        t += dt;
-        let (p, v) = nozzles.spawn(dt, state.spacing);
-        let added = gpu.emit(&p, &v);
-        assert_eq!(cpu.emit(&p, &v), added);
+        t += f64::from(plan.dt) * f64::from(plan.substeps);
         assert_eq!(gpu.particle_count(), cpu.particle_count());
         let emitted = gpu.particle_count() as usize - start;
         if frame == 40 {
@@ -77,10 +71,9 @@ fn a_moving_wall_makes_waves_and_keeps_the_water_in() {
     let ctx = common::gpu();
     let mut scene = preset("wave-tank").unwrap();
     scene.particles = Some(2500);
-    let (state, params) = scene.build().unwrap();
-    let mut gpu = Solver::new(&ctx, &state, &params).unwrap();
-    gpu.set_moving_wall(scene.moving_wall).unwrap();
-    let rest = state.container;
+    let setup = scene.setup().unwrap();
+    let rest = setup.state.container;
+    let mut gpu = Simulation::gpu(&ctx, &setup).unwrap();
     let mut widths = Vec::new();
     for _ in 0..60 {
         gpu.step(1.0 / 60.0);

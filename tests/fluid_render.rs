@@ -7,8 +7,9 @@ mod offscreen;
 
 use glam::{Vec2, Vec3, Vec4};
 use tidepool::render::camera::{to_ndc, OrbitCamera};
-use tidepool::render::fluid::style::{DebugView, Filter};
-use tidepool::render::{RenderMode, Renderer, Scene};
+use tidepool::render::method::RenderMode;
+use tidepool::render::settings::{DebugView, Filter};
+use tidepool::render::{Frame, Renderer};
 use tidepool::sim::Aabb;
 
 const W: u32 = 256;
@@ -44,7 +45,7 @@ fn camera() -> OrbitCamera {
     }
 }
 
-struct Frame {
+struct Image {
     colour: Vec<[u8; 4]>,
     depth: Vec<f32>,
     normals: Vec<Vec3>,
@@ -61,7 +62,7 @@ fn half(bits: u16) -> f32 {
     }
 }
 
-fn render(filter: Filter, iterations: u32, debug: DebugView) -> Frame {
+fn render(filter: Filter, iterations: u32, debug: DebugView) -> Image {
     let ctx = common::gpu();
     let particles = ball();
     let positions = {
@@ -75,20 +76,19 @@ fn render(filter: Filter, iterations: u32, debug: DebugView) -> Frame {
     };
     let format = wgpu::TextureFormat::Rgba8UnormSrgb;
     let (target, view) = offscreen::target(&ctx, (W, H), format);
-    let mut renderer = Renderer::new(&ctx.device, &ctx.queue, format, ctx.timestamps);
+    let mut renderer = Renderer::new(&ctx, format);
     renderer.set_profiling(true);
-    renderer.style.mode = RenderMode::ScreenSpace;
+    renderer.style.mode = RenderMode::parse("screen-space").unwrap();
     renderer.style.fluid.filter = filter;
     renderer.style.fluid.filter_iterations = iterations;
     renderer.style.fluid.debug = debug;
     let mut encoder = ctx.device.create_command_encoder(&Default::default());
     renderer.render(
-        &ctx.device,
-        &ctx.queue,
+        &ctx,
         &mut encoder,
         &view,
         (W, H),
-        &Scene {
+        &Frame {
             camera: &camera(),
             container: Aabb::new(Vec3::ZERO, Vec3::new(0.6, 0.5, 0.6)),
             positions: &positions,
@@ -104,14 +104,22 @@ fn render(filter: Filter, iterations: u32, debug: DebugView) -> Frame {
     if ctx.timestamps {
         let t = renderer.timings().expect("timings of a profiled frame");
         let names: Vec<_> = t.stages.iter().map(|(n, _)| *n).collect();
-        assert_eq!(names, tidepool::render::fluid::PASSES);
+        assert_eq!(names, renderer.passes());
+        assert_eq!(names[1..], tidepool::render::fluid::PASSES);
         assert!(t.stages.iter().all(|(_, ms)| ms.is_finite() && *ms >= 0.0));
     }
-    let targets = renderer.fluid_surface().unwrap().targets().unwrap();
-    let normals: Vec<u16> = offscreen::read_texture(&ctx, &targets.normals.texture, 8);
-    Frame {
+    let intermediates = renderer.method().unwrap().intermediates();
+    let texture = |name: &str| {
+        intermediates
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, t)| *t)
+            .unwrap()
+    };
+    let normals: Vec<u16> = offscreen::read_texture(&ctx, texture("normals"), 8);
+    Image {
         colour: offscreen::read_texture(&ctx, &target, 4),
-        depth: offscreen::read_texture(&ctx, &targets.smoothed.texture, 4),
+        depth: offscreen::read_texture(&ctx, texture("smoothed depth"), 4),
         normals: normals
             .chunks(4)
             .map(|c| Vec3::new(half(c[0]), half(c[1]), half(c[2])))
@@ -139,7 +147,7 @@ fn save(name: &str, pixels: &[[u8; 4]]) {
 
 /// Mean angle, degrees, between the normals of horizontally and vertically neighbouring
 /// pixels that both lie well inside the silhouette.
-fn roughness(f: &Frame, inside: &[bool]) -> f64 {
+fn roughness(f: &Image, inside: &[bool]) -> f64 {
     let (mut sum, mut n) = (0.0f64, 0u32);
     for y in 0..H - 1 {
         for x in 0..W - 1 {

@@ -2,11 +2,12 @@
 
 mod common;
 
+use common::{on_cpu, on_gpu, read};
 use glam::Vec3;
 use rand::{Rng, SeedableRng};
 use tidepool::scene::preset;
 use tidepool::sim::kernels::KernelCoefficients;
-use tidepool::sim::{Aabb, CpuSolver, InitialState, Params, ParticleState, Solver, SortMethod};
+use tidepool::sim::{Aabb, InitialState, Params, ParticleState, SortMethod};
 
 fn random_cloud(n: usize, centre: Vec3, spacing: f32, seed: u64) -> InitialState {
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
@@ -17,10 +18,6 @@ fn random_cloud(n: usize, centre: Vec3, spacing: f32, seed: u64) -> InitialState
         .collect();
     let container = Aabb::new(lo - Vec3::splat(1.0), lo + Vec3::splat(side + 1.0));
     InitialState::at_rest(positions, container, spacing)
-}
-
-fn read(solver: &Solver) -> ParticleState {
-    pollster::block_on(solver.read_state()).unwrap()
 }
 
 /// O(N²) density and near-density in f64 from the same f32 positions.
@@ -54,15 +51,14 @@ fn check_density_against_brute_force(centre: Vec3, seed: u64) {
         ..Params::default()
     };
     for sort in [SortMethod::Counting, SortMethod::Bitonic] {
-        let mut solver = Solver::new(
+        let mut solver = on_gpu(
             &ctx,
             &state,
             &Params {
                 sort,
                 ..params.clone()
             },
-        )
-        .unwrap();
+        );
         solver.substep(0.0);
         let got = read(&solver);
         let want = brute_force_density(&got, solver.mass(), params.smoothing_radius);
@@ -107,11 +103,11 @@ fn gpu_substep_matches_cpu_twin() {
             sort,
             ..params.clone()
         };
-        let mut gpu = Solver::new(&ctx, &state, &params).unwrap();
-        let mut cpu = CpuSolver::new(&state, &params).unwrap();
+        let mut gpu = on_gpu(&ctx, &state, &params);
+        let mut cpu = on_cpu(&state, &params);
         gpu.substep(dt);
         cpu.substep(dt);
-        let (g, c) = (read(&gpu).by_id(), cpu.state().by_id());
+        let (g, c) = (read(&gpu).by_id(), read(&cpu).by_id());
         assert_eq!(g.len(), c.len());
         let (mut dx, mut dv) = (0.0f32, 0.0f32);
         for (a, b) in g.iter().zip(&c) {
@@ -130,7 +126,7 @@ fn live_changes_container_params_sort_and_timings() {
     let mut scene = preset("pool").unwrap();
     scene.particles = Some(2000);
     let (state, params) = scene.build().unwrap();
-    let mut solver = Solver::new(&ctx, &state, &params).unwrap();
+    let mut solver = on_gpu(&ctx, &state, &params);
     solver.set_profiling(true);
     solver.step(1.0 / 60.0);
     solver.wait_idle();
@@ -180,7 +176,9 @@ fn live_changes_container_params_sort_and_timings() {
             ..before
         })
         .unwrap();
-    solver.set_sort(SortMethod::Bitonic);
+    let mut bitonic = solver.params().clone();
+    bitonic.sort = SortMethod::Bitonic;
+    solver.set_params(&bitonic).unwrap();
     for _ in 0..10 {
         solver.step(1.0 / 60.0);
     }

@@ -3,8 +3,8 @@
 mod common;
 
 use rand::{Rng, SeedableRng};
-use tidepool::sim::gpu_util::read_buffer;
-use tidepool::sim::sort::GpuSort;
+use tidepool::gpu::read_buffer;
+use tidepool::sim::gpu::sort::GpuSort;
 use tidepool::sim::SortMethod;
 
 fn check(method: SortMethod, count: u32, table_size: u32, seed: u64) {
@@ -13,7 +13,7 @@ fn check(method: SortMethod, count: u32, table_size: u32, seed: u64) {
     let keys: Vec<u32> = (0..count)
         .map(|_| rng.random_range(0..table_size))
         .collect();
-    let mut sort = GpuSort::new(&ctx.device, count, table_size);
+    let mut sort = GpuSort::new(&ctx, count, table_size);
     sort.prepare(&ctx.device, method);
     ctx.queue
         .write_buffer(&sort.keys, 0, bytemuck::cast_slice(&keys));

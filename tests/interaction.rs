@@ -2,15 +2,12 @@
 
 mod common;
 
+use common::{on_cpu, on_gpu, read};
 use glam::Vec3;
 use rand::{Rng, SeedableRng};
 use tidepool::scene::preset;
 use tidepool::sim::pick::nearest_hit;
-use tidepool::sim::{CpuSolver, Params, ParticleState, Pointer, Ray, Solver};
-
-fn read(solver: &Solver) -> ParticleState {
-    pollster::block_on(solver.read_state()).unwrap()
-}
+use tidepool::sim::{Params, ParticleState, Pointer, Ray};
 
 fn pool(particles: u32) -> (tidepool::sim::InitialState, Params) {
     let mut scene = preset("pool").unwrap();
@@ -30,15 +27,15 @@ fn gpu_substep_with_tool_matches_cpu_twin() {
             point: centre,
             pull,
         });
-        let mut gpu = Solver::new(&ctx, &state, &params).unwrap();
-        let mut cpu = CpuSolver::new(&state, &params).unwrap();
+        let mut gpu = on_gpu(&ctx, &state, &params);
+        let mut cpu = on_cpu(&state, &params);
         gpu.set_pointer(tool);
         cpu.set_pointer(tool);
         for _ in 0..3 {
             gpu.substep(dt);
             cpu.substep(dt);
         }
-        let (g, c) = (read(&gpu).by_id(), cpu.state().by_id());
+        let (g, c) = (read(&gpu).by_id(), read(&cpu).by_id());
         let mut dx = 0.0f32;
         for (a, b) in g.iter().zip(&c) {
             assert_eq!(a.id, b.id);
@@ -65,7 +62,7 @@ fn outward_speed(state: &ParticleState, centre: Vec3, radius: f32) -> f32 {
 fn outward_after(ctx: &tidepool::gpu::GpuContext, pull: Option<bool>) -> f32 {
     let (state, params) = pool(3000);
     let centre = Vec3::new(0.3, 0.2, 0.15);
-    let mut solver = Solver::new(ctx, &state, &params).unwrap();
+    let mut solver = on_gpu(ctx, &state, &params);
     solver.set_pointer(pull.map(|pull| Pointer {
         point: centre,
         pull,
@@ -94,7 +91,7 @@ fn push_drives_fluid_away_and_pull_draws_it_in() {
 fn a_non_finite_tool_point_turns_the_tool_off() {
     let ctx = common::gpu();
     let (state, params) = pool(500);
-    let mut solver = Solver::new(&ctx, &state, &params).unwrap();
+    let mut solver = on_gpu(&ctx, &state, &params);
     solver.set_pointer(Some(Pointer {
         point: Vec3::new(0.1, f32::NAN, 0.1),
         pull: false,
@@ -106,7 +103,8 @@ fn a_non_finite_tool_point_turns_the_tool_off() {
 fn gpu_pick_matches_cpu_twin() {
     let ctx = common::gpu();
     let (state, params) = pool(2000);
-    let solver = Solver::new(&ctx, &state, &params).unwrap();
+    let solver = on_gpu(&ctx, &state, &params);
+    let cpu_twin = on_cpu(&state, &params);
     let radius = state.spacing;
     let mut rng = rand::rngs::StdRng::seed_from_u64(3);
     let mut hits = 0;
@@ -118,8 +116,9 @@ fn gpu_pick_matches_cpu_twin() {
             origin,
             dir: (target - origin).normalize(),
         };
-        let gpu = pollster::block_on(solver.pick(ray, radius).wait(&ctx.device));
+        let gpu = pollster::block_on(solver.pick(ray, radius).wait());
         let cpu = nearest_hit(state.positions.iter().copied(), ray, radius);
+        assert_eq!(pollster::block_on(cpu_twin.pick(ray, radius).wait()), cpu);
         match (gpu, cpu) {
             (Some(g), Some(c)) => {
                 hits += 1;
@@ -134,8 +133,5 @@ fn gpu_pick_matches_cpu_twin() {
         origin: Vec3::new(0.3, 0.1, 1.0),
         dir: Vec3::Z,
     };
-    assert_eq!(
-        pollster::block_on(solver.pick(away, radius).wait(&ctx.device)),
-        None
-    );
+    assert_eq!(pollster::block_on(solver.pick(away, radius).wait()), None);
 }

@@ -3,13 +3,10 @@
 
 mod common;
 
+use common::{on_cpu, on_gpu, read};
 use glam::Vec3;
 use tidepool::scene::preset;
-use tidepool::sim::{CpuSolver, InitialState, Obstacle, Params, ParticleState, Solver};
-
-fn read(solver: &Solver) -> ParticleState {
-    pollster::block_on(solver.read_state()).unwrap()
-}
+use tidepool::sim::{InitialState, Obstacle, Params, ParticleState};
 
 fn obstacles() -> Vec<Obstacle> {
     vec![
@@ -58,8 +55,8 @@ fn collision_response_matches_the_cpu_twin() {
             max: Vec3::new(0.1, 0.3, 0.1),
         },
     ];
-    let mut gpu = Solver::new(&ctx, &state, &params).unwrap();
-    let mut cpu = CpuSolver::new(&state, &params).unwrap();
+    let mut gpu = on_gpu(&ctx, &state, &params);
+    let mut cpu = on_cpu(&state, &params);
     gpu.set_obstacles(&inside).unwrap();
     cpu.set_obstacles(&inside).unwrap();
     let dt = params.max_dt();
@@ -67,14 +64,14 @@ fn collision_response_matches_the_cpu_twin() {
         gpu.substep(dt);
         cpu.substep(dt);
     }
-    let (g, c) = (read(&gpu).by_id(), cpu.state().by_id());
+    let (g, c) = (read(&gpu).by_id(), read(&cpu).by_id());
     let mut dx = 0.0f32;
     for (a, b) in g.iter().zip(&c) {
         dx = dx.max((a.position - b.position).length() / params.smoothing_radius);
     }
     assert!(dx < 1e-3, "positions differ by {dx:e}·h");
     assert_outside(&read(&gpu), &inside, "GPU");
-    assert_outside(&cpu.state(), &inside, "CPU");
+    assert_outside(&read(&cpu), &inside, "CPU");
 }
 
 #[test]
@@ -82,8 +79,8 @@ fn a_dam_break_never_enters_the_obstacles_in_its_path() {
     let ctx = common::gpu();
     let (state, params) = dam_break(2000);
     let obstacles = obstacles();
-    let mut gpu = Solver::new(&ctx, &state, &params).unwrap();
-    let mut cpu = CpuSolver::new(&state, &params).unwrap();
+    let mut gpu = on_gpu(&ctx, &state, &params);
+    let mut cpu = on_cpu(&state, &params);
     gpu.set_obstacles(&obstacles).unwrap();
     cpu.set_obstacles(&obstacles).unwrap();
     let mut reached = 0.0f32;
@@ -93,7 +90,7 @@ fn a_dam_break_never_enters_the_obstacles_in_its_path() {
         if frame % 10 == 9 {
             let g = read(&gpu);
             assert_outside(&g, &obstacles, &format!("GPU frame {frame}"));
-            assert_outside(&cpu.state(), &obstacles, &format!("CPU frame {frame}"));
+            assert_outside(&read(&cpu), &obstacles, &format!("CPU frame {frame}"));
             reached = g
                 .particles
                 .iter()
@@ -111,7 +108,7 @@ fn a_dam_break_never_enters_the_obstacles_in_its_path() {
 fn bad_obstacle_lists_are_refused_and_change_nothing() {
     let ctx = common::gpu();
     let (state, params) = dam_break(500);
-    let mut gpu = Solver::new(&ctx, &state, &params).unwrap();
+    let mut gpu = on_gpu(&ctx, &state, &params);
     gpu.set_obstacles(&obstacles()).unwrap();
     let many = vec![obstacles()[0]; 17];
     let e = gpu.set_obstacles(&many).unwrap_err().to_string();

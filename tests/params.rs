@@ -1,8 +1,11 @@
-//! Parameter validation over random inputs: NaN, infinities, negatives and absurd magnitudes
-//! are refused with a message naming the parameter; everything in range is accepted.
+//! Parameter validation over random inputs and every range's ends: NaN, infinities,
+//! negatives and absurd magnitudes are refused with a message naming the parameter;
+//! everything in range is accepted, its ends included, and a value clamped into the range is
+//! always accepted.
 
 use proptest::prelude::*;
-use tidepool::sim::params::{range_of, RANGES};
+use tidepool::settings::Value;
+use tidepool::sim::params::SETTINGS;
 use tidepool::sim::Params;
 
 fn hostile() -> impl Strategy<Value = f64> {
@@ -18,70 +21,99 @@ fn hostile() -> impl Strategy<Value = f64> {
     ]
 }
 
+/// The number settings' indices.
+fn numbers() -> Vec<usize> {
+    (0..SETTINGS.len())
+        .filter(|&i| SETTINGS[i].numeric().is_some())
+        .collect()
+}
+
+/// A range end, or a value a hair either side of one: where an f32/f64 mismatch shows.
+fn near_an_end() -> impl Strategy<Value = (usize, f64)> {
+    let ends = numbers();
+    (0..ends.len(), 0usize..2, -2i32..=2).prop_map(move |(k, end, ulps)| {
+        let n = SETTINGS[ends[k]].numeric().unwrap();
+        let x = if end == 0 { n.valid.min } else { n.valid.max };
+        if ulps == 0 {
+            return (ends[k], x);
+        }
+        // The end as f32 and its f32 neighbours.
+        let mut v = x as f32;
+        for _ in 1..ulps.abs() {
+            v = if ulps > 0 { v.next_up() } else { v.next_down() };
+        }
+        (ends[k], f64::from(v))
+    })
+}
+
+fn valid(index: usize, value: f64) -> bool {
+    let n = SETTINGS[index].numeric().unwrap();
+    let store = |x: f64| n.store(x);
+    value.is_finite() && store(value) >= store(n.valid.min) && store(value) <= store(n.valid.max)
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(2000))]
 
     #[test]
-    fn set_accepts_exactly_the_valid_range(index in 0..RANGES.len(), value in hostile()) {
-        let r = RANGES[index];
-        let mut p = Params::default();
-        let before = p.clone();
-        let valid = value.is_finite() && value >= r.min && value <= r.max;
-        match p.set(r.name, value) {
-            Ok(()) => {
-                prop_assert!(valid, "{} accepted {}", r.name, value);
-                prop_assert!(p.validate().is_ok());
-            }
-            Err(e) => {
-                prop_assert!(!valid, "{} refused valid {}: {}", r.name, value, e);
-                prop_assert_eq!(e.name, r.name);
-                prop_assert!(!e.message.is_empty());
-                prop_assert_eq!(&p, &before, "a refused value must change nothing");
-            }
-        }
+    fn set_accepts_exactly_the_valid_range(k in 0..numbers().len(), value in hostile()) {
+        let index = numbers()[k];
+        check_set(index, value)?;
     }
 
     #[test]
-    fn validate_refuses_any_bad_field(index in 0..RANGES.len() + 3, value in hostile()) {
+    fn set_accepts_both_ends_and_refuses_just_beyond((index, value) in near_an_end()) {
+        check_set(index, value)?;
+    }
+
+    #[test]
+    fn a_clamped_value_is_always_accepted(k in 0..numbers().len(), value in hostile()) {
+        let s = &SETTINGS[numbers()[k]];
+        let n = s.numeric().unwrap();
         let mut p = Params::default();
-        let name = if index < RANGES.len() { RANGES[index].name } else { ["gravity_x", "gravity_y", "gravity_z"][index - RANGES.len()] };
-        let f = value as f32;
-        match name {
-            "gravity_x" => p.gravity[0] = f,
-            "gravity_y" => p.gravity[1] = f,
-            "gravity_z" => p.gravity[2] = f,
-            "smoothing_radius" => p.smoothing_radius = f,
-            "rest_density" => p.rest_density = f,
-            "stiffness" => p.stiffness = f,
-            "tension" => p.tension = f,
-            "near_stiffness" => p.near_stiffness = f,
-            "viscosity" => p.viscosity = f,
-            "damping" => p.damping = f,
-            "substeps" => p.substeps = if f.is_finite() { f.clamp(0.0, u32::MAX as f32) as u32 } else { 0 },
-            "time_scale" => p.time_scale = f,
-            "max_speed" => p.max_speed = f,
-            "cfl" => p.cfl = f,
-            "interaction_radius" => p.interaction_radius = f,
-            "interaction_strength" => p.interaction_strength = f,
-            other => panic!("test does not know {other}"),
-        }
-        let r = range_of(name).unwrap_or(tidepool::sim::params::GRAVITY_RANGE);
-        let stored = match name {
-            "substeps" => f64::from(p.substeps),
-            _ => f64::from(f),
-        };
-        let valid = stored.is_finite() && stored >= r.min && stored <= r.max;
-        prop_assert_eq!(p.validate().is_ok(), valid, "{} = {}", name, stored);
-        // Whatever was accepted gives a finite, positive substep.
-        if valid {
-            let plan = p.plan(1.0 / 60.0);
-            prop_assert!(plan.dt.is_finite() && plan.dt >= 0.0 && plan.substeps >= 1);
-        }
+        let c = n.clamp(value, n.valid);
+        prop_assert!(p.set(s.name, &Value::Number(c)).is_ok(), "{} refused its clamp of {} ({})", s.name, value, c);
+        prop_assert!(p.validate().is_ok());
     }
 }
 
+fn check_set(index: usize, value: f64) -> Result<(), TestCaseError> {
+    let s = &SETTINGS[index];
+    let mut p = Params::default();
+    let before = p.clone();
+    match p.set(s.name, &Value::Number(value)) {
+        Ok(()) => {
+            prop_assert!(valid(index, value), "{} accepted {}", s.name, value);
+            prop_assert!(p.validate().is_ok());
+            // Whatever was accepted gives a finite, non-negative substep.
+            let plan = p.plan(1.0 / 60.0);
+            prop_assert!(plan.dt.is_finite() && plan.dt >= 0.0 && plan.substeps >= 1);
+        }
+        Err(e) => {
+            prop_assert!(
+                !valid(index, value),
+                "{} refused valid {}: {}",
+                s.name,
+                value,
+                e
+            );
+            prop_assert!(e.to_string().contains(s.name), "{e}");
+            prop_assert_eq!(&p, &before, "a refused value must change nothing");
+        }
+    }
+    Ok(())
+}
+
 #[test]
-fn unknown_name_is_refused_in_words() {
-    let e = Params::default().set("gravityy", 1.0).unwrap_err();
-    assert_eq!(e.to_string(), "parameter: unknown parameter \"gravityy\"");
+fn unknown_names_and_wrong_kinds_are_refused_in_words() {
+    let mut p = Params::default();
+    let e = p.set("gravityy", &Value::Number(1.0)).unwrap_err();
+    assert_eq!(e.to_string(), "unknown parameter \"gravityy\"");
+    let e = p.set("sort", &Value::Number(1.0)).unwrap_err();
+    assert!(e.to_string().contains("named options"), "{e}");
+    let e = p
+        .set("viscosity", &Value::Text("thick".into()))
+        .unwrap_err();
+    assert!(e.to_string().contains("must be a number"), "{e}");
+    assert_eq!(p, Params::default());
 }

@@ -2,22 +2,19 @@
 
 mod common;
 
+use common::read;
 use tidepool::scene::{preset, Scene, DAM_COLUMN};
-use tidepool::sim::{InitialState, Params, ParticleState, Solver};
+use tidepool::sim::{InitialState, Params, Setup, Simulation};
 
 const FRAME: f32 = 1.0 / 60.0;
 
-fn read(solver: &Solver) -> ParticleState {
-    pollster::block_on(solver.read_state()).unwrap()
-}
-
 /// The scene refilled at `spacing` (smoothing radius 2× the spacing) on the test GPU.
-fn solver_for(mut scene: Scene, spacing: f32) -> (Solver, InitialState, Params) {
+fn solver_for(mut scene: Scene, spacing: f32) -> (Simulation, InitialState, Params) {
     scene.spacing = spacing;
     scene.params.smoothing_radius = 2.0 * spacing;
     let (state, params) = scene.build().unwrap();
-    let solver = Solver::new(&common::gpu(), &state, &params).unwrap();
-    (solver, state, params)
+    let sim = Simulation::gpu(&common::gpu(), &Setup::new(state.clone(), params.clone())).unwrap();
+    (sim, state, params)
 }
 
 fn median(mut v: Vec<f32>) -> f32 {

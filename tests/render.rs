@@ -7,15 +7,21 @@ mod offscreen;
 
 use glam::{Vec2, Vec3};
 use tidepool::render::camera::{from_ndc, OrbitCamera};
-use tidepool::render::{RenderMode, Renderer, Scene, BACKGROUND};
+use tidepool::render::colormap::linear_to_srgb;
+use tidepool::render::method::RenderMode;
+use tidepool::render::{Frame, Renderer, BACKGROUND};
 use tidepool::scene::preset;
-use tidepool::sim::Solver;
+use tidepool::sim::Simulation;
 
 const W: u32 = 320;
 const H: u32 = 256;
 
+fn particles() -> RenderMode {
+    RenderMode::parse("particles").unwrap()
+}
+
 fn render(format: wgpu::TextureFormat) -> (Vec<[u8; 4]>, OrbitCamera, Vec<Vec3>) {
-    render_scene(format, "dam-break", RenderMode::Particles)
+    render_scene(format, "dam-break", particles())
 }
 
 fn render_scene(
@@ -26,22 +32,21 @@ fn render_scene(
     let ctx = common::gpu();
     let mut scene = preset(name).unwrap();
     scene.particles = Some(3000);
-    let (state, params) = scene.build().unwrap();
-    let mut solver = Solver::new(&ctx, &state, &params).unwrap();
-    solver.set_obstacles(&scene.obstacles).unwrap();
+    let setup = scene.setup().unwrap();
+    let solver = Simulation::gpu(&ctx, &setup).unwrap();
+    let state = setup.state;
     let camera = OrbitCamera::framing(state.container, W as f32 / H as f32);
     let (target, view) = offscreen::target(&ctx, (W, H), format);
-    let mut renderer = Renderer::new(&ctx.device, &ctx.queue, format, false);
+    let mut renderer = Renderer::new(&ctx, format);
     renderer.style.mode = mode;
-    let (pos, vel) = solver.current_buffers();
+    let (pos, vel) = solver.gpu_buffers().unwrap();
     let mut encoder = ctx.device.create_command_encoder(&Default::default());
     renderer.render(
-        &ctx.device,
-        &ctx.queue,
+        &ctx,
         &mut encoder,
         &view,
         (W, H),
-        &Scene {
+        &Frame {
             camera: &camera,
             container: state.container,
             positions: pos,
@@ -97,7 +102,7 @@ fn particle_view_draws_the_fluid_where_the_camera_projects_it() {
         "fluid covers {share:.3} of the image"
     );
     // The top corners are sky: the background colour.
-    let bg = BACKGROUND.map(|c| (tidepool_srgb(c) * 255.0).round() as i32);
+    let bg = BACKGROUND.map(|c| (linear_to_srgb(c) * 255.0).round() as i32);
     for corner in [Vec2::new(1.0, 1.0), Vec2::new(W as f32 - 2.0, 1.0)] {
         let p = at(corner);
         for c in 0..3 {
@@ -106,14 +111,6 @@ fn particle_view_draws_the_fluid_where_the_camera_projects_it() {
                 "corner {corner}: {p:?} vs {bg:?}"
             );
         }
-    }
-}
-
-fn tidepool_srgb(c: f32) -> f32 {
-    if c <= 0.003_130_8 {
-        c * 12.92
-    } else {
-        1.055 * c.powf(1.0 / 2.4) - 0.055
     }
 }
 
@@ -134,7 +131,7 @@ fn non_srgb_targets_get_the_same_image() {
 #[test]
 fn obstacles_are_drawn_in_every_render_mode() {
     let scene = preset("obstacle-course").unwrap();
-    for mode in [RenderMode::Particles, RenderMode::ScreenSpace] {
+    for mode in RenderMode::all() {
         let (pixels, camera, _) =
             render_scene(wgpu::TextureFormat::Rgba8UnormSrgb, "obstacle-course", mode);
         save(&format!("obstacles-{}.png", mode.name()), &pixels);

@@ -3,10 +3,9 @@
 
 use naga::valid::{Capabilities, ValidationFlags, Validator};
 use std::path::{Path, PathBuf};
-use tidepool::shaders::ALL;
-use tidepool::sim::layout::{
-    BitonicParams, GpuLayout, PickParams, ScanParams, SimParams, SortParams,
-};
+use tidepool::gpu::layout::GpuLayout;
+use tidepool::shaders::all;
+use tidepool::sim::layout::{BitonicParams, PickParams, ScanParams, SimParams, SortParams};
 
 fn wgsl_files(dir: &Path, out: &mut Vec<PathBuf>) {
     for entry in std::fs::read_dir(dir).unwrap() {
@@ -42,7 +41,8 @@ fn every_wgsl_file_is_in_a_validated_module() {
             .unwrap()
             .replace('\\', "/");
         let on_disk = std::fs::read_to_string(&file).unwrap();
-        let used: Vec<_> = ALL
+        let modules = all();
+        let used: Vec<_> = modules
             .iter()
             .filter(|m| {
                 m.files
@@ -60,7 +60,7 @@ fn every_wgsl_file_is_in_a_validated_module() {
 fn check_layout<T: GpuLayout>() {
     let size = std::mem::size_of::<T>();
     let mut found = false;
-    for m in ALL {
+    for m in all() {
         let source = m.source();
         let (module, _) = validate(m.label, &source);
         for (_, ty) in module.types.iter() {

@@ -4,8 +4,9 @@
 
 use glam::Vec3;
 use proptest::prelude::*;
-use tidepool::render::fluid::style::format_colour;
-use tidepool::scene::share::{decode, encode, within_limits, MAX_EXTENT};
+use tidepool::render::settings::format_colour;
+use tidepool::scene::limits::EXTENT;
+use tidepool::scene::share::{decode, encode, within_limits};
 use tidepool::scene::{preset, BoxSpec, CameraSpec, Scene, SphereSpec, PRESETS, SCENE_VERSION};
 use tidepool::sim::{Obstacle, Params, SortMethod};
 
@@ -240,7 +241,7 @@ fn hostile_links_come_back_usable_with_the_changes_in_words() {
     };
     let d = decode(&encode(&absurd));
     assert!(within_limits(&d.scene));
-    assert_eq!(d.scene.container.max[0], MAX_EXTENT);
+    assert_eq!(d.scene.container.max[0], EXTENT.max as f32);
     assert!(d.changes.len() >= 2, "{:?}", d.changes);
 }
 

@@ -4,8 +4,11 @@
 
 const $ = (id) => document.getElementById(id);
 
+// The one fatal-error banner. The first fatal error is the cause; what follows it (the
+// "unreachable" a panic leaves behind) must not replace it.
 function showFatal(text) {
   const el = $('tp-fatal');
+  if (!el.hidden) return;
   el.textContent = text;
   el.hidden = false;
   $('tp-loading').hidden = true;
@@ -81,6 +84,7 @@ function buildPanel(sim) {
     const label = document.createElement('label');
     label.htmlFor = id;
     label.textContent = spec.unit ? `${spec.label} (${spec.unit})` : spec.label;
+    label.title = spec.help;
     row.append(label);
     if (spec.kind === 'colour') {
       const input = document.createElement('input');
@@ -296,152 +300,83 @@ function wirePanel(sim, refresh) {
 
 
 // ---- Scene builder ----
-// Edits the scene description (what exportScene returns) and reloads it with importScene,
-// so the builder, share links and files all go through the same checks. Handles are buttons
-// over the canvas at each item's projected position, big enough for a finger.
-
-const LISTS = ['fluid', 'fluid_spheres', 'obstacles', 'emitters'];
-
-function itemCentre(list, it) {
-  if (list === 'emitters') return it.position;
-  if (it.centre) return it.centre;
-  return it.min.map((m, k) => (m + it.max[k]) / 2);
-}
-
-function itemName(list, it, i) {
-  const n = i + 1;
-  if (list === 'fluid') return `Water box ${n}`;
-  if (list === 'fluid_spheres') return `Water ball ${n}`;
-  if (list === 'emitters') return `Nozzle ${n}`;
-  return it.kind === 'box' ? `Block ${n}` : `Rock ${n}`;
-}
-
-function moveItem(list, it, d) {
-  const add = (v) => v.map((x, k) => x + d[k]);
-  if (list === 'emitters') it.position = add(it.position);
-  else if (it.centre) it.centre = add(it.centre);
-  else { it.min = add(it.min); it.max = add(it.max); }
-}
-
-function scaleItem(list, it, f) {
-  if (it.radius !== undefined) { it.radius = Math.max(0.01, it.radius * f); return; }
-  const c = itemCentre(list, it);
-  it.min = it.min.map((m, k) => c[k] + (m - c[k]) * f);
-  it.max = it.max.map((m, k) => c[k] + (m - c[k]) * f);
-}
-
-// The fields of one item, as [label, path, index] triples.
-function itemFields(list, it) {
-  const xyz = (key, label) => [0, 1, 2].map((k) => [`${label} ${'xyz'[k]}`, key, k]);
-  if (list === 'emitters') {
-    return [...xyz('position', 'at'), ...xyz('direction', 'dir'), ['rate /s', 'rate'], ['speed m/s', 'speed'], ['radius m', 'radius']];
-  }
-  if (it.centre) return [...xyz('centre', 'centre'), ['radius m', 'radius']];
-  return [...xyz('min', 'min'), ...xyz('max', 'max')];
-}
+// The items, their limits, edits and undo/redo live in Rust behind the API (beginEdit,
+// addItem, setItemField, dragItem, undo, …), which updates the running simulation in place.
+// This is only the DOM: a list with numeric fields, and finger-sized handles over the canvas
+// at each item's projected position.
 
 function wireBuilder(sim, refresh) {
   const toggle = $('tp-edit');
   const panel = $('tp-builder');
   const overlay = $('tp-handles');
   const itemsBox = $('tp-items');
-  let scene = null;
-  let undo = [];
-  let redo = [];
+  let state = null;
   let selected = null;
   let editing = false;
   let frame = 0;
 
-  const load = (s) => {
+  // Runs one builder request: its notices are shown, a refusal is said in words.
+  const run = (request) => {
     try {
-      showNotices(sim.importScene(JSON.stringify(s)));
+      showNotices(request());
     } catch (e) {
       message(e.message, true);
     }
-    sim.pause();
-    scene = JSON.parse(sim.exportScene());
-  };
-  const commit = (next) => {
-    undo.push(JSON.stringify(scene));
-    redo = [];
-    load(next);
+    state = sim.editState();
     render();
   };
-  const edit = (fn) => {
-    const next = JSON.parse(JSON.stringify(scene));
-    fn(next);
-    commit(next);
-  };
-  const tank = () => scene.container;
-  const tankCentre = () => tank().min.map((m, k) => (m + tank().max[k]) / 2);
-
-  function add(kind) {
-    const c = tankCentre();
-    const floor = tank().min[1];
-    const h = tank().max[1] - floor;
-    edit((s) => {
-      if (kind === 'fluid') s.fluid.push({ min: [c[0] - 0.1, floor, c[2] - 0.1], max: [c[0] + 0.1, floor + 0.2, c[2] + 0.1] });
-      if (kind === 'fluid_spheres') s.fluid_spheres.push({ centre: [c[0], floor + 0.6 * h, c[2]], radius: 0.08 });
-      if (kind === 'box') s.obstacles.push({ kind: 'box', min: [c[0] - 0.05, floor, c[2] - 0.05], max: [c[0] + 0.05, floor + 0.1, c[2] + 0.05] });
-      if (kind === 'sphere') s.obstacles.push({ kind: 'sphere', centre: [c[0], floor + 0.05, c[2]], radius: 0.07 });
-      if (kind === 'emitters') s.emitters.push({ position: [c[0], floor + 0.9 * h, c[2]], direction: [0, -1, 0], rate: 1500, speed: 1.5, radius: 0.03 });
-      const list = kind === 'box' || kind === 'sphere' ? 'obstacles' : kind;
-      selected = { list, index: s[list].length - 1 };
-    });
-  }
+  const isSelected = (it) => selected && selected.list === it.list && selected.index === it.index;
 
   function render() {
     itemsBox.replaceChildren();
     overlay.replaceChildren();
-    for (const list of LISTS) {
-      scene[list].forEach((it, index) => {
-        const isSel = selected && selected.list === list && selected.index === index;
-        const row = document.createElement('div');
-        row.className = `tp-item${isSel ? ' tp-selected' : ''}`;
-        const head = document.createElement('div');
-        head.className = 'tp-item-head';
-        const title = document.createElement('button');
-        title.type = 'button';
-        title.textContent = itemName(list, it, index);
-        title.addEventListener('click', () => { selected = { list, index }; render(); });
-        const del = document.createElement('button');
-        del.type = 'button';
-        del.textContent = 'Delete';
-        del.setAttribute('aria-label', `Delete ${itemName(list, it, index)}`);
-        del.addEventListener('click', () => { selected = null; edit((s) => s[list].splice(index, 1)); });
-        head.append(title, del);
-        const fields = document.createElement('div');
-        fields.className = 'tp-item-fields';
-        for (const [label, key, k] of itemFields(list, it)) {
-          const l = document.createElement('label');
-          l.textContent = label;
-          const input = document.createElement('input');
-          input.type = 'number';
-          input.step = 'any';
-          input.value = String(k === undefined ? it[key] : it[key][k]);
-          input.setAttribute('aria-label', `${itemName(list, it, index)} ${label}`);
-          input.addEventListener('change', () => {
-            const v = Number(input.value);
-            edit((s) => { if (k === undefined) s[list][index][key] = v; else s[list][index][key][k] = v; });
-          });
-          l.append(input);
-          fields.append(l);
-        }
-        row.append(head, fields);
-        itemsBox.append(row);
-        for (const [mode, glyph] of [['move', '✥'], ['lift', '↕'], ['size', '⤢']]) {
-          const h = document.createElement('button');
-          h.type = 'button';
-          h.className = `tp-handle${isSel ? ' tp-selected' : ''}`;
-          h.textContent = glyph;
-          h.dataset.list = list;
-          h.dataset.index = String(index);
-          h.dataset.mode = mode;
-          h.setAttribute('aria-label', `${mode} ${itemName(list, it, index)}`);
-          h.addEventListener('pointerdown', (e) => startDrag(e, list, index, mode));
-          overlay.append(h);
-        }
-      });
+    $('tp-undo').disabled = !state.canUndo;
+    $('tp-redo').disabled = !state.canRedo;
+    for (const it of state.items) {
+      const row = document.createElement('div');
+      row.className = `tp-item${isSelected(it) ? ' tp-selected' : ''}`;
+      const head = document.createElement('div');
+      head.className = 'tp-item-head';
+      const title = document.createElement('button');
+      title.type = 'button';
+      title.textContent = it.name;
+      title.addEventListener('click', () => { selected = { list: it.list, index: it.index }; render(); });
+      const del = document.createElement('button');
+      del.type = 'button';
+      del.textContent = 'Delete';
+      del.setAttribute('aria-label', `Delete ${it.name}`);
+      del.addEventListener('click', () => { selected = null; run(() => sim.deleteItem(it.list, it.index)); });
+      head.append(title, del);
+      const fields = document.createElement('div');
+      fields.className = 'tp-item-fields';
+      for (const f of it.fields) {
+        const l = document.createElement('label');
+        l.textContent = f.label;
+        const input = document.createElement('input');
+        input.type = 'number';
+        input.step = 'any';
+        input.min = f.min;
+        input.max = f.max;
+        input.value = String(f.value);
+        input.setAttribute('aria-label', `${it.name} ${f.label}`);
+        input.addEventListener('change', () => run(() => sim.setItemField(it.list, it.index, f.key, f.axis, Number(input.value))));
+        l.append(input);
+        fields.append(l);
+      }
+      row.append(head, fields);
+      itemsBox.append(row);
+      for (const [mode, glyph] of [['move', '✥'], ['lift', '↕'], ['size', '⤢']]) {
+        const h = document.createElement('button');
+        h.type = 'button';
+        h.className = `tp-handle${isSelected(it) ? ' tp-selected' : ''}`;
+        h.textContent = glyph;
+        h.dataset.list = it.list;
+        h.dataset.index = String(it.index);
+        h.dataset.mode = mode;
+        h.setAttribute('aria-label', `${mode} ${it.name}`);
+        h.addEventListener('pointerdown', (e) => startDrag(e, it, mode));
+        overlay.append(h);
+      }
     }
     place();
   }
@@ -450,9 +385,8 @@ function wireBuilder(sim, refresh) {
   const OFFSETS = { move: [0, 0], lift: [0, -52], size: [52, 0] };
   function place() {
     for (const h of overlay.children) {
-      const it = scene[h.dataset.list][Number(h.dataset.index)];
-      if (!it) continue;
-      const p = sim.project(...itemCentre(h.dataset.list, it));
+      const it = state.items.find((i) => i.list === h.dataset.list && i.index === Number(h.dataset.index));
+      const p = it && sim.project(...it.centre);
       if (!p) { h.hidden = true; continue; }
       h.hidden = false;
       const [ox, oy] = OFFSETS[h.dataset.mode];
@@ -462,112 +396,84 @@ function wireBuilder(sim, refresh) {
   }
   const follow = () => { if (editing) { place(); frame = requestAnimationFrame(follow); } };
 
-  // Screen pixels per metre along each world axis at p.
-  function axes(p) {
-    const at = sim.project(...p);
-    const step = 0.05;
-    return [0, 1, 2].map((k) => {
-      const q = [...p];
-      q[k] += step;
-      const s = sim.project(...q);
-      return s && at ? [(s[0] - at[0]) / step, (s[1] - at[1]) / step] : [0, 0];
-    });
-  }
-
-  function startDrag(e, list, index, mode) {
+  function startDrag(e, it, mode) {
     e.preventDefault();
     e.stopPropagation();
     const h = e.currentTarget;
     h.setPointerCapture(e.pointerId);
-    selected = { list, index };
-    const before = JSON.stringify(scene);
+    selected = { list: it.list, index: it.index };
     const start = [e.clientX, e.clientY];
-    const base = JSON.parse(before);
-    const [ax, ay, az] = axes(itemCentre(list, base[list][index]));
     let pending = null;
-    let applied = false;
-    const target = (ev) => {
-      const d = [ev.clientX - start[0], ev.clientY - start[1]];
-      const next = JSON.parse(before);
-      const it = next[list][index];
-      if (mode === 'move') {
-        // Solve d = a·ax + b·az for the floor-plane move.
-        const det = ax[0] * az[1] - az[0] * ax[1];
-        if (Math.abs(det) > 1e-6) {
-          const a = (d[0] * az[1] - az[0] * d[1]) / det;
-          const b = (ax[0] * d[1] - d[0] * ax[1]) / det;
-          moveItem(list, it, [a, 0, b]);
-        }
-      } else if (mode === 'lift') {
-        const len2 = ay[0] * ay[0] + ay[1] * ay[1];
-        if (len2 > 1e-6) moveItem(list, it, [0, (d[0] * ay[0] + d[1] * ay[1]) / len2, 0]);
-      } else {
-        scaleItem(list, it, Math.max(0.1, 1 + d[0] / 150));
+    let scheduled = false;
+    // At most one update of the running simulation per animation frame.
+    const drag = () => {
+      scheduled = false;
+      if (!pending) return;
+      const [dx, dy] = pending;
+      pending = null;
+      try {
+        sim.dragItem(it.list, it.index, mode, dx, dy);
+      } catch (err) {
+        message(err.message, true);
       }
-      return next;
+      state = sim.editState();
+      place();
     };
     const move = (ev) => {
-      pending = target(ev);
-      if (!applied) {
-        applied = true;
-        requestAnimationFrame(() => { applied = false; if (pending) { load(pending); place(); } });
+      pending = [ev.clientX - start[0], ev.clientY - start[1]];
+      if (!scheduled) {
+        scheduled = true;
+        requestAnimationFrame(drag);
       }
     };
     const up = (ev) => {
       h.removeEventListener('pointermove', move);
       h.removeEventListener('pointerup', up);
       h.removeEventListener('pointercancel', up);
-      const next = target(ev);
-      pending = null;
-      scene = JSON.parse(before);
-      commit(next);
+      pending = [ev.clientX - start[0], ev.clientY - start[1]];
+      drag();
+      run(() => sim.endDrag());
     };
     h.addEventListener('pointermove', move);
     h.addEventListener('pointerup', up);
     h.addEventListener('pointercancel', up);
   }
 
-  function setEditing(on) {
-    editing = on;
+  function setEditing(on, play = false) {
     toggle.setAttribute('aria-pressed', String(on));
     toggle.textContent = on ? 'Leave the builder' : 'Edit scene';
     panel.hidden = !on;
     overlay.hidden = !on;
     document.documentElement.dataset.editing = String(on);
     if (on) {
-      scene = JSON.parse(sim.exportScene());
-      undo = [];
-      redo = [];
-      load(scene);
+      try {
+        state = sim.beginEdit();
+      } catch (e) {
+        message(e.message, true);
+        return;
+      }
+      editing = true;
       render();
       frame = requestAnimationFrame(follow);
     } else {
+      editing = false;
+      sim.endEdit(play);
       cancelAnimationFrame(frame);
       overlay.replaceChildren();
     }
+    refresh();
   }
 
   toggle.addEventListener('click', () => setEditing(!editing));
-  for (const b of panel.querySelectorAll('[data-add]')) b.addEventListener('click', () => add(b.dataset.add));
-  const step = (from, to) => {
-    if (!from.length) return;
-    to.push(JSON.stringify(scene));
-    load(JSON.parse(from.pop()));
-    render();
-  };
-  $('tp-undo').addEventListener('click', () => step(undo, redo));
-  $('tp-redo').addEventListener('click', () => step(redo, undo));
-  $('tp-play').addEventListener('click', () => {
-    load(scene);
-    setEditing(false);
-    sim.resume();
-    refresh();
-  });
+  for (const b of panel.querySelectorAll('[data-add]')) b.addEventListener('click', () => run(() => sim.addItem(b.dataset.add)));
+  $('tp-undo').addEventListener('click', () => run(() => sim.undo()));
+  $('tp-redo').addEventListener('click', () => run(() => sim.redo()));
+  $('tp-play').addEventListener('click', () => setEditing(false, true));
   document.addEventListener('keydown', (e) => {
     if (!editing || !(e.ctrlKey || e.metaKey) || e.key.toLowerCase() !== 'z') return;
     if (e.target.closest && e.target.closest('input')) return;
     e.preventDefault();
-    if (e.shiftKey) step(redo, undo); else step(undo, redo);
+    run(() => (e.shiftKey ? sim.redo() : sim.undo()));
   });
 }
 
@@ -646,6 +552,7 @@ async function start(bindings) {
   document.documentElement.dataset.state = 'running';
 }
 
+addEventListener('tidepool:fatal', (e) => showFatal(e.detail));
 window.addEventListener('error', (e) => showFatal(`Tidepool stopped: ${e.message}`));
 window.addEventListener('unhandledrejection', (e) => showFatal(`Tidepool stopped: ${e.reason && e.reason.message ? e.reason.message : e.reason}`));
 

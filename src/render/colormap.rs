@@ -1,38 +1,21 @@
 //! Colormaps for colouring particles by speed: a few stops each, interpolated in the shader.
 
-use serde::{Deserialize, Serialize};
+use crate::settings::named;
 
 /// Stops per colormap, evenly spaced over 0..1; the shader's uniform array has this length.
 pub const STOPS: usize = 8;
 
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Colormap {
-    /// Deep blue through cyan to white foam: reads as water.
-    #[default]
-    Ocean,
-    Viridis,
-    Turbo,
-    Magma,
+named! {
+    pub enum Colormap("colormap", default Ocean) {
+        /// Deep blue through cyan to white foam: reads as water.
+        Ocean => "ocean",
+        Viridis => "viridis",
+        Turbo => "turbo",
+        Magma => "magma",
+    }
 }
 
 impl Colormap {
-    pub const ALL: [Colormap; 4] = [
-        Colormap::Ocean,
-        Colormap::Viridis,
-        Colormap::Turbo,
-        Colormap::Magma,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Colormap::Ocean => "ocean",
-            Colormap::Viridis => "viridis",
-            Colormap::Turbo => "turbo",
-            Colormap::Magma => "magma",
-        }
-    }
-
     /// sRGB stops, as the published maps list them.
     fn srgb(self) -> [u32; STOPS] {
         match self {
@@ -60,16 +43,13 @@ impl Colormap {
     }
 }
 
-impl std::str::FromStr for Colormap {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        Colormap::ALL
-            .into_iter()
-            .find(|c| c.name() == s)
-            .ok_or_else(|| {
-                let names: Vec<_> = Colormap::ALL.iter().map(|c| c.name()).collect();
-                format!("unknown colormap \"{s}\": use one of {}", names.join(", "))
-            })
+/// Linear to sRGB-encoded, one channel: the crate's one encoder (the shaders have theirs in
+/// `view.wgsl`).
+pub fn linear_to_srgb(c: f32) -> f32 {
+    if c <= 0.003_130_8 {
+        c * 12.92
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
     }
 }
 
@@ -88,9 +68,9 @@ mod tests {
     #[test]
     fn names_round_trip_and_unknown_is_refused() {
         for c in Colormap::ALL {
-            assert_eq!(c.name().parse::<Colormap>(), Ok(c));
+            assert_eq!(c.name().parse::<Colormap>(), Ok(*c));
         }
-        let e = "rainbow".parse::<Colormap>().unwrap_err();
+        let e = "rainbow".parse::<Colormap>().unwrap_err().to_string();
         assert!(e.contains("ocean, viridis"), "{e}");
     }
 

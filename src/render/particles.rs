@@ -1,53 +1,91 @@
 //! The particle view: every particle as a lit sphere impostor coloured by speed, drawn
-//! instanced straight from the solver's position and velocity buffers.
+//! instanced straight from the solver's position and velocity buffers over the scene.
 
-use super::{render_pipeline, Topology};
-use crate::shaders;
+use super::method::{Method, MethodFrame, RenderMethod};
+use super::pipeline::{begin, draw, Depth, DepthOps, Draw};
+use super::uniforms::ViewUniforms;
+use super::{shaders, Style};
+use crate::gpu::{bind_group, uniform, GpuContext};
+use std::sync::Arc;
+use wgpu::BindingResource as R;
+
+pub const METHOD: Method = Method {
+    name: "particles",
+    passes: &["particles"],
+    create: |ctx, format| Box::new(ParticleView::new(ctx, format)),
+};
+
+struct Pipelines {
+    /// Copies the scene into the output, encoding it for the output's format.
+    composite: wgpu::RenderPipeline,
+    spheres: wgpu::RenderPipeline,
+}
+
+impl Pipelines {
+    fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
+        let composite = shaders::COMPOSITE.create(device);
+        let spheres = shaders::PARTICLES.create(device);
+        Self {
+            composite: Draw::fullscreen(&composite, format)
+                .depth(Depth::Ignore)
+                .pipeline(device),
+            spheres: Draw::new(&spheres, format)
+                .depth(Depth::Test(wgpu::CompareFunction::LessEqual))
+                .pipeline(device),
+        }
+    }
+}
 
 pub struct ParticleView {
-    pipeline: wgpu::RenderPipeline,
+    pipelines: Arc<Pipelines>,
+    view: wgpu::Buffer,
 }
 
 impl ParticleView {
-    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
-        let module = shaders::PARTICLES.create(device);
+    pub fn new(ctx: &GpuContext, format: wgpu::TextureFormat) -> Self {
         Self {
-            pipeline: render_pipeline(device, &module, format, Topology::Triangles),
+            pipelines: ctx.shared(format, |d| Pipelines::new(d, format)),
+            view: uniform(&ctx.device, "particle view", &ViewUniforms::default()),
         }
     }
+}
 
-    /// Binds this frame's buffers: the solver swaps between two sets each substep, so the
-    /// group is made per frame (a handful of bytes, no particle data).
-    pub fn bind(
-        &self,
-        device: &wgpu::Device,
-        uniforms: &wgpu::Buffer,
-        positions: &wgpu::Buffer,
-        velocities: &wgpu::Buffer,
-    ) -> wgpu::BindGroup {
-        device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("particles"),
-            layout: &self.pipeline.get_bind_group_layout(0),
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: uniforms.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: positions.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: velocities.as_entire_binding(),
-                },
+impl RenderMethod for ParticleView {
+    fn resize(&mut self, _: &GpuContext, _: (u32, u32), _: &Style) {}
+
+    fn encode(&mut self, f: &mut MethodFrame<'_>) {
+        let device = &f.ctx.device;
+        f.ctx
+            .queue
+            .write_buffer(&self.view, 0, bytemuck::bytes_of(&f.view));
+        let p = &self.pipelines;
+        let view = self.view.as_entire_binding();
+        // The scene target is re-made on resize and the solver swaps buffers every substep,
+        // so the groups are made per frame (a handful of bytes, no particle data).
+        let composite = bind_group(
+            device,
+            &p.composite.get_bind_group_layout(0),
+            &[(0, view.clone()), (3, R::TextureView(&f.scene.colour_view))],
+        );
+        let spheres = bind_group(
+            device,
+            &p.spheres.get_bind_group_layout(0),
+            &[
+                (0, view),
+                (1, f.frame.positions.as_entire_binding()),
+                (2, f.frame.velocities.as_entire_binding()),
             ],
-        })
-    }
-
-    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, group: &wgpu::BindGroup, count: u32) {
-        pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, group, &[]);
-        pass.draw(0..6, 0..count);
+        );
+        let timestamps = f.stamps.writes(0, true, true);
+        let mut pass = begin(
+            f.encoder,
+            "particles",
+            f.target,
+            wgpu::Color::BLACK,
+            Some(DepthOps::Load(&f.scene.depth_view)),
+            timestamps,
+        );
+        draw(&mut pass, &p.composite, &composite, 3, 1);
+        draw(&mut pass, &p.spheres, &spheres, 6, f.frame.count);
     }
 }

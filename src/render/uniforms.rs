@@ -2,7 +2,7 @@
 
 use super::camera::OrbitCamera;
 use super::colormap::{Colormap, STOPS};
-use crate::sim::layout::{gpu_struct, GpuLayout};
+use crate::gpu::layout::gpu_struct;
 use crate::sim::Aabb;
 use glam::Vec3;
 
@@ -80,9 +80,8 @@ gpu_struct! {
         pub debug_view: u32,
         /// Refraction offset per metre of thickness, UV units.
         pub refraction: f32,
-        /// Thickness per metre of splat chord.
-        pub thickness_gain: f32,
         pub _pad0: u32,
+        pub _pad1: u32,
     }
 }
 

@@ -1,8 +1,13 @@
-//! Scenes: what a simulation starts from, as presets, JSON files or share links.
+//! Scenes: what a simulation starts from, as presets, JSON files or share links, and the
+//! builder that edits them.
 
+pub mod edit;
+mod error;
+pub mod limits;
 mod presets;
 pub mod share;
 mod spec;
 
+pub use error::SceneError;
 pub use presets::{preset, DAM_COLUMN, PRESETS};
-pub use spec::{BoxSpec, CameraSpec, RenderSpec, Scene, SphereSpec, SCENE_VERSION, SPACING_RANGE};
+pub use spec::{BoxSpec, CameraSpec, RenderSpec, Scene, SphereSpec, SCENE_VERSION};

@@ -8,16 +8,17 @@
 //! round trip exactly. Old versions stay readable: a payload is merged onto today's defaults,
 //! and fields a version did not have simply keep them.
 
-use super::spec::{
-    BoxSpec, CameraSpec, RenderSpec, Scene, SphereSpec, SCENE_VERSION, SPACING_RANGE,
+use super::limits::{
+    CAMERA_DISTANCE, CAMERA_PITCH, EXTENT, MAX_BODIES, MAX_NAME_CHARS, MIN_BOX, PARTICLES, RADIUS,
+    SPACING,
 };
-use crate::render::colormap::Colormap;
-use crate::render::fluid::style::{parse_colour, Filter, MAX_FILTER_ITERATIONS};
-use crate::render::RenderMode;
+use super::spec::{BoxSpec, CameraSpec, RenderSpec, Scene, SphereSpec, SCENE_VERSION};
+use crate::render::settings::{parse_colour, ThicknessResolution};
+use crate::render::Style;
+use crate::settings::{shorten as shown, Range, Setting, Value as SettingValue};
 use crate::sim::constants::MAX_OBSTACLES;
 use crate::sim::emitter::{Emitter, MAX_EMITTERS};
-use crate::sim::params::{range_of, GRAVITY_RANGE};
-use crate::sim::{MovingWall, Obstacle, Params, SortMethod, H_OVER_SPACING};
+use crate::sim::{MovingWall, Obstacle, Params, H_OVER_SPACING};
 use base64::Engine;
 use glam::Vec3;
 use serde_json::Value;
@@ -28,16 +29,9 @@ pub const MAX_LINK_CHARS: usize = 16 * 1024;
 pub const MAX_INFLATED: usize = 64 * 1024;
 /// Largest scene file the importer reads.
 pub const MAX_FILE_BYTES: usize = 4 * 1024 * 1024;
-/// Coordinates a shared scene may use, m on every axis.
-pub const MAX_EXTENT: f32 = 100.0;
-/// Most fluid boxes, and separately fluid spheres, a shared scene may hold.
-pub const MAX_BODIES: usize = 32;
-/// Largest particle budget a link may ask for; the app lowers it to what the device holds.
-pub const MAX_LINK_PARTICLES: u32 = 2_000_000;
 /// The budget given to a scene whose lattice would need more particles than
-/// [`MAX_LINK_PARTICLES`].
+/// [`PARTICLES`] allows.
 pub const FALLBACK_PARTICLES: u32 = 20_000;
-const MAX_NAME_CHARS: usize = 60;
 
 const B64: base64::engine::GeneralPurpose = base64::engine::general_purpose::URL_SAFE_NO_PAD;
 
@@ -94,6 +88,12 @@ fn finish(value: Option<Value>, mut changes: Vec<String>) -> Decoded {
     Decoded { scene, changes }
 }
 
+/// Checks a scene as a link or a file would be: what comes back is within limits, with the
+/// changes listed.
+pub fn check(scene: &Scene) -> Decoded {
+    finish(serde_json::to_value(scene).ok(), Vec::new())
+}
+
 /// What a link or file that could not be read at all shows instead.
 pub fn fallback() -> Scene {
     super::preset(super::PRESETS[0]).expect("the default preset exists")
@@ -138,15 +138,6 @@ pub fn from_json(text: &str) -> Decoded {
         }
     }
     finish(value, changes)
-}
-
-fn shown(text: &str) -> String {
-    let clean: String = text.chars().filter(|c| !c.is_control()).take(40).collect();
-    if text.chars().count() > 40 {
-        format!("{clean}…")
-    } else {
-        clean
-    }
 }
 
 fn read_payload(text: &str, changes: &mut Vec<String>) -> Option<Value> {
@@ -287,33 +278,15 @@ fn sanitize(value: Value, changes: &mut Vec<String>) -> Scene {
                 },
             },
             "spacing" => match v.as_f64() {
-                Some(x) => {
-                    scene.spacing = clamp_f32(
-                        x,
-                        SPACING_RANGE.0 as f64,
-                        SPACING_RANGE.1 as f64,
-                        "particle spacing",
-                        "m",
-                        &mut ch,
-                    )
-                }
+                Some(x) => scene.spacing = clamp(x, SPACING, "particle spacing", "m", &mut ch),
                 None => ch("Ignored the particle spacing: it is not a number.".into()),
             },
             "particles" => match v {
                 Value::Null => scene.particles = None,
                 v => match v.as_f64() {
                     Some(x) => {
-                        scene.particles = Some(
-                            clamp_f32(
-                                x,
-                                1.0,
-                                f64::from(MAX_LINK_PARTICLES),
-                                "particle count",
-                                "",
-                                &mut ch,
-                            )
-                            .round() as u32,
-                        )
+                        scene.particles =
+                            Some(clamp(x, PARTICLES, "particle count", "", &mut ch).round() as u32)
                     }
                     None => ch("Ignored the particle count: it is not a number.".into()),
                 },
@@ -358,38 +331,39 @@ fn list<T: serde::de::DeserializeOwned>(
     out
 }
 
-fn clamp_f32(x: f64, lo: f64, hi: f64, what: &str, unit: &str, ch: &mut dyn FnMut(String)) -> f32 {
-    let c = if x.is_finite() { x.clamp(lo, hi) } else { lo };
-    let stored = c as f32;
-    if f64::from(stored) != x && !(x.is_finite() && (x as f32) == stored) {
+/// `x` clamped into `range` as the scene stores it (`f32`), noting a change.
+fn clamp(x: f64, range: Range, what: &str, unit: &str, ch: &mut dyn FnMut(String)) -> f32 {
+    let stored = range.clamp(x);
+    if !(x.is_finite() && (x as f32) == stored) {
         let u = if unit.is_empty() {
             String::new()
         } else {
             format!(" {unit}")
         };
         ch(format!(
-            "The {what} {x}{u} is outside {lo}..{hi}{u}; using {stored}{u}."
+            "The {what} {x}{u} is outside {}..{}{u}; using {stored}{u}.",
+            range.min, range.max
         ));
     }
     stored
 }
 
 fn clamp_vec(v: [f32; 3], what: &str, ch: &mut dyn FnMut(String)) -> [f32; 3] {
-    let e = f64::from(MAX_EXTENT);
-    v.map(|x| clamp_f32(f64::from(x), -e, e, what, "m", ch))
+    v.map(|x| clamp(f64::from(x), EXTENT, what, "m", ch))
 }
 
 fn clamp_box(b: BoxSpec, what: &str, ch: &mut dyn FnMut(String)) -> BoxSpec {
     let min = clamp_vec(b.min, &format!("{what}'s corner"), ch);
     let mut max = clamp_vec(b.max, &format!("{what}'s corner"), ch);
     let mut min = min;
+    let top = EXTENT.max as f32;
     for a in 0..3 {
         if max[a] <= min[a] {
-            if min[a] + 0.1 <= MAX_EXTENT {
-                max[a] = min[a] + 0.1;
+            if min[a] + MIN_BOX <= top {
+                max[a] = min[a] + MIN_BOX;
             } else {
-                min[a] = MAX_EXTENT - 0.1;
-                max[a] = MAX_EXTENT;
+                min[a] = top - MIN_BOX;
+                max[a] = top;
             }
             ch(format!(
                 "{}'s max corner did not exceed its min corner; made it 0.1 m larger.",
@@ -408,14 +382,7 @@ fn capitalise(s: &str) -> String {
 
 fn clamp_sphere(s: SphereSpec, ch: &mut dyn FnMut(String)) -> Option<SphereSpec> {
     let centre = clamp_vec(s.centre, "sphere centre", ch);
-    let radius = clamp_f32(
-        f64::from(s.radius),
-        0.005,
-        f64::from(MAX_EXTENT),
-        "sphere radius",
-        "m",
-        ch,
-    );
+    let radius = clamp(f64::from(s.radius), RADIUS, "sphere radius", "m", ch);
     Some(SphereSpec { centre, radius })
 }
 
@@ -460,16 +427,27 @@ fn clamp_emitter(e: Emitter, ch: &mut dyn FnMut(String)) -> Option<Emitter> {
     Some(Emitter {
         position: clamp_vec(e.position, "emitter position", ch),
         direction,
-        rate: clamp_f32(
+        rate: clamp(
             f64::from(e.rate),
-            0.0,
-            1e6,
+            Emitter::RATE,
             "emitter rate",
             "particles/s",
             ch,
         ),
-        speed: clamp_f32(f64::from(e.speed), 0.01, 50.0, "emitter speed", "m/s", ch),
-        radius: clamp_f32(f64::from(e.radius), 0.005, 5.0, "emitter radius", "m", ch),
+        speed: clamp(
+            f64::from(e.speed),
+            Emitter::SPEED,
+            "emitter speed",
+            "m/s",
+            ch,
+        ),
+        radius: clamp(
+            f64::from(e.radius),
+            Emitter::RADIUS,
+            "emitter radius",
+            "m",
+            ch,
+        ),
     })
 }
 
@@ -483,57 +461,82 @@ fn clamp_wall(w: MovingWall, ch: &mut dyn FnMut(String)) -> Option<MovingWall> {
     }
     Some(MovingWall {
         axis: w.axis,
-        amplitude: clamp_f32(
+        amplitude: clamp(
             f64::from(w.amplitude),
-            -10.0,
-            10.0,
+            MovingWall::AMPLITUDE,
             "wall amplitude",
             "m",
             ch,
         ),
-        period: clamp_f32(f64::from(w.period), 0.05, 1000.0, "wall period", "s", ch),
+        period: clamp(
+            f64::from(w.period),
+            MovingWall::PERIOD,
+            "wall period",
+            "s",
+            ch,
+        ),
     })
 }
 
+/// `x` clamped to a number setting's valid range, as the setting stores it.
+fn clamp_setting(x: f64, s: &Setting, ch: &mut dyn FnMut(String)) -> SettingValue {
+    let n = s.numeric().expect("a number setting");
+    let c = n.clamp(x, n.valid);
+    if !(x.is_finite() && n.store(x) == c) {
+        let u = if s.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", s.unit)
+        };
+        ch(format!(
+            "The {} {x}{u} is outside {}..{}{u}; using {c}{u}.",
+            s.name, n.valid.min, n.valid.max
+        ));
+    }
+    SettingValue::Number(c)
+}
+
 fn params(v: Value, ch: &mut dyn FnMut(String)) -> Params {
+    use crate::sim::params::setting;
     let mut p = Params::default();
     let Value::Object(map) = v else {
         ch("Ignored the parameters: they are not an object.".into());
         return p;
     };
+    let put = |p: &mut Params, name: &str, value: SettingValue, ch: &mut dyn FnMut(String)| {
+        if let Err(e) = p.set(name, &value) {
+            ch(format!("Ignored {name}: {e}."));
+        }
+    };
     for (k, v) in map {
-        match k.as_str() {
-            "gravity" => match serde_json::from_value::<[f64; 3]>(v) {
+        match (k.as_str(), setting(&k)) {
+            ("gravity", _) => match serde_json::from_value::<[f64; 3]>(v) {
                 Ok(g) => {
-                    for (slot, x) in p.gravity.iter_mut().zip(g) {
-                        *slot = clamp_f32(
-                            x,
-                            GRAVITY_RANGE.min,
-                            GRAVITY_RANGE.max,
-                            "gravity",
-                            "m/s²",
-                            ch,
-                        );
+                    for (axis, x) in ["gravity_x", "gravity_y", "gravity_z"].into_iter().zip(g) {
+                        let s = setting(axis).expect("gravity has three settings");
+                        let value = clamp_setting(x, s, ch);
+                        put(&mut p, axis, value, ch);
                     }
                 }
                 Err(_) => ch("Ignored gravity: it is not three numbers.".into()),
             },
-            "sort" => match v.as_str().map(str::parse::<SortMethod>) {
-                Some(Ok(s)) => p.sort = s,
-                _ => ch("Ignored the sort method: use counting or bitonic.".into()),
-            },
-            name => match (range_of(name), v.as_f64()) {
-                (Some(r), Some(x)) => {
-                    let c = clamp_f32(x, r.min, r.max, name, r.unit, ch);
-                    p.set(name, f64::from(c))
-                        .expect("a clamped value is in range");
-                }
-                (Some(_), None) => ch(format!("Ignored {name}: it is not a number.")),
-                (None, _) => ch(format!(
-                    "Ignored the parameter \"{}\": this version does not know it.",
-                    shown(name)
+            (name, Some(s)) => match (&v, s.numeric()) {
+                (Value::String(t), None) => put(&mut p, name, SettingValue::Text(t.clone()), ch),
+                (v, Some(_)) => match v.as_f64() {
+                    Some(x) => {
+                        let value = clamp_setting(x, s, ch);
+                        put(&mut p, name, value, ch)
+                    }
+                    None => ch(format!("Ignored {name}: it is not a number.")),
+                },
+                _ => ch(format!(
+                    "Ignored {name}: it is not one of its named options."
                 )),
             },
+            (name, None) => ch(format!(
+                "Ignored the parameter \"{}\": this version does not know it.",
+                shown(name)
+            )),
         }
     }
     p
@@ -550,15 +553,13 @@ fn camera(v: Value, ch: &mut dyn FnMut(String)) -> Option<CameraSpec> {
                 && c.pitch.is_finite()
                 && c.distance.is_finite() =>
         {
-            let e = f64::from(MAX_EXTENT);
             Some(CameraSpec {
                 target: clamp_vec(c.target, "camera target", ch),
                 yaw: c.yaw,
-                pitch: clamp_f32(f64::from(c.pitch), -1.5, 1.5, "camera pitch", "rad", ch),
-                distance: clamp_f32(
+                pitch: clamp(f64::from(c.pitch), CAMERA_PITCH, "camera pitch", "rad", ch),
+                distance: clamp(
                     f64::from(c.distance),
-                    0.01,
-                    10.0 * e,
+                    CAMERA_DISTANCE,
                     "camera distance",
                     "m",
                     ch,
@@ -573,79 +574,61 @@ fn camera(v: Value, ch: &mut dyn FnMut(String)) -> Option<CameraSpec> {
 }
 
 fn render(v: Value, ch: &mut dyn FnMut(String)) -> RenderSpec {
-    let mut r = RenderSpec::default();
+    use crate::render::settings::setting;
+    let mut style = Style::default();
     let Value::Object(map) = v else {
         ch("Ignored the render settings: they are not an object.".into());
-        return r;
+        return RenderSpec::default();
     };
     for (k, v) in map {
-        let text = v.as_str().unwrap_or("");
-        let num = v.as_f64();
-        match k.as_str() {
-            "mode" => match RenderMode::parse(text) {
-                Ok(m) => r.mode = m,
-                Err(e) => ch(format!("Ignored the render mode: {e}.")),
-            },
-            "colormap" => match text.parse::<Colormap>() {
-                Ok(c) => r.colormap = c,
-                Err(e) => ch(format!("Ignored the colormap: {e}.")),
-            },
-            "filter" => match Filter::parse(text) {
-                Ok(f) => r.filter = f,
-                Err(e) => ch(format!("Ignored the filter: {e}.")),
-            },
-            "water_colour" => match parse_colour(text) {
-                Ok(_) => r.water_colour = text.to_ascii_lowercase(),
-                Err(e) => ch(format!("Ignored the water colour: {e}.")),
-            },
-            "speed_range" | "filter_radius" | "filter_iterations" | "thickness_scale"
-            | "absorption" => {
-                let Some(x) = num else {
+        let Some(name) = RenderSpec::FIELDS
+            .iter()
+            .find(|(field, _)| *field == k)
+            .map(|(_, name)| *name)
+        else {
+            ch(format!(
+                "Ignored the render setting \"{}\": this version does not know it.",
+                shown(&k)
+            ));
+            continue;
+        };
+        let s = setting(name).expect("every render field is a setting");
+        let value = match (name, &v, s.numeric()) {
+            // Files store the thickness resolution as its scale.
+            ("thickness_resolution", v, _) => match v.as_f64() {
+                Some(x) => {
+                    let r = ThicknessResolution::nearest(x);
+                    if f64::from(r.scale()) != x {
+                        ch(format!(
+                            "The thickness resolution {x} is not 0.25, 0.5 or 1; using {}.",
+                            r.scale()
+                        ));
+                    }
+                    SettingValue::Text(r.name().into())
+                }
+                None => {
                     ch(format!("Ignored {k}: it is not a number."));
                     continue;
-                };
-                match k.as_str() {
-                    "speed_range" => {
-                        r.speed_range = clamp_f32(x, 0.05, 100.0, "colour range", "m/s", ch)
-                    }
-                    "filter_radius" => {
-                        r.filter_radius = clamp_f32(x, 0.5, 16.0, "smoothing radius", "radii", ch)
-                    }
-                    "filter_iterations" => {
-                        r.filter_iterations = clamp_f32(
-                            x,
-                            0.0,
-                            f64::from(MAX_FILTER_ITERATIONS),
-                            "smoothing passes",
-                            "",
-                            ch,
-                        )
-                        .round() as u32
-                    }
-                    "thickness_scale" => {
-                        let nearest = [0.25f32, 0.5, 1.0]
-                            .into_iter()
-                            .min_by(|a, b| {
-                                (f64::from(*a) - x)
-                                    .abs()
-                                    .total_cmp(&(f64::from(*b) - x).abs())
-                            })
-                            .expect("three choices");
-                        if f64::from(nearest) != x {
-                            ch(format!("The thickness resolution {x} is not 0.25, 0.5 or 1; using {nearest}."));
-                        }
-                        r.thickness_scale = nearest;
-                    }
-                    _ => r.absorption = clamp_f32(x, 0.0, 200.0, "absorption", "1/m", ch),
                 }
+            },
+            (_, v, Some(_)) => match v.as_f64() {
+                Some(x) => clamp_setting(x, s, ch),
+                None => {
+                    ch(format!("Ignored {k}: it is not a number."));
+                    continue;
+                }
+            },
+            (_, Value::String(t), None) => SettingValue::Text(t.clone()),
+            _ => {
+                ch(format!("Ignored {k}: it is not text."));
+                continue;
             }
-            other => ch(format!(
-                "Ignored the render setting \"{}\": this version does not know it.",
-                shown(other)
-            )),
+        };
+        if let Err(e) = style.set(name, &value) {
+            ch(format!("Ignored the {}: {e}.", s.label.to_lowercase()));
         }
     }
-    r
+    RenderSpec::from_style(&style)
 }
 
 /// Keeps the smoothing radius within its allowed ratio to the spacing, and the lattice
@@ -654,7 +637,14 @@ fn fit_budget(scene: &mut Scene, changes: &mut Vec<String>) {
     let (lo, hi) = H_OVER_SPACING;
     let ratio = scene.params.smoothing_radius / scene.spacing;
     if !(lo..=hi).contains(&ratio) {
-        let fixed = ratio.clamp(lo, hi) * scene.spacing;
+        let mut fixed = ratio.clamp(lo, hi) * scene.spacing;
+        // The product may round a hair outside the ratio the solver checks.
+        while fixed / scene.spacing < lo {
+            fixed = fixed.next_up();
+        }
+        while fixed / scene.spacing > hi {
+            fixed = fixed.next_down();
+        }
         changes.push(format!(
             "The smoothing radius {} m was {ratio:.2}× the particle spacing (allowed {lo}–{hi}×); using {fixed} m.",
             scene.params.smoothing_radius
@@ -663,7 +653,7 @@ fn fit_budget(scene: &mut Scene, changes: &mut Vec<String>) {
     }
     if scene.particles.is_none() {
         let volume = lattice_estimate(scene);
-        if volume > f64::from(MAX_LINK_PARTICLES) {
+        if volume > PARTICLES.max {
             changes.push(format!(
                 "The fluid would need about {volume:.0} particles at this spacing; using a budget of {FALLBACK_PARTICLES}."
             ));
@@ -692,39 +682,62 @@ pub fn lattice_estimate(scene: &Scene) -> f64 {
     boxes + spheres
 }
 
-/// Whether a scene lies within what a link may ask for (the decoder's guarantee).
+/// Whether a scene lies within what a link may ask for: the decoder's guarantee. Checked
+/// against the same limits the decoder clamps to, but independently of how it clamps, so
+/// that a clamp the decoder loses shows here.
 pub fn within_limits(scene: &Scene) -> bool {
-    let coords_ok = |v: &[f32; 3]| v.iter().all(|x| x.is_finite() && x.abs() <= MAX_EXTENT);
-    let box_ok =
-        |b: &BoxSpec| coords_ok(&b.min) && coords_ok(&b.max) && (0..3).all(|a| b.max[a] > b.min[a]);
-    let r = &scene.render;
-    box_ok(&scene.container)
+    let coord = |x: f32| EXTENT.holds(x);
+    let point = |v: &[f32; 3]| v.iter().all(|x| coord(*x));
+    let box_ok = |min: &[f32; 3], max: &[f32; 3]| {
+        point(min) && point(max) && (0..3).all(|a| max[a] > min[a])
+    };
+    let ball_ok = |c: &[f32; 3], r: f32| point(c) && RADIUS.holds(r);
+    let obstacle_ok = |o: &Obstacle| match o {
+        Obstacle::Box { min, max } => box_ok(&min.to_array(), &max.to_array()),
+        Obstacle::Sphere { centre, radius } => ball_ok(&centre.to_array(), *radius),
+    };
+    let emitter_ok = |e: &Emitter| e.is_valid() && point(&e.position);
+    let camera_ok = |c: &CameraSpec| {
+        point(&c.target)
+            && c.yaw.is_finite()
+            && CAMERA_PITCH.holds(c.pitch)
+            && CAMERA_DISTANCE.holds(c.distance)
+    };
+    let render_ok = |r: &RenderSpec| {
+        let style = r.style();
+        parse_colour("water_colour", &r.water_colour).is_ok()
+            && ThicknessResolution::ALL
+                .iter()
+                .any(|t| t.scale() == r.thickness_scale)
+            && crate::render::settings::SETTINGS.iter().all(|s| {
+                match (s.valid(), style.get(s.name)) {
+                    (Some(range), Some(SettingValue::Number(v))) => range.holds(v as f32),
+                    _ => true,
+                }
+            })
+    };
+    let c = &scene.container;
+    box_ok(&c.min, &c.max)
         && scene.fluid.len() <= MAX_BODIES
-        && scene.fluid.iter().all(box_ok)
+        && scene.fluid.iter().all(|b| box_ok(&b.min, &b.max))
         && scene.fluid_spheres.len() <= MAX_BODIES
         && scene
             .fluid_spheres
             .iter()
-            .all(|s| coords_ok(&s.centre) && s.radius > 0.0 && s.radius <= MAX_EXTENT)
-        && crate::sim::check_obstacles(&scene.obstacles).is_ok()
+            .all(|s| ball_ok(&s.centre, s.radius))
+        && scene.obstacles.len() <= MAX_OBSTACLES as usize
+        && scene.obstacles.iter().all(obstacle_ok)
         && scene.emitters.len() <= MAX_EMITTERS
-        && scene.emitters.iter().all(Emitter::is_valid)
+        && scene.emitters.iter().all(emitter_ok)
         && scene.moving_wall.is_none_or(|w| w.is_valid())
-        && (SPACING_RANGE.0..=SPACING_RANGE.1).contains(&scene.spacing)
-        && scene
-            .particles
-            .is_none_or(|n| (1..=MAX_LINK_PARTICLES).contains(&n))
-        && (scene.particles.is_some() || lattice_estimate(scene) <= f64::from(MAX_LINK_PARTICLES))
+        && SPACING.holds(scene.spacing)
+        && scene.particles.is_none_or(|n| PARTICLES.holds(n as f32))
+        && (scene.particles.is_some() || lattice_estimate(scene) <= PARTICLES.max)
         && scene.params.validate().is_ok()
         && (H_OVER_SPACING.0..=H_OVER_SPACING.1)
             .contains(&(scene.params.smoothing_radius / scene.spacing))
-        && scene
-            .camera
-            .is_none_or(|c| c.distance.is_finite() && c.distance > 0.0)
-        && parse_colour(&r.water_colour).is_ok()
-        && r.filter_iterations <= MAX_FILTER_ITERATIONS
-        && [0.25, 0.5, 1.0].contains(&r.thickness_scale)
-        && r.speed_range.is_finite()
-        && r.filter_radius.is_finite()
-        && r.absorption.is_finite()
+        && scene.camera.as_ref().is_none_or(camera_ok)
+        && render_ok(&scene.render)
+        && scene.name.chars().count() <= MAX_NAME_CHARS
+        && !scene.name.chars().any(char::is_control)
 }

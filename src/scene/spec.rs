@@ -2,13 +2,18 @@
 //! settings, in SI units. Versioned and serde-backed, with a default for every field, so a
 //! scene file only names what it changes.
 
+use super::error::SceneError;
+use super::limits::SPACING;
 use crate::render::colormap::Colormap;
-use crate::render::fluid::style::{Filter, FluidStyle};
-use crate::render::RenderMode;
+use crate::render::method::RenderMode;
+use crate::render::settings::{
+    format_colour, parse_colour, Filter, FluidStyle, ThicknessResolution,
+};
+use crate::render::Style;
 use crate::sim::emitter::Emitter;
 use crate::sim::{
-    check_container, check_obstacles, Aabb, InitialState, MovingWall, Obstacle, Params, SimError,
-    MAX_COORDINATE, MAX_PARTICLES,
+    check_container, check_obstacles, Aabb, InitialState, MovingWall, Obstacle, Params, Setup,
+    SimError, MAX_COORDINATE, MAX_PARTICLES,
 };
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
@@ -16,8 +21,6 @@ use serde::{Deserialize, Serialize};
 /// Scene format version this build writes; it reads this and every older one. Version 2
 /// added fluid spheres, obstacles, emitters, a moving wall, the camera and render settings.
 pub const SCENE_VERSION: u32 = 2;
-/// Finest and coarsest particle spacing a scene may ask for, m.
-pub const SPACING_RANGE: (f32, f32) = (1e-3, 1.0);
 
 /// An axis-aligned box as written in scene files: `{"min": [x, y, z], "max": [x, y, z]}`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -51,37 +54,78 @@ pub struct CameraSpec {
     pub distance: f32,
 }
 
-/// How the scene is drawn.
+/// How the scene is drawn: the render settings (`render::settings`) as a file writes them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RenderSpec {
+    /// The `render_mode` setting.
     pub mode: RenderMode,
     pub colormap: Colormap,
-    /// Speed at the top of the colormap, m/s.
     pub speed_range: f32,
     pub filter: Filter,
     pub filter_radius: f32,
     pub filter_iterations: u32,
+    /// The `thickness_resolution` setting as its scale: 0.25, 0.5 or 1.
     pub thickness_scale: f32,
     /// `#rrggbb`.
     pub water_colour: String,
     pub absorption: f32,
 }
 
-impl Default for RenderSpec {
-    fn default() -> Self {
-        let f = FluidStyle::default();
+impl RenderSpec {
+    /// The render setting each field is, in field order.
+    pub const FIELDS: [(&'static str, &'static str); 9] = [
+        ("mode", "render_mode"),
+        ("colormap", "colormap"),
+        ("speed_range", "speed_range"),
+        ("filter", "filter"),
+        ("filter_radius", "filter_radius"),
+        ("filter_iterations", "filter_iterations"),
+        ("thickness_scale", "thickness_resolution"),
+        ("water_colour", "water_colour"),
+        ("absorption", "absorption"),
+    ];
+
+    pub fn from_style(s: &Style) -> Self {
+        let f = &s.fluid;
         Self {
-            mode: RenderMode::default(),
-            colormap: Colormap::default(),
-            speed_range: 2.5,
+            mode: s.mode,
+            colormap: s.colormap,
+            speed_range: s.speed_range,
             filter: f.filter,
             filter_radius: f.filter_radius,
             filter_iterations: f.filter_iterations,
-            thickness_scale: f.thickness_scale,
-            water_colour: crate::render::fluid::style::format_colour(f.water_colour),
+            thickness_scale: f.thickness.scale(),
+            water_colour: format_colour(f.water_colour),
             absorption: f.absorption,
         }
+    }
+
+    /// The style this describes, the debug view off; a colour that does not parse keeps the
+    /// default.
+    pub fn style(&self) -> Style {
+        let default = Style::default();
+        Style {
+            mode: self.mode,
+            colormap: self.colormap,
+            speed_range: self.speed_range,
+            fluid: FluidStyle {
+                filter: self.filter,
+                filter_radius: self.filter_radius,
+                filter_iterations: self.filter_iterations,
+                thickness: ThicknessResolution::nearest(f64::from(self.thickness_scale)),
+                water_colour: parse_colour("water_colour", &self.water_colour)
+                    .unwrap_or(default.fluid.water_colour),
+                absorption: self.absorption,
+                debug: default.fluid.debug,
+            },
+        }
+    }
+}
+
+impl Default for RenderSpec {
+    fn default() -> Self {
+        Self::from_style(&Style::default())
     }
 }
 
@@ -138,14 +182,10 @@ impl Default for Scene {
     }
 }
 
-fn fail(msg: impl Into<String>) -> SimError {
-    SimError::State(msg.into())
-}
-
 impl Scene {
     /// Parses a scene from JSON, with the reason in words when it is malformed.
-    pub fn from_json(text: &str) -> Result<Self, SimError> {
-        serde_json::from_str(text).map_err(|e| fail(format!("the scene file is not valid: {e}")))
+    pub fn from_json(text: &str) -> Result<Self, SceneError> {
+        serde_json::from_str(text).map_err(|e| SceneError::Json(e.to_string()))
     }
 
     pub fn to_json(&self) -> String {
@@ -153,7 +193,7 @@ impl Scene {
     }
 
     /// The fluid boxes clipped to the container, refusing non-finite or far-out coordinates.
-    fn fluid_boxes(&self) -> Result<Vec<Aabb>, SimError> {
+    fn fluid_boxes(&self) -> Result<Vec<Aabb>, SceneError> {
         let container = self.container.aabb();
         let mut out = Vec::new();
         for (i, b) in self.fluid.iter().enumerate() {
@@ -162,10 +202,7 @@ impl Scene {
                 || a.min.abs().max_element() > MAX_COORDINATE
                 || a.max.abs().max_element() > MAX_COORDINATE
             {
-                return Err(fail(format!(
-                    "fluid box {} must lie within ±{MAX_COORDINATE} m",
-                    i + 1
-                )));
+                return Err(SceneError::FluidBox(i + 1));
             }
             let clipped = Aabb::new(a.min.max(container.min), a.max.min(container.max));
             if clipped.size().min_element() > 0.0 {
@@ -176,7 +213,7 @@ impl Scene {
     }
 
     /// The fluid spheres, refusing non-finite or far-out ones.
-    fn fluid_balls(&self) -> Result<Vec<(Vec3, f32)>, SimError> {
+    fn fluid_balls(&self) -> Result<Vec<(Vec3, f32)>, SceneError> {
         self.fluid_spheres
             .iter()
             .enumerate()
@@ -187,10 +224,7 @@ impl Scene {
                     || s.radius <= 0.0
                     || c.abs().max_element() + s.radius > MAX_COORDINATE
                 {
-                    return Err(fail(format!(
-                        "fluid sphere {} must have a positive radius and lie within ±{MAX_COORDINATE} m",
-                        i + 1
-                    )));
+                    return Err(SceneError::FluidSphere(i + 1));
                 }
                 Ok((c, s.radius))
             })
@@ -198,26 +232,18 @@ impl Scene {
     }
 
     /// The particle spacing and parameters after applying `particles`.
-    pub fn resolved(&self) -> Result<(f32, Params), SimError> {
+    pub fn resolved(&self) -> Result<(f32, Params), SceneError> {
         if self.version > SCENE_VERSION {
-            return Err(fail(format!(
-                "the scene is format version {}, newer than this build understands ({SCENE_VERSION})",
-                self.version
-            )));
+            return Err(SceneError::Version(self.version));
         }
         let mut params = self.params.clone();
         let mut spacing = self.spacing;
-        let (lo, hi) = SPACING_RANGE;
-        if !(lo..=hi).contains(&spacing) {
-            return Err(fail(format!(
-                "particle spacing must be between {lo} m and {hi} m, got {spacing}"
-            )));
+        if !SPACING.holds(spacing) {
+            return Err(SceneError::Spacing(spacing));
         }
         if let Some(n) = self.particles.filter(|_| self.emitters.is_empty()) {
             if n == 0 || n as usize > MAX_PARTICLES {
-                return Err(fail(format!(
-                    "particle count must be between 1 and {MAX_PARTICLES}, got {n}"
-                )));
+                return Err(SceneError::Count(n));
             }
             let volume: f32 = self.fluid_boxes()?.iter().map(Aabb::volume).sum::<f32>()
                 + self
@@ -226,10 +252,10 @@ impl Scene {
                     .map(|(_, r)| 4.0 / 3.0 * std::f32::consts::PI * r * r * r)
                     .sum::<f32>();
             if volume <= 0.0 {
-                return Err(fail("the scene has no fluid inside its container"));
+                return Err(SceneError::NoFluid);
             }
             let ratio = params.smoothing_radius / spacing;
-            spacing = (volume / n as f32).cbrt().clamp(lo, hi);
+            spacing = SPACING.clamp(f64::from((volume / n as f32).cbrt()));
             params.smoothing_radius = ratio * spacing;
         }
         Ok((spacing, params))
@@ -247,7 +273,7 @@ impl Scene {
 
     /// The particles and parameters a solver starts from. Lattice points inside an obstacle
     /// or outside the container are left empty.
-    pub fn build(&self) -> Result<(InitialState, Params), SimError> {
+    pub fn build(&self) -> Result<(InitialState, Params), SceneError> {
         let (spacing, params) = self.resolved()?;
         let container = self.container.aabb();
         check_container(&container)?;
@@ -280,7 +306,8 @@ impl Scene {
             return Err(SimError::TooManyParticles {
                 requested: estimate as usize,
                 max: MAX_PARTICLES,
-            });
+            }
+            .into());
         }
         let mut positions = Vec::with_capacity(estimate as usize);
         for (k, (b, inside)) in bodies.iter().enumerate() {
@@ -301,9 +328,23 @@ impl Scene {
             }
         }
         if positions.is_empty() {
-            return Err(fail("the scene has no fluid inside its container"));
+            return Err(SceneError::NoFluid);
         }
         Ok((InitialState::at_rest(positions, container, spacing), params))
+    }
+
+    /// What a simulation of this scene starts from: its particles and parameters, room for
+    /// what its emitters add, its obstacles and its moving wall.
+    pub fn setup(&self) -> Result<Setup, SceneError> {
+        let (state, params) = self.build()?;
+        Ok(Setup {
+            capacity: self.capacity(state.len()),
+            state,
+            params,
+            obstacles: self.obstacles.clone(),
+            wall: self.moving_wall,
+            emitters: self.emitters.clone(),
+        })
     }
 }
 

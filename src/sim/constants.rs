@@ -24,11 +24,8 @@ pub const MAX_OBSTACLES: u32 = 16;
 /// Bytes of one particle attribute (`vec4<f32>`) in a storage buffer.
 pub const VEC4_BYTES: u64 = 16;
 
-/// WGSL declarations of the constants above and the renderer's, prepended to every shader
-/// module.
+/// WGSL declarations of the constants above, prepended to every shader module.
 pub fn wgsl_prelude() -> String {
-    let [r, g, b] = crate::render::BACKGROUND;
-    let stops = crate::render::colormap::STOPS;
     format!(
         "const WORKGROUP_SIZE: u32 = {WORKGROUP_SIZE}u;\n\
          const SCAN_THREADS: u32 = {SCAN_THREADS}u;\n\
@@ -38,8 +35,6 @@ pub fn wgsl_prelude() -> String {
          const PRIME_Z: u32 = {PRIME_Z}u;\n\
          const PAD_KEY: u32 = {PAD_KEY}u;\n\
          const PULL_DAMPING: f32 = {PULL_DAMPING:?};\n\
-         const MAX_OBSTACLES: u32 = {MAX_OBSTACLES}u;\n\
-         const COLORMAP_STOPS: u32 = {stops}u;\n\
-         const BACKGROUND: vec3<f32> = vec3<f32>({r:?}, {g:?}, {b:?});\n"
+         const MAX_OBSTACLES: u32 = {MAX_OBSTACLES}u;\n"
     )
 }

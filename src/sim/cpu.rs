@@ -3,34 +3,26 @@
 //! and the reference for the physics tests. Particle loops run on rayon's pool (on the web
 //! without threads, rayon runs them on the calling thread).
 
+use super::backend::{Backend, PendingState, Substeps};
 use super::constants::PULL_DAMPING;
 use super::error::SimError;
 use super::grid::{cell_key, cell_of};
 use super::layout::SimParams;
-use super::params::{Params, StepPlan};
-use super::setup::{check_container, check_obstacles, check_params, check_state};
-use super::state::{
-    Aabb, Fluid, InitialState, MovingWall, Obstacle, Particle, ParticleState, Pointer,
-};
+use super::params::Params;
+use super::pick::{nearest_hit, PendingPick, Ray};
+use super::state::{InitialState, Obstacle, Particle, ParticleState};
 use glam::{IVec3, Vec3};
 use rayon::prelude::*;
 
-pub struct CpuSolver {
-    params: Params,
-    container: Aabb,
-    spacing: f32,
-    fluid: Fluid,
+pub struct CpuBackend {
     ids: Vec<u32>,
     pos: Vec<Vec3>,
     vel: Vec<Vec3>,
     density: Vec<[f32; 2]>,
     recovered: u32,
-    pointer: Option<Pointer>,
     obstacles: Vec<Obstacle>,
-    wall: Option<(MovingWall, Aabb)>,
     capacity: usize,
-    time: f64,
-    last_plan: StepPlan,
+    allocations: u32,
 }
 
 /// The neighbour structure one substep builds: `offsets[k]..offsets[k + 1]` are the sorted
@@ -88,163 +80,48 @@ pub fn counting_sort(keys: &[u32], table_size: u32) -> (Vec<u32>, Vec<u32>) {
     (order, offsets)
 }
 
-impl CpuSolver {
-    pub fn new(state: &InitialState, params: &Params) -> Result<Self, SimError> {
-        check_state(state, params)?;
-        let n = state.len();
-        Ok(Self {
-            params: params.clone(),
-            container: state.container,
-            spacing: state.spacing,
-            fluid: Fluid::new(params, state.spacing),
-            ids: (0..n as u32).collect(),
-            pos: state.positions.clone(),
-            vel: state.velocities.clone(),
-            density: vec![[0.0; 2]; n],
+impl CpuBackend {
+    pub fn new(state: &InitialState, capacity: usize) -> Self {
+        let mut b = Self {
+            ids: Vec::new(),
+            pos: Vec::new(),
+            vel: Vec::new(),
+            density: Vec::new(),
             recovered: 0,
-            pointer: None,
             obstacles: Vec::new(),
-            wall: None,
-            capacity: n,
-            time: 0.0,
-            last_plan: StepPlan {
-                substeps: 0,
-                dt: 0.0,
-                slowed: false,
-            },
-        })
-    }
-
-    pub fn particle_count(&self) -> u32 {
-        self.pos.len() as u32
-    }
-
-    pub fn params(&self) -> &Params {
-        &self.params
-    }
-
-    pub fn mass(&self) -> f32 {
-        self.fluid.mass
-    }
-
-    pub fn time(&self) -> f64 {
-        self.time
-    }
-
-    pub fn last_plan(&self) -> StepPlan {
-        self.last_plan
-    }
-
-    pub fn set_params(&mut self, params: &Params) -> Result<(), SimError> {
-        check_params(params, self.spacing)?;
-        self.fluid = Fluid::new(params, self.spacing);
-        self.params = params.clone();
-        Ok(())
-    }
-
-    pub fn set_container(&mut self, container: Aabb) -> Result<(), SimError> {
-        check_container(&container)?;
-        if let Some((_, rest)) = &mut self.wall {
-            *rest = container;
-        }
-        self.container = container;
-        Ok(())
-    }
-
-    /// Room for `capacity` particles, like [`super::Solver::with_capacity`].
-    pub fn with_capacity(
-        state: &InitialState,
-        params: &Params,
-        capacity: usize,
-    ) -> Result<Self, SimError> {
-        let mut s = Self::new(state, params)?;
-        s.capacity = capacity.max(state.len());
-        Ok(s)
-    }
-
-    pub fn capacity(&self) -> u32 {
-        self.capacity as u32
-    }
-
-    /// Adds particles up to the capacity, like [`super::Solver::emit`].
-    pub fn emit(&mut self, positions: &[Vec3], velocities: &[Vec3]) -> usize {
-        let room = self.capacity - self.pos.len();
-        let mut added = 0;
-        for (p, v) in positions
-            .iter()
-            .zip(velocities)
-            .filter(|(p, v)| p.is_finite() && v.is_finite())
-            .take(room)
-        {
-            self.ids.push(self.pos.len() as u32);
-            self.pos.push(*p);
-            self.vel.push(*v);
-            self.density.push([0.0; 2]);
-            added += 1;
-        }
-        added
-    }
-
-    /// Moves one tank wall, like [`super::Solver::set_moving_wall`].
-    pub fn set_moving_wall(&mut self, wall: Option<MovingWall>) -> Result<(), SimError> {
-        if let Some((_, rest)) = self.wall.take() {
-            self.container = rest;
-        }
-        if let Some(w) = wall {
-            if !w.is_valid() {
-                return Err(SimError::State("the moving wall is not valid".into()));
-            }
-            self.wall = Some((w, self.container));
-        }
-        Ok(())
-    }
-
-    /// Replaces the static obstacles, like [`super::Solver::set_obstacles`].
-    pub fn set_obstacles(&mut self, obstacles: &[Obstacle]) -> Result<(), SimError> {
-        check_obstacles(obstacles)?;
-        self.obstacles = obstacles.to_vec();
-        Ok(())
-    }
-
-    /// Turns the push/pull tool on at a point, or off with `None`, like
-    /// [`super::Solver::set_pointer`].
-    pub fn set_pointer(&mut self, pointer: Option<Pointer>) {
-        self.pointer = pointer.filter(|p| p.point.is_finite());
-    }
-
-    pub fn step(&mut self, frame_seconds: f32) -> StepPlan {
-        if let Some((wall, rest)) = self.wall {
-            self.container = wall.container_at(rest, self.time);
-        }
-        let plan = self.params.plan(frame_seconds);
-        for _ in 0..plan.substeps {
-            self.substep_unchecked(plan.dt);
-        }
-        self.last_plan = plan;
-        plan
-    }
-
-    /// One substep of `dt` seconds (clamped to `0..=max_dt`), like [`super::Solver::substep`].
-    pub fn substep(&mut self, dt: f32) {
-        let dt = if dt.is_finite() {
-            dt.clamp(0.0, self.params.max_dt())
-        } else {
-            0.0
+            capacity: 0,
+            allocations: 0,
         };
-        self.substep_unchecked(dt);
+        b.fill(state, capacity);
+        b
     }
 
-    fn substep_unchecked(&mut self, dt: f32) {
+    fn fill(&mut self, state: &InitialState, capacity: usize) {
+        let n = state.len();
+        let capacity = capacity.max(n);
+        if capacity > self.capacity {
+            self.allocations += 1;
+            self.capacity = capacity;
+        }
+        self.ids = (0..n as u32).collect();
+        self.pos = state.positions.clone();
+        self.vel = state.velocities.clone();
+        self.density = vec![[0.0; 2]; n];
+        self.recovered = 0;
+    }
+
+    fn substep(&mut self, frame: &Substeps<'_>) {
         let n = self.pos.len();
         let u = SimParams::new(
-            &self.params,
-            &self.fluid,
-            &self.container,
+            frame.params,
+            &frame.fluid,
+            &frame.container,
             n as u32,
             n as u32,
-            dt,
-            self.pointer,
+            frame.dt,
+            frame.pointer,
         );
+        let dt = frame.dt;
 
         // predict
         let mut keys = Vec::with_capacity(n);
@@ -281,10 +158,9 @@ impl CpuSolver {
         self.recovered += moved.iter().filter(|m| m.2).count() as u32;
         self.pos = moved.iter().map(|m| m.0).collect();
         self.vel = moved.iter().map(|m| m.1).collect();
-        self.time += f64::from(dt);
     }
 
-    pub fn state(&self) -> ParticleState {
+    fn state(&self) -> ParticleState {
         ParticleState {
             particles: (0..self.pos.len())
                 .map(|i| Particle {
@@ -297,6 +173,64 @@ impl CpuSolver {
                 .collect(),
             recovered: self.recovered,
         }
+    }
+}
+
+impl Backend for CpuBackend {
+    fn describe(&self) -> String {
+        format!("CPU twin ({} threads)", rayon::current_num_threads())
+    }
+
+    fn particle_count(&self) -> u32 {
+        self.pos.len() as u32
+    }
+
+    fn capacity(&self) -> u32 {
+        self.capacity as u32
+    }
+
+    fn load(&mut self, state: &InitialState, capacity: usize) -> Result<(), SimError> {
+        self.fill(state, capacity);
+        Ok(())
+    }
+
+    fn append(&mut self, positions: &[Vec3], velocities: &[Vec3]) {
+        for (p, v) in positions.iter().zip(velocities) {
+            self.ids.push(self.pos.len() as u32);
+            self.pos.push(*p);
+            self.vel.push(*v);
+            self.density.push([0.0; 2]);
+        }
+    }
+
+    fn set_obstacles(&mut self, obstacles: &[Obstacle]) {
+        self.obstacles = obstacles.to_vec();
+    }
+
+    /// The twin always sorts by counting; both GPU sorts yield the same structure.
+    fn configure(&mut self, _params: &Params) {}
+
+    fn run(&mut self, frame: &Substeps<'_>, substeps: u32) {
+        for _ in 0..substeps {
+            self.substep(frame);
+        }
+    }
+
+    fn read(&self) -> PendingState {
+        PendingState::Ready(self.state())
+    }
+
+    fn pick(&self, ray: Ray, radius: f32) -> PendingPick {
+        PendingPick::ready(ray, nearest_hit(self.pos.iter().copied(), ray, radius))
+    }
+
+    /// Ids, positions, velocities and densities.
+    fn bytes_per_particle(&self) -> f64 {
+        4.0 + 12.0 + 12.0 + 8.0
+    }
+
+    fn allocations(&self) -> u32 {
+        self.allocations
     }
 }
 
@@ -511,21 +445,26 @@ mod tests {
         let positions = (0..64)
             .map(|i| Vec3::new((i % 4) as f32, ((i / 4) % 4) as f32, (i / 16) as f32) * 0.02 + 0.1)
             .collect();
-        let container = Aabb::new(Vec3::ZERO, Vec3::splat(0.5));
-        let mut cpu = CpuSolver::new(
-            &InitialState::at_rest(positions, container, 0.02),
-            &Params::default(),
-        )
-        .unwrap();
-        cpu.vel[5] = Vec3::new(f32::NAN, 0.0, 0.0);
-        cpu.pos[9] = Vec3::splat(f32::INFINITY);
-        cpu.substep(1e-4);
-        let s = cpu.state();
+        let container = crate::sim::Aabb::new(Vec3::ZERO, Vec3::splat(0.5));
+        // Values the simulation's checks refuse, planted as a broken substep would leave them.
+        let mut state = InitialState::at_rest(positions, container, 0.02);
+        state.velocities[5] = Vec3::new(f32::NAN, 0.0, 0.0);
+        state.positions[9] = Vec3::splat(f32::INFINITY);
+        let mut backend = CpuBackend::new(&state, 64);
+        let params = Params::default();
+        let frame = Substeps {
+            count: 64,
+            dt: 1e-4,
+            params: &params,
+            fluid: crate::sim::state::Fluid::new(&params, 0.02),
+            container,
+            pointer: None,
+        };
+        backend.run(&frame, 1);
+        let s = backend.state();
         assert!(s.recovered >= 2, "recovered {}", s.recovered);
-        for _ in 0..20 {
-            cpu.substep(1e-4);
-        }
-        let s = cpu.state();
+        backend.run(&frame, 20);
+        let s = backend.state();
         assert!(s
             .particles
             .iter()

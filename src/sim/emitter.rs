@@ -1,6 +1,7 @@
 //! Emitters: nozzles that add fluid to a running simulation, layer by layer, up to the
 //! solver's capacity. Plain Rust, so the GPU solver and the CPU twin get the same particles.
 
+use crate::settings::Range;
 use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};
 
@@ -22,17 +23,21 @@ pub struct Emitter {
 }
 
 impl Emitter {
+    /// Particles per second a nozzle may add.
+    pub const RATE: Range = Range::new(0.0, 1e6);
+    /// Speeds a nozzle may shoot at, m/s.
+    pub const SPEED: Range = Range::new(0.01, 50.0);
+    /// Nozzle radii, m.
+    pub const RADIUS: Range = Range::new(0.005, 5.0);
+
     pub fn is_valid(&self) -> bool {
         let finite = |v: &[f32; 3]| v.iter().all(|x| x.is_finite());
         finite(&self.position)
             && finite(&self.direction)
             && Vec3::from(self.direction).length() > 1e-6
-            && self.rate.is_finite()
-            && self.rate >= 0.0
-            && self.speed.is_finite()
-            && self.speed > 0.0
-            && self.radius.is_finite()
-            && self.radius > 0.0
+            && Self::RATE.holds(self.rate)
+            && Self::SPEED.holds(self.speed)
+            && Self::RADIUS.holds(self.radius)
     }
 
     /// Points of one layer: the nozzle's disc on a square lattice of `spacing`.

@@ -1,39 +1,17 @@
-use super::params::ParamError;
-use std::fmt;
+use crate::settings::SettingError;
 
-/// Why a solver could not be created, changed or read.
-#[derive(Debug, Clone, PartialEq)]
+/// Why a simulation could not be created, changed or read.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
-    Param(ParamError),
-    /// The initial state or container is unusable; the text says why.
+    #[error("{0}")]
+    Param(#[from] SettingError),
+    /// The initial state, container, obstacles, wall or emitters are unusable; the text says
+    /// why.
+    #[error("{0}")]
     State(String),
     /// More particles than the device's buffer limits allow.
-    TooManyParticles {
-        requested: usize,
-        max: usize,
-    },
-    /// Reading GPU buffers back failed.
+    #[error("{requested} particles do not fit this GPU's buffer limits (at most {max})")]
+    TooManyParticles { requested: usize, max: usize },
+    #[error("reading simulation state back from the GPU failed")]
     Readback,
-}
-
-impl fmt::Display for SimError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            SimError::Param(e) => write!(f, "invalid parameter {e}"),
-            SimError::State(s) => f.write_str(s),
-            SimError::TooManyParticles { requested, max } => write!(
-                f,
-                "{requested} particles do not fit this GPU's buffer limits (at most {max})"
-            ),
-            SimError::Readback => f.write_str("reading simulation state back from the GPU failed"),
-        }
-    }
-}
-
-impl std::error::Error for SimError {}
-
-impl From<ParamError> for SimError {
-    fn from(e: ParamError) -> Self {
-        SimError::Param(e)
-    }
 }

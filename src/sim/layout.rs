@@ -1,40 +1,11 @@
-//! Uniform structs shared with WGSL. Each is `#[repr(C)]` + bytemuck on this side; the
-//! `gpu_layout_matches_wgsl` test compares every field's offset and size with what naga
-//! reflects from the WGSL declaration of the same name.
+//! The solver's uniform structs shared with WGSL (see [`crate::gpu::layout`]).
 
 use super::constants::MAX_OBSTACLES;
 use super::kernels::KernelCoefficients;
 use super::params::Params;
 use super::state::{Aabb, Fluid, Obstacle, Pointer};
+use crate::gpu::layout::gpu_struct;
 use glam::Vec3;
-
-/// A struct whose field layout must equal the WGSL struct of the same name.
-pub trait GpuLayout {
-    const WGSL_NAME: &'static str;
-    /// `(field, byte offset, byte size)` in declaration order.
-    fn fields() -> Vec<(&'static str, usize, usize)>;
-}
-
-macro_rules! gpu_struct {
-    ($(#[$m:meta])* pub struct $name:ident { $($(#[$fm:meta])* pub $field:ident : $ty:ty,)* }) => {
-        $(#[$m])*
-        #[repr(C)]
-        #[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
-        pub struct $name { $($(#[$fm])* pub $field: $ty,)* }
-
-        impl GpuLayout for $name {
-            const WGSL_NAME: &'static str = stringify!($name);
-            fn fields() -> Vec<(&'static str, usize, usize)> {
-                vec![$((
-                    stringify!($field),
-                    core::mem::offset_of!($name, $field),
-                    core::mem::size_of::<$ty>(),
-                ),)*]
-            }
-        }
-    };
-}
-pub(crate) use gpu_struct;
 
 gpu_struct! {
     /// Per-frame constants of every solver pass.

@@ -1,102 +1,17 @@
-//! Solver parameters as a user sets them (SI units), their validation, and the per-frame
-//! substep plan derived from them.
+//! Solver parameters as a user sets them (SI units): each declared once in [`SETTINGS`], from
+//! which their defaults, validation and accessors follow; and the per-frame substep plan
+//! derived from them.
 
+use crate::settings::{choice, named, number, shortest, Setting, SettingError, Value};
 use serde::{Deserialize, Serialize};
-use std::fmt;
 
-/// Which GPU sort builds the neighbour structure each substep.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum SortMethod {
-    /// Atomic histogram, multi-level exclusive scan, scatter: O(n) work.
-    #[default]
-    Counting,
-    /// Bitonic merge sort of (key, index) pairs: O(n log² n) work, no atomics.
-    Bitonic,
-}
-
-impl SortMethod {
-    pub fn name(self) -> &'static str {
-        match self {
-            SortMethod::Counting => "counting",
-            SortMethod::Bitonic => "bitonic",
-        }
-    }
-}
-
-impl std::str::FromStr for SortMethod {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "counting" => Ok(SortMethod::Counting),
-            "bitonic" => Ok(SortMethod::Bitonic),
-            other => Err(format!(
-                "unknown sort method \"{other}\": use \"counting\" or \"bitonic\""
-            )),
-        }
-    }
-}
-
-/// Everything the solver lets a user tune. Defaults give water at tank scale (particle
-/// spacing 2 cm).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct Params {
-    /// Gravitational acceleration, m/s².
-    pub gravity: [f32; 3],
-    /// SPH smoothing radius `h`, m (also the hash-grid cell size).
-    pub smoothing_radius: f32,
-    /// Rest density ρ0, kg/m³.
-    pub rest_density: f32,
-    /// Pressure stiffness `k` in `P = k(ρ − ρ0)`, m²/s² (the squared speed of sound).
-    pub stiffness: f32,
-    /// Fraction of the stiffness that acts below rest density, 0..1: how hard under-dense
-    /// fluid pulls together. 1 is the symmetric `P = k(ρ − ρ0)` of Clavet et al.; water at
-    /// tank scale has almost no tension, so the default is small.
-    pub tension: f32,
-    /// Near-pressure stiffness in `P_near = k_near·max(ρ_near − ρ_near,0, 0)`, m²/s², where
-    /// `ρ_near,0` is the near-density of the particles' rest lattice.
-    pub near_stiffness: f32,
-    /// XSPH velocity-smoothing rate, 1/s: each substep blends `rate·dt` of the neighbours'
-    /// mean velocity difference into a particle's velocity.
-    pub viscosity: f32,
-    /// Fraction of the normal velocity kept (and reversed) when a particle hits a wall.
-    pub damping: f32,
-    /// Fewest substeps per frame; the CFL condition may ask for more.
-    pub substeps: u32,
-    /// Simulated seconds per wall-clock second.
-    pub time_scale: f32,
-    /// Speed clamp, m/s.
-    pub max_speed: f32,
-    /// Courant number for `dt ≤ cfl · h / (√k + max_speed)`.
-    pub cfl: f32,
-    /// Reach of the push/pull tool around the point under the finger, m.
-    pub interaction_radius: f32,
-    /// Acceleration the push/pull tool gives fluid at its centre, m/s²; it falls off
-    /// linearly to zero at the radius.
-    pub interaction_strength: f32,
-    pub sort: SortMethod,
-}
-
-impl Default for Params {
-    fn default() -> Self {
-        Self {
-            gravity: [0.0, -9.81, 0.0],
-            smoothing_radius: 0.04,
-            rest_density: 1000.0,
-            stiffness: 400.0,
-            tension: 0.05,
-            near_stiffness: 10.0,
-            viscosity: 2.0,
-            damping: 0.3,
-            substeps: 4,
-            time_scale: 1.0,
-            max_speed: 6.0,
-            cfl: 0.4,
-            interaction_radius: 0.12,
-            interaction_strength: 60.0,
-            sort: SortMethod::Counting,
-        }
+named! {
+    /// Which GPU sort builds the neighbour structure each substep.
+    pub enum SortMethod("sort method", default Counting) {
+        /// Atomic histogram, multi-level exclusive scan, scatter: O(n) work.
+        Counting => "counting",
+        /// Bitonic merge sort of (key, index) pairs: O(n log² n) work, no atomics.
+        Bitonic => "bitonic",
     }
 }
 
@@ -105,146 +20,234 @@ pub const MAX_SUBSTEPS: u32 = 64;
 /// Longest frame the solver integrates at once, s: a stalled tab must not make one huge step.
 pub const MAX_FRAME_SECONDS: f32 = 1.0 / 15.0;
 
-/// A parameter that was refused, with the reason in words.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ParamError {
-    pub name: &'static str,
-    pub message: String,
-}
+const GRAVITY: (f64, f64) = (-100.0, 100.0);
 
-impl fmt::Display for ParamError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.name, self.message)
-    }
-}
-
-impl std::error::Error for ParamError {}
-
-/// Valid range and unit of one numeric parameter, for validation and for UIs.
-#[derive(Clone, Copy, Debug)]
-pub struct Range {
-    pub name: &'static str,
-    pub min: f64,
-    pub max: f64,
-    pub unit: &'static str,
-}
-
-pub const GRAVITY_RANGE: Range = range("gravity", -100.0, 100.0, "m/s²");
-pub const RANGES: [Range; 13] = [
-    range("smoothing_radius", 1e-3, 10.0, "m"),
-    range("rest_density", 1.0, 1e5, "kg/m³"),
-    range("stiffness", 0.0, 1e6, "m²/s²"),
-    range("tension", 0.0, 1.0, ""),
-    range("near_stiffness", 0.0, 1e6, "m²/s²"),
-    range("viscosity", 0.0, 1e3, "1/s"),
-    range("damping", 0.0, 1.0, ""),
-    range("substeps", 1.0, MAX_SUBSTEPS as f64, ""),
-    range("time_scale", 0.0, 10.0, ""),
-    range("max_speed", 0.01, 1e3, "m/s"),
-    range("cfl", 0.05, 1.0, ""),
-    range("interaction_radius", 0.005, 10.0, "m"),
-    range("interaction_strength", 0.0, 1000.0, "m/s²"),
+/// Every solver parameter, the push/pull tool's two included, in panel order.
+pub const SETTINGS: [Setting; 17] = [
+    number("gravity_x", "Gravity x", "Forces", "m/s²", 0.0, GRAVITY)
+        .slider(-20.0, 20.0)
+        .step(0.1)
+        .help("gravitational acceleration, x"),
+    number("gravity_y", "Gravity y", "Forces", "m/s²", -9.81, GRAVITY)
+        .slider(-20.0, 20.0)
+        .step(0.1)
+        .help("gravitational acceleration, y (up)"),
+    number("gravity_z", "Gravity z", "Forces", "m/s²", 0.0, GRAVITY)
+        .slider(-20.0, 20.0)
+        .step(0.1)
+        .help("gravitational acceleration, z"),
+    number(
+        "smoothing_radius",
+        "Smoothing radius",
+        "Fluid",
+        "m",
+        0.04,
+        (1e-3, 10.0),
+    )
+    .step(0.0005)
+    .default_note("0.04 (presets: 2× spacing)")
+    .help("SPH radius h, also the grid cell size; 1.2–4× the particle spacing"),
+    number(
+        "rest_density",
+        "Rest density",
+        "Fluid",
+        "kg/m³",
+        1000.0,
+        (1.0, 1e5),
+    )
+    .slider(200.0, 3000.0)
+    .step(10.0)
+    .help("ρ0"),
+    number(
+        "stiffness",
+        "Stiffness",
+        "Fluid",
+        "m²/s²",
+        400.0,
+        (0.0, 1e6),
+    )
+    .slider(50.0, 2000.0)
+    .step(10.0)
+    .help("k in P = k(ρ − ρ0); √k is the speed of sound"),
+    number(
+        "near_stiffness",
+        "Near stiffness",
+        "Fluid",
+        "m²/s²",
+        10.0,
+        (0.0, 1e6),
+    )
+    .slider(0.0, 100.0)
+    .step(0.5)
+    .help("near-pressure above the rest lattice's near-density; keeps close neighbours apart"),
+    number("tension", "Tension", "Fluid", "", 0.05, (0.0, 1.0))
+        .step(0.01)
+        .help("fraction of k acting below ρ0 (1 = fully symmetric, strong cohesion)"),
+    number("viscosity", "Viscosity", "Fluid", "1/s", 2.0, (0.0, 1e3))
+        .slider(0.0, 50.0)
+        .step(0.1)
+        .help("XSPH smoothing rate; each substep blends rate·dt"),
+    number("damping", "Wall damping", "Fluid", "", 0.3, (0.0, 1.0))
+        .step(0.01)
+        .help("share of normal velocity kept (reversed) at a wall"),
+    choice(
+        "sort",
+        "Neighbour sort",
+        "Solver",
+        SortMethod::DEFAULT.name(),
+        SortMethod::names,
+    )
+    .effect(crate::settings::Effect::Params)
+    .help("neighbour-structure sort"),
+    number(
+        "substeps",
+        "Min substeps",
+        "Solver",
+        "",
+        4.0,
+        (1.0, MAX_SUBSTEPS as f64),
+    )
+    .slider(1.0, 16.0)
+    .step(1.0)
+    .integer()
+    .help("fewest substeps per frame; the CFL limit may ask for more"),
+    number("time_scale", "Time scale", "Solver", "", 1.0, (0.0, 10.0))
+        .slider(0.0, 2.0)
+        .step(0.01)
+        .help("simulated seconds per wall-clock second"),
+    number("max_speed", "Max speed", "Solver", "m/s", 6.0, (0.01, 1e3))
+        .slider(0.5, 20.0)
+        .step(0.1)
+        .help("speed clamp, also the flow-speed bound of the CFL limit"),
+    number("cfl", "CFL number", "Solver", "", 0.4, (0.05, 1.0))
+        .step(0.01)
+        .help("dt ≤ cfl·h/(√k + max_speed)"),
+    number(
+        "interaction_radius",
+        "Tool radius",
+        "Tool",
+        "m",
+        0.12,
+        (0.005, 10.0),
+    )
+    .slider(0.02, 0.5)
+    .step(0.005)
+    .help("reach of the push/pull tool"),
+    number(
+        "interaction_strength",
+        "Tool strength",
+        "Tool",
+        "m/s²",
+        60.0,
+        (0.0, 1000.0),
+    )
+    .slider(0.0, 300.0)
+    .step(1.0)
+    .help(
+        "tool acceleration at its centre, falling linearly to 0 at the radius; pulling also \
+             damps velocity and cancels gravity there",
+    ),
 ];
 
-const fn range(name: &'static str, min: f64, max: f64, unit: &'static str) -> Range {
-    Range {
-        name,
-        min,
-        max,
-        unit,
-    }
+/// The solver parameter called `name`.
+pub fn setting(name: &str) -> Option<&'static Setting> {
+    SETTINGS.iter().find(|s| s.name == name)
 }
 
-/// The range of a named scalar parameter.
-pub fn range_of(name: &str) -> Option<Range> {
-    RANGES.iter().copied().find(|r| r.name == name)
+/// Everything the solver lets a user tune; see [`SETTINGS`] for units and ranges. Defaults
+/// give water at tank scale (particle spacing 2 cm).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Params {
+    pub gravity: [f32; 3],
+    /// SPH smoothing radius `h` (also the hash-grid cell size).
+    pub smoothing_radius: f32,
+    pub rest_density: f32,
+    /// `k` in `P = k(ρ − ρ0)` (the squared speed of sound).
+    pub stiffness: f32,
+    /// Fraction of the stiffness that acts below rest density: how hard under-dense fluid
+    /// pulls together. 1 is the symmetric `P = k(ρ − ρ0)` of Clavet et al.; water at tank
+    /// scale has almost no tension, so the default is small.
+    pub tension: f32,
+    /// `k_near` in `P_near = k_near·max(ρ_near − ρ_near,0, 0)`, where `ρ_near,0` is the
+    /// near-density of the particles' rest lattice.
+    pub near_stiffness: f32,
+    /// XSPH velocity-smoothing rate: each substep blends `rate·dt` of the neighbours' mean
+    /// velocity difference into a particle's velocity.
+    pub viscosity: f32,
+    pub damping: f32,
+    pub substeps: u32,
+    pub time_scale: f32,
+    pub max_speed: f32,
+    /// Courant number for `dt ≤ cfl · h / (√k + max_speed)`.
+    pub cfl: f32,
+    pub interaction_radius: f32,
+    pub interaction_strength: f32,
+    pub sort: SortMethod,
 }
 
-fn check(r: Range, value: f64) -> Result<(), ParamError> {
-    if !value.is_finite() {
-        return Err(ParamError {
-            name: r.name,
-            message: format!("must be a finite number, got {value}"),
-        });
-    }
-    if value < r.min || value > r.max {
-        let unit = if r.unit.is_empty() {
-            String::new()
-        } else {
-            format!(" {}", r.unit)
-        };
-        return Err(ParamError {
-            name: r.name,
-            message: format!(
-                "{value}{unit} is outside the valid range {}..={}{unit}",
-                r.min, r.max
-            ),
-        });
-    }
-    Ok(())
+/// A parameter's storage.
+enum Field<'a> {
+    Real(&'a mut f32),
+    Whole(&'a mut u32),
+    Sort(&'a mut SortMethod),
 }
 
 impl Params {
-    /// The named scalar parameters with their current values, in [`RANGES`] order.
-    pub fn scalars(&self) -> [(Range, f64); 13] {
-        let v = [
-            self.smoothing_radius as f64,
-            self.rest_density as f64,
-            self.stiffness as f64,
-            self.tension as f64,
-            self.near_stiffness as f64,
-            self.viscosity as f64,
-            self.damping as f64,
-            self.substeps as f64,
-            self.time_scale as f64,
-            self.max_speed as f64,
-            self.cfl as f64,
-            self.interaction_radius as f64,
-            self.interaction_strength as f64,
-        ];
-        std::array::from_fn(|i| (RANGES[i], v[i]))
+    fn field(&mut self, name: &str) -> Option<Field<'_>> {
+        use Field::*;
+        Some(match name {
+            "gravity_x" => Real(&mut self.gravity[0]),
+            "gravity_y" => Real(&mut self.gravity[1]),
+            "gravity_z" => Real(&mut self.gravity[2]),
+            "smoothing_radius" => Real(&mut self.smoothing_radius),
+            "rest_density" => Real(&mut self.rest_density),
+            "stiffness" => Real(&mut self.stiffness),
+            "tension" => Real(&mut self.tension),
+            "near_stiffness" => Real(&mut self.near_stiffness),
+            "viscosity" => Real(&mut self.viscosity),
+            "damping" => Real(&mut self.damping),
+            "substeps" => Whole(&mut self.substeps),
+            "time_scale" => Real(&mut self.time_scale),
+            "max_speed" => Real(&mut self.max_speed),
+            "cfl" => Real(&mut self.cfl),
+            "interaction_radius" => Real(&mut self.interaction_radius),
+            "interaction_strength" => Real(&mut self.interaction_strength),
+            "sort" => Sort(&mut self.sort),
+            _ => return None,
+        })
     }
 
-    /// Refuses NaN, infinities and values outside each parameter's range.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        for g in self.gravity {
-            check(GRAVITY_RANGE, g as f64)?;
-        }
-        for (r, v) in self.scalars() {
-            check(r, v)?;
+    /// The value of the parameter called `name`.
+    pub fn get(&self, name: &str) -> Option<Value> {
+        Some(match self.clone().field(name)? {
+            Field::Real(x) => Value::Number(shortest(*x)),
+            Field::Whole(x) => Value::Number(f64::from(*x)),
+            Field::Sort(s) => Value::Text(s.name().into()),
+        })
+    }
+
+    /// Sets one parameter by name after checking it against its valid range; on refusal
+    /// nothing changes.
+    pub fn set(&mut self, name: &str, value: &Value) -> Result<(), SettingError> {
+        let s = setting(name).ok_or_else(|| SettingError::Unknown(name.into()))?;
+        let field = self
+            .field(name)
+            .ok_or_else(|| SettingError::Unknown(name.into()))?;
+        match field {
+            Field::Real(x) => *x = s.check_number(value, None)? as f32,
+            Field::Whole(x) => *x = s.check_number(value, None)? as u32,
+            Field::Sort(x) => *x = SortMethod::parse(value.text(name)?)?,
         }
         Ok(())
     }
 
-    /// Sets one scalar parameter by name after checking it; the others stay as they were.
-    pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
-        let r = match name {
-            "gravity_x" | "gravity_y" | "gravity_z" => GRAVITY_RANGE,
-            _ => range_of(name).ok_or_else(|| ParamError {
-                name: "parameter",
-                message: format!("unknown parameter \"{name}\""),
-            })?,
-        };
-        check(r, value)?;
-        let f = value as f32;
-        match name {
-            "gravity_x" => self.gravity[0] = f,
-            "gravity_y" => self.gravity[1] = f,
-            "gravity_z" => self.gravity[2] = f,
-            "smoothing_radius" => self.smoothing_radius = f,
-            "rest_density" => self.rest_density = f,
-            "stiffness" => self.stiffness = f,
-            "tension" => self.tension = f,
-            "near_stiffness" => self.near_stiffness = f,
-            "viscosity" => self.viscosity = f,
-            "damping" => self.damping = f,
-            "substeps" => self.substeps = value.round() as u32,
-            "time_scale" => self.time_scale = f,
-            "max_speed" => self.max_speed = f,
-            "cfl" => self.cfl = f,
-            "interaction_radius" => self.interaction_radius = f,
-            "interaction_strength" => self.interaction_strength = f,
-            _ => unreachable!("every ranged name is matched above"),
+    /// Refuses NaN, infinities and values outside each parameter's range.
+    pub fn validate(&self) -> Result<(), SettingError> {
+        for s in &SETTINGS {
+            if let (Some(n), Some(Value::Number(v))) = (s.numeric(), self.get(s.name)) {
+                n.check(s.name, s.unit, v, n.valid)?;
+            }
         }
         Ok(())
     }
@@ -285,8 +288,37 @@ impl Params {
     }
 }
 
+impl Default for Params {
+    fn default() -> Self {
+        let mut p = Params {
+            gravity: [0.0; 3],
+            smoothing_radius: 0.0,
+            rest_density: 0.0,
+            stiffness: 0.0,
+            tension: 0.0,
+            near_stiffness: 0.0,
+            viscosity: 0.0,
+            damping: 0.0,
+            substeps: 0,
+            time_scale: 0.0,
+            max_speed: 0.0,
+            cfl: 0.0,
+            interaction_radius: 0.0,
+            interaction_strength: 0.0,
+            sort: SortMethod::DEFAULT,
+        };
+        for s in &SETTINGS {
+            if let Some(n) = s.numeric() {
+                p.set(s.name, &Value::Number(n.default))
+                    .unwrap_or_else(|e| unreachable!("the default of {} is valid: {e}", s.name));
+            }
+        }
+        p
+    }
+}
+
 /// The substeps one frame runs and the dt of each.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct StepPlan {
     pub substeps: u32,
     /// Seconds of simulated time per substep.
@@ -300,27 +332,60 @@ mod tests {
     use super::*;
 
     #[test]
-    fn defaults_are_valid() {
-        Params::default().validate().unwrap();
+    fn defaults_are_valid_and_every_setting_is_a_field() {
+        let p = Params::default();
+        p.validate().unwrap();
+        assert_eq!(p.gravity, [0.0, -9.81, 0.0]);
+        assert_eq!(p.substeps, 4);
+        // The serialised fields are the settings (gravity's three as one array).
+        let json = serde_json::to_value(&p).unwrap();
+        let mut keys: Vec<&str> = json
+            .as_object()
+            .unwrap()
+            .keys()
+            .map(|k| k.as_str())
+            .collect();
+        keys.sort_unstable();
+        let mut names: Vec<&str> = SETTINGS
+            .iter()
+            .map(|s| {
+                if s.name.starts_with("gravity_") {
+                    "gravity"
+                } else {
+                    s.name
+                }
+            })
+            .collect();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(keys, names);
+        for s in &SETTINGS {
+            assert!(p.get(s.name).is_some(), "{} has no field", s.name);
+        }
     }
 
     #[test]
     fn set_refuses_unknown_and_out_of_range() {
         let mut p = Params::default();
-        let e = p.set("viscosityy", 1.0).unwrap_err();
-        assert!(e.message.contains("unknown parameter"));
-        let e = p.set("damping", 2.0).unwrap_err();
+        let n = Value::Number;
+        let e = p.set("viscosityy", &n(1.0)).unwrap_err();
+        assert_eq!(e.to_string(), "unknown parameter \"viscosityy\"");
+        let e = p.set("damping", &n(2.0)).unwrap_err();
         assert!(e.to_string().contains("damping"), "{e}");
-        assert!(p.set("stiffness", f64::NAN).is_err());
-        p.set("stiffness", 900.0).unwrap();
-        assert_eq!(p.stiffness, 900.0);
+        assert!(p.set("stiffness", &n(f64::NAN)).is_err());
+        p.set("stiffness", &n(900.0)).unwrap();
+        p.set("max_speed", &n(0.01)).unwrap();
+        p.set("sort", &Value::Text("bitonic".into())).unwrap();
         assert_eq!(
             p,
             Params {
                 stiffness: 900.0,
+                max_speed: 0.01,
+                sort: SortMethod::Bitonic,
                 ..Params::default()
             }
         );
+        p.validate().unwrap();
     }
 
     #[test]

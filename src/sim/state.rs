@@ -2,6 +2,7 @@
 
 use super::kernels::{lattice_density_sum, lattice_near_sum};
 use super::params::Params;
+use crate::settings::Range;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
@@ -86,12 +87,13 @@ impl MovingWall {
         c
     }
 
+    /// How far the wall may swing either way, m.
+    pub const AMPLITUDE: Range = Range::new(-10.0, 10.0);
+    /// How long one swing may take, s.
+    pub const PERIOD: Range = Range::new(0.05, 1000.0);
+
     pub fn is_valid(&self) -> bool {
-        self.axis <= 2
-            && self.amplitude.is_finite()
-            && self.period.is_finite()
-            && self.period >= 0.05
-            && self.amplitude.abs() <= 100.0
+        self.axis <= 2 && Self::AMPLITUDE.holds(self.amplitude) && Self::PERIOD.holds(self.period)
     }
 }
 
@@ -190,14 +192,5 @@ impl ParticleState {
             .iter()
             .map(|p| 0.5 * f64::from(mass) * f64::from(p.velocity.length_squared()))
             .sum()
-    }
-
-    pub fn mean_density(&self) -> f64 {
-        let n = self.particles.len().max(1) as f64;
-        self.particles
-            .iter()
-            .map(|p| f64::from(p.density))
-            .sum::<f64>()
-            / n
     }
 }

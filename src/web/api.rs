@@ -1,10 +1,14 @@
 //! The JS API: a `Tidepool` class over one canvas. The page's panel uses nothing else, so any
 //! host page can drive the simulator the same way (see the README).
 
-use super::app::{App, Options};
-use super::controls::{specs, Value};
 use super::dom;
-use super::input::{PointerKind, Press};
+use super::shell::Shell;
+use crate::app::input::{PointerKind, Press};
+use crate::app::settings::specs;
+use crate::app::startup::Options;
+use crate::app::{AppError, Edit};
+use crate::scene::edit::{Handle, List, NewItem};
+use crate::settings::Value;
 use glam::{Vec2, Vec3};
 use std::cell::RefCell;
 use std::rc::{Rc, Weak};
@@ -16,7 +20,7 @@ type Listener = Closure<dyn FnMut(web_sys::Event)>;
 type FrameCallback = Closure<dyn FnMut(f64)>;
 
 struct Inner {
-    app: RefCell<App>,
+    shell: RefCell<Shell>,
     canvas: HtmlCanvasElement,
     frame: RefCell<Option<FrameCallback>>,
     listeners: RefCell<Vec<(&'static str, Listener)>>,
@@ -35,8 +39,15 @@ fn to_js<T: serde::Serialize>(value: &T) -> JsValue {
         .unwrap_or(JsValue::NULL)
 }
 
-fn error(message: impl AsRef<str>) -> JsValue {
-    js_sys::Error::new(message.as_ref()).into()
+/// A JS `Error` whose `name` is the variant's.
+fn error(e: AppError) -> JsValue {
+    let js = js_sys::Error::new(&e.to_string());
+    js.set_name(e.js_name());
+    js.into()
+}
+
+fn refused(message: impl Into<String>) -> JsValue {
+    error(AppError::Refused(message.into()))
 }
 
 fn value_of(v: &JsValue) -> Result<Value, JsValue> {
@@ -45,15 +56,17 @@ fn value_of(v: &JsValue) -> Result<Value, JsValue> {
     } else if let Some(s) = v.as_string() {
         Ok(Value::Text(s))
     } else {
-        Err(error("a parameter value must be a number or a string"))
+        Err(refused("a parameter value must be a number or a string"))
     }
 }
 
-fn json_value(v: &Value) -> serde_json::Value {
-    match v {
-        Value::Number(x) => serde_json::json!(x),
-        Value::Text(t) => serde_json::json!(t),
+/// A builder list and index as JS names them.
+fn item(list: &str, index: f64) -> Result<(List, usize), JsValue> {
+    let list = List::parse(list).map_err(|e| error(e.into()))?;
+    if !(index.is_finite() && index >= 0.0 && index.fract() == 0.0) {
+        return Err(refused(format!("{index} is not an item number")));
     }
+    Ok((list, index as usize))
 }
 
 fn read_options(options: &JsValue) -> Options {
@@ -74,18 +87,10 @@ fn read_options(options: &JsValue) -> Options {
     }
 }
 
-/// The pointer's position in CSS pixels from the canvas's top left.
-fn local(canvas: &HtmlCanvasElement, e: &web_sys::MouseEvent) -> Vec2 {
-    let r = canvas.get_bounding_client_rect();
-    Vec2::new(
-        (f64::from(e.client_x()) - r.left()) as f32,
-        (f64::from(e.client_y()) - r.top()) as f32,
-    )
-}
-
 fn handle(inner: &Inner, event: &web_sys::Event) {
     let canvas = &inner.canvas;
-    let mut app = inner.app.borrow_mut();
+    let mut shell = inner.shell.borrow_mut();
+    let local = |e: &web_sys::MouseEvent| shell.local(e);
     let actions = match event.type_().as_str() {
         "pointerdown" => {
             let Some(e) = event.dyn_ref::<PointerEvent>() else {
@@ -93,9 +98,10 @@ fn handle(inner: &Inner, event: &web_sys::Event) {
             };
             event.prevent_default();
             let _ = canvas.set_pointer_capture(e.pointer_id());
-            app.gestures.down(Press {
+            let at = local(e);
+            shell.app.gestures.down(Press {
                 id: e.pointer_id(),
-                at: local(canvas, e),
+                at,
                 kind: PointerKind::from_dom(&e.pointer_type()),
                 button: e.button(),
                 modifier: e.shift_key() || e.ctrl_key() || e.alt_key() || e.meta_key(),
@@ -106,13 +112,14 @@ fn handle(inner: &Inner, event: &web_sys::Event) {
             let Some(e) = event.dyn_ref::<PointerEvent>() else {
                 return;
             };
-            app.gestures.moved(e.pointer_id(), local(canvas, e))
+            let at = local(e);
+            shell.app.gestures.moved(e.pointer_id(), at)
         }
         "pointerup" | "pointercancel" => {
             let Some(e) = event.dyn_ref::<PointerEvent>() else {
                 return;
             };
-            app.gestures.up(e.pointer_id(), event.time_stamp())
+            shell.app.gestures.up(e.pointer_id(), event.time_stamp())
         }
         "wheel" => {
             let Some(e) = event.dyn_ref::<WheelEvent>() else {
@@ -124,7 +131,7 @@ fn handle(inner: &Inner, event: &web_sys::Event) {
                 2 => f64::from(canvas.client_height()),
                 _ => 1.0,
             };
-            app.gestures.wheel((e.delta_y() * scale) as f32)
+            shell.app.gestures.wheel((e.delta_y() * scale) as f32)
         }
         "contextmenu" => {
             event.prevent_default();
@@ -132,7 +139,7 @@ fn handle(inner: &Inner, event: &web_sys::Event) {
         }
         _ => return,
     };
-    app.apply(actions);
+    shell.app.apply(actions);
 }
 
 const EVENTS: [&str; 6] = [
@@ -177,7 +184,7 @@ fn start_loop(inner: &Rc<Inner>) {
     let weak = Rc::downgrade(inner);
     let f = Closure::new(move |now: f64| {
         if let Some(inner) = weak.upgrade() {
-            inner.app.borrow_mut().frame(now);
+            inner.shell.borrow_mut().frame(now);
             request_frame(&inner);
         }
     });
@@ -193,23 +200,15 @@ impl Tidepool {
     pub async fn create(canvas: HtmlCanvasElement, options: JsValue) -> Result<Tidepool, JsValue> {
         dom::install_panic_hook();
         if !dom::has_webgpu() {
-            let e = js_sys::Error::new(
-                "this browser does not expose WebGPU (navigator.gpu is missing)",
-            );
-            e.set_name("NoWebGpu");
-            return Err(e.into());
+            return Err(error(AppError::NoWebGpu(
+                "this browser does not expose WebGPU (navigator.gpu is missing)".into(),
+            )));
         }
-        let app = App::new(canvas.clone(), read_options(&options))
+        let shell = Shell::new(canvas.clone(), read_options(&options))
             .await
-            .map_err(|m| {
-                let e = js_sys::Error::new(&m);
-                if m.starts_with("no WebGPU adapter") {
-                    e.set_name("NoWebGpu");
-                }
-                JsValue::from(e)
-            })?;
+            .map_err(error)?;
         let inner = Rc::new(Inner {
-            app: RefCell::new(app),
+            shell: RefCell::new(shell),
             canvas,
             frame: RefCell::new(None),
             listeners: RefCell::new(Vec::new()),
@@ -224,79 +223,79 @@ impl Tidepool {
     #[wasm_bindgen(js_name = setParam)]
     pub fn set_param(&self, name: &str, value: JsValue) -> Result<(), JsValue> {
         let v = value_of(&value)?;
-        self.inner.app.borrow_mut().set(name, &v).map_err(error)
+        self.app_mut().set(name, &v).map_err(error)
     }
 
     /// Every parameter's current value, by name.
     pub fn params(&self) -> JsValue {
-        let app = self.inner.app.borrow();
-        let map: serde_json::Map<String, serde_json::Value> = app
-            .settings
-            .all(app.limits())
+        let map: serde_json::Map<String, serde_json::Value> = self
+            .app()
+            .settings()
+            .all()
             .iter()
-            .map(|(k, v)| (k.to_string(), json_value(v)))
+            .map(|(k, v)| (k.to_string(), v.to_json()))
             .collect();
         to_js(&map)
     }
 
-    /// Every parameter's label, group, unit, valid range, slider range and options.
+    /// Every parameter's label, group, unit, help, valid range, slider range and options.
     #[wasm_bindgen(js_name = paramSpecs)]
     pub fn param_specs(&self) -> JsValue {
-        to_js(&specs(self.inner.app.borrow().limits()))
+        to_js(&specs(self.app().limits()))
     }
 
     pub fn pause(&self) {
-        self.inner.app.borrow_mut().paused = true;
+        self.app_mut().paused = true;
     }
 
     pub fn resume(&self) {
-        self.inner.app.borrow_mut().paused = false;
+        self.app_mut().paused = false;
     }
 
     #[wasm_bindgen(js_name = isPaused)]
     pub fn is_paused(&self) -> bool {
-        self.inner.app.borrow().paused
+        self.app().paused
     }
 
     /// Advances one frame (1/60 s of simulated time at time scale 1) while paused.
     pub fn step(&self) {
-        self.inner.app.borrow_mut().step_once();
+        self.app_mut().step_once();
     }
 
     /// Restarts the scene with the current parameters.
     pub fn reset(&self) -> Result<(), JsValue> {
-        self.inner.app.borrow_mut().reset().map_err(error)
+        self.app_mut().reset().map_err(error)
     }
 
     /// Returns every parameter to the scene's defaults and restarts it.
     #[wasm_bindgen(js_name = resetDefaults)]
     pub fn reset_defaults(&self) -> Result<(), JsValue> {
-        self.inner.app.borrow_mut().reset_defaults().map_err(error)
+        self.app_mut().reset_defaults().map_err(error)
     }
 
     #[wasm_bindgen(js_name = resetView)]
     pub fn reset_view(&self) {
-        self.inner.app.borrow_mut().reset_view();
+        self.app_mut().reset_view();
     }
 
     /// fps, ms per frame, particle count, substeps, per-pass GPU ms (where the adapter has
     /// timestamp queries) and the adapter's name.
     pub fn stats(&self) -> JsValue {
-        to_js(&self.inner.app.borrow().stats())
+        to_js(&self.app().stats())
     }
 
     #[wasm_bindgen(js_name = particleCount)]
     pub fn particle_count(&self) -> u32 {
-        self.inner.app.borrow().solver().particle_count()
+        self.app().simulation().particle_count()
     }
 
     /// Copies the particles back from the GPU: resolves to `{positions, velocities}`, each a
     /// `Float32Array` of xyz triples. For tests and exports, not for every frame.
     #[wasm_bindgen(js_name = readParticles)]
     pub fn read_particles(&self) -> js_sys::Promise {
-        let pending = self.inner.app.borrow().solver().start_read();
+        let pending = self.app().simulation().start_read();
         wasm_bindgen_futures::future_to_promise(async move {
-            let state = pending.finish().await.map_err(|e| error(e.to_string()))?;
+            let state = pending.finish().await.map_err(|e| error(e.into()))?;
             let flat = |f: &dyn Fn(&crate::sim::Particle) -> Vec3| {
                 let v: Vec<f32> = state
                     .particles
@@ -314,7 +313,7 @@ impl Tidepool {
 
     /// The camera: `{distance, yaw, pitch, target}` (metres and radians).
     pub fn camera(&self) -> JsValue {
-        let app = self.inner.app.borrow();
+        let app = self.app();
         let c = app.camera();
         to_js(&serde_json::json!({
             "distance": c.distance,
@@ -327,13 +326,13 @@ impl Tidepool {
     /// Where the world point (x, y, z) shows on the canvas, as `[x, y]` CSS pixels from its
     /// top left, or `null` if it is behind the camera.
     pub fn project(&self, x: f32, y: f32, z: f32) -> JsValue {
-        let p = self.inner.app.borrow().project(Vec3::new(x, y, z));
+        let p = self.app().project(Vec3::new(x, y, z));
         p.map_or(JsValue::NULL, |p| to_js(&p.to_array()))
     }
 
     /// The tank's corners, `{min, max}`, metres.
     pub fn container(&self) -> JsValue {
-        let c = self.inner.app.borrow().solver().container();
+        let c = self.app().simulation().container();
         to_js(&serde_json::json!({ "min": c.min.to_array(), "max": c.max.to_array() }))
     }
 
@@ -341,13 +340,13 @@ impl Tidepool {
     /// pretty JSON, for export.
     #[wasm_bindgen(js_name = exportScene)]
     pub fn export_scene(&self) -> String {
-        self.inner.app.borrow().scene().to_json()
+        self.app().scene().to_json()
     }
 
     /// The share string of the running scene: put it in a URL as `?s=<string>`.
     #[wasm_bindgen(js_name = shareString)]
     pub fn share_string(&self) -> String {
-        crate::scene::share::encode(&self.inner.app.borrow().scene())
+        crate::scene::share::encode(&self.app().scene())
     }
 
     /// Loads a scene from a share string (or a whole share URL). Anything unreadable or out
@@ -355,7 +354,7 @@ impl Tidepool {
     #[wasm_bindgen(js_name = loadShare)]
     pub fn load_share(&self, text: &str) -> Result<JsValue, JsValue> {
         let decoded = crate::scene::share::decode(text);
-        let changes = self.inner.app.borrow_mut().load(decoded).map_err(error)?;
+        let changes = self.app_mut().load(decoded).map_err(error)?;
         Ok(to_js(&changes))
     }
 
@@ -363,13 +362,115 @@ impl Tidepool {
     #[wasm_bindgen(js_name = importScene)]
     pub fn import_scene(&self, json: &str) -> Result<JsValue, JsValue> {
         let decoded = crate::scene::share::from_json(json);
-        let changes = self.inner.app.borrow_mut().load(decoded).map_err(error)?;
+        let changes = self.app_mut().load(decoded).map_err(error)?;
         Ok(to_js(&changes))
     }
 
     /// What was changed from the start-up options, in words.
     pub fn notices(&self) -> JsValue {
-        to_js(&self.inner.app.borrow().notices)
+        to_js(&self.app().notices())
+    }
+
+    /// Opens the scene builder on the scene's starting layout (the simulation pauses);
+    /// returns its state, as `editState()` does.
+    #[wasm_bindgen(js_name = beginEdit)]
+    pub fn begin_edit(&self) -> Result<JsValue, JsValue> {
+        self.app_mut().begin_edit().map_err(error)?;
+        Ok(self.edit_state())
+    }
+
+    /// The builder's items (`{list, index, name, centre, fields: [{label, key, axis, value,
+    /// min, max}]}`) and `canUndo` / `canRedo`; `null` when it is closed.
+    #[wasm_bindgen(js_name = editState)]
+    pub fn edit_state(&self) -> JsValue {
+        self.app()
+            .edit_state()
+            .map_or(JsValue::NULL, |(items, undo, redo)| {
+                to_js(&serde_json::json!({ "items": items, "canUndo": undo, "canRedo": redo }))
+            })
+    }
+
+    /// Adds an item: `fluid`, `fluid_spheres`, `box`, `sphere` or `emitters`. Returns what
+    /// the checks changed, in words.
+    #[wasm_bindgen(js_name = addItem)]
+    pub fn add_item(&self, kind: &str) -> Result<JsValue, JsValue> {
+        let kind = NewItem::parse(kind).map_err(|e| error(e.into()))?;
+        self.edit(Edit::Add(kind))
+    }
+
+    #[wasm_bindgen(js_name = deleteItem)]
+    pub fn delete_item(&self, list: &str, index: f64) -> Result<JsValue, JsValue> {
+        let (list, index) = item(list, index)?;
+        self.edit(Edit::Delete(list, index))
+    }
+
+    /// Sets one number of an item (`axis` 0–2 for a vector's component, else `null`).
+    #[wasm_bindgen(js_name = setItemField)]
+    pub fn set_item_field(
+        &self,
+        list: &str,
+        index: f64,
+        key: &str,
+        axis: JsValue,
+        value: f64,
+    ) -> Result<JsValue, JsValue> {
+        let (list, index) = item(list, index)?;
+        let axis = match axis.as_f64() {
+            Some(a) if (0.0..3.0).contains(&a) && a.fract() == 0.0 => Some(a as usize),
+            Some(a) => return Err(refused(format!("axis {a} is not 0, 1 or 2"))),
+            None => None,
+        };
+        self.edit(Edit::Set {
+            list,
+            index,
+            key: key.into(),
+            axis,
+            value,
+        })
+    }
+
+    /// Drags a handle (`move`, `lift` or `size`) of an item by `(dx, dy)` CSS pixels from
+    /// where the drag began; the simulation shows it at once. `endDrag()` makes the drag one
+    /// step of history.
+    #[wasm_bindgen(js_name = dragItem)]
+    pub fn drag_item(
+        &self,
+        list: &str,
+        index: f64,
+        handle: &str,
+        dx: f32,
+        dy: f32,
+    ) -> Result<JsValue, JsValue> {
+        let (list, index) = item(list, index)?;
+        let handle = Handle::parse(handle).map_err(|e| error(e.into()))?;
+        if !(dx.is_finite() && dy.is_finite()) {
+            return Err(refused("a drag must be a finite number of pixels"));
+        }
+        self.edit(Edit::Drag {
+            list,
+            index,
+            handle,
+            delta: Vec2::new(dx, dy),
+        })
+    }
+
+    #[wasm_bindgen(js_name = endDrag)]
+    pub fn end_drag(&self) -> Result<JsValue, JsValue> {
+        self.edit(Edit::EndDrag)
+    }
+
+    pub fn undo(&self) -> Result<JsValue, JsValue> {
+        self.edit(Edit::Undo)
+    }
+
+    pub fn redo(&self) -> Result<JsValue, JsValue> {
+        self.edit(Edit::Redo)
+    }
+
+    /// Closes the builder; with `play` the edited scene runs.
+    #[wasm_bindgen(js_name = endEdit)]
+    pub fn end_edit(&self, play: bool) {
+        self.app_mut().end_edit(play);
     }
 
     /// Stops the simulation and removes its input listeners.
@@ -381,5 +482,20 @@ impl Tidepool {
                 .canvas
                 .remove_event_listener_with_callback(name, f.as_ref().unchecked_ref());
         }
+    }
+}
+
+impl Tidepool {
+    fn app(&self) -> std::cell::Ref<'_, crate::app::App> {
+        std::cell::Ref::map(self.inner.shell.borrow(), |s| &s.app)
+    }
+
+    fn app_mut(&self) -> std::cell::RefMut<'_, crate::app::App> {
+        std::cell::RefMut::map(self.inner.shell.borrow_mut(), |s| &mut s.app)
+    }
+
+    fn edit(&self, edit: Edit) -> Result<JsValue, JsValue> {
+        let changes = self.app_mut().edit(edit).map_err(error)?;
+        Ok(to_js(&changes))
     }
 }

@@ -1,6 +1,5 @@
 //! Small browser helpers: messages on the page and facts about the screen.
 
-use wasm_bindgen::JsCast;
 use web_sys::HtmlCanvasElement;
 
 fn window() -> Option<web_sys::Window> {
@@ -11,35 +10,27 @@ pub fn console_error(message: &str) {
     web_sys::console::error_1(&message.into());
 }
 
-/// Shows a fatal message in the page's `#tp-fatal` element (made if the page has none) as
-/// plain text, never HTML.
-pub fn show_fatal(message: &str) {
-    let Some(doc) = window().and_then(|w| w.document()) else {
+/// Reports a fatal error: to the console, and as a `tidepool:fatal` event on `window`
+/// (`detail` holds the message), which the page shows in its banner.
+pub fn report_fatal(message: &str) {
+    console_error(message);
+    let Some(w) = window() else {
         return;
     };
-    let el = doc.get_element_by_id("tp-fatal").or_else(|| {
-        let el = doc.create_element("div").ok()?;
-        el.set_id("tp-fatal");
-        el.set_attribute("role", "alert").ok()?;
-        doc.body()?.append_child(&el).ok()?;
-        Some(el)
-    });
-    if let Some(el) = el {
-        el.set_text_content(Some(message));
-        let _ = el.remove_attribute("hidden");
-        if let Some(el) = el.dyn_ref::<web_sys::HtmlElement>() {
-            let _ = el.style().set_property("display", "block");
-        }
+    let init = web_sys::CustomEventInit::new();
+    init.set_detail(&message.into());
+    if let Ok(event) = web_sys::CustomEvent::new_with_event_init_dict("tidepool:fatal", &init) {
+        let _ = w.dispatch_event(&event);
     }
 }
 
-/// Sends panics to the console (with `console_error_panic_hook`) and onto the page.
+/// Sends panics to the console (with `console_error_panic_hook`) and to the page.
 pub fn install_panic_hook() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         std::panic::set_hook(Box::new(|info| {
             console_error_panic_hook::hook(info);
-            show_fatal(&format!(
+            report_fatal(&format!(
                 "Tidepool stopped because of a bug: {info}. Reloading the page starts it again; \
                  the browser console has the details."
             ));
@@ -69,10 +60,12 @@ pub fn is_phone() -> bool {
     coarse && small
 }
 
-pub fn aspect(canvas: &HtmlCanvasElement) -> f32 {
-    let w = canvas.client_width().max(1) as f32;
-    let h = canvas.client_height().max(1) as f32;
-    w / h
+/// The canvas's size in CSS pixels.
+pub fn css_size(canvas: &HtmlCanvasElement) -> glam::Vec2 {
+    glam::Vec2::new(
+        canvas.client_width().max(1) as f32,
+        canvas.client_height().max(1) as f32,
+    )
 }
 
 /// Whether this browser exposes WebGPU at all (`navigator.gpu`).
@@ -90,6 +83,7 @@ pub async fn adapter_info() -> Option<(String, bool)> {
     use js_sys::Reflect;
     let nav = window()?.navigator();
     let gpu = Reflect::get(&nav, &"gpu".into()).ok()?;
+    use wasm_bindgen::JsCast;
     let request: js_sys::Function = Reflect::get(&gpu, &"requestAdapter".into())
         .ok()?
         .dyn_into()

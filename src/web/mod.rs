@@ -1,12 +1,10 @@
-//! The browser app: gesture mapping (plain Rust, tested natively) and, on wasm, the
-//! wasm-bindgen exports that the page's panel and any host page drive.
-
-pub mod controls;
-pub mod input;
+//! The browser shell: on wasm, the wasm-bindgen exports that the page's panel and any host
+//! page drive, over [`crate::app::App`]. It only translates DOM events and JS values; the
+//! logic lives in plain Rust and is tested natively.
 
 #[cfg(target_arch = "wasm32")]
 mod api;
 #[cfg(target_arch = "wasm32")]
-mod app;
-#[cfg(target_arch = "wasm32")]
 mod dom;
+#[cfg(target_arch = "wasm32")]
+mod shell;

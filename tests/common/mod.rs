@@ -1,6 +1,10 @@
-//! Shared by the GPU test files: the device, which must exist (lavapipe on CI).
+//! Shared by the GPU test files: the device, which must exist (lavapipe on CI), and
+//! simulations of a state on either backend.
+
+#![allow(dead_code)]
 
 use tidepool::gpu::GpuContext;
+use tidepool::sim::{InitialState, Params, ParticleState, Setup, Simulation};
 
 /// The machine's wgpu adapter. There is no silent skip: a missing adapter fails the test,
 /// with the fix in the message (the README's test command installs lavapipe).
@@ -11,4 +15,18 @@ pub fn gpu() -> GpuContext {
              (apt-get install mesa-vulkan-drivers) or run the README's test command, which does."
         )
     })
+}
+
+/// `state` and `params` on the GPU solver.
+pub fn on_gpu(ctx: &GpuContext, state: &InitialState, params: &Params) -> Simulation {
+    Simulation::gpu(ctx, &Setup::new(state.clone(), params.clone())).unwrap()
+}
+
+/// `state` and `params` on the CPU twin.
+pub fn on_cpu(state: &InitialState, params: &Params) -> Simulation {
+    Simulation::cpu(&Setup::new(state.clone(), params.clone())).unwrap()
+}
+
+pub fn read(sim: &Simulation) -> ParticleState {
+    pollster::block_on(sim.read_state()).unwrap()
 }

@@ -2,7 +2,7 @@
 //! writing an image under `artifacts/` for a person to look at.
 
 use tidepool::gpu::GpuContext;
-use tidepool::sim::gpu_util::{read_buffer, storage};
+use tidepool::gpu::{read_buffer, storage};
 
 pub fn target(
     ctx: &GpuContext,
@@ -10,7 +10,7 @@ pub fn target(
     format: wgpu::TextureFormat,
 ) -> (wgpu::Texture, wgpu::TextureView) {
     let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
-    tidepool::render::texture(&ctx.device, "offscreen", size, format, usage)
+    tidepool::gpu::texture(&ctx.device, "offscreen", size, format, usage)
 }
 
 /// Every texel of `texture` (rows must be a multiple of 256 bytes), as `T`s.

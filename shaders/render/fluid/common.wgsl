@@ -22,27 +22,11 @@ struct FluidUniforms {
     debug_view: u32,
     // Screen-space refraction offset per metre of thickness, in UV units.
     refraction: f32,
-    // Thickness each splat adds per metre of chord.
-    thickness_gain: f32,
     _pad0: u32,
+    _pad1: u32,
 }
 
 @group(0) @binding(1) var<uniform> fluid: FluidUniforms;
-
-struct FullScreen {
-    @builtin(position) clip: vec4<f32>,
-    @location(0) uv: vec2<f32>,
-}
-
-// One triangle that covers the viewport.
-@vertex
-fn vs_fullscreen(@builtin(vertex_index) v: u32) -> FullScreen {
-    let p = vec2<f32>(f32((v << 1u) & 2u), f32(v & 2u));
-    var out: FullScreen;
-    out.clip = vec4<f32>(p * 2.0 - 1.0, 0.0, 1.0);
-    out.uv = vec2<f32>(p.x, 1.0 - p.y);
-    return out;
-}
 
 // View-space position of full-resolution pixel `px` (centre) at view distance `z`.
 fn view_position(px: vec2<f32>, z: f32) -> vec3<f32> {

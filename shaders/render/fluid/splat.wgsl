@@ -42,5 +42,5 @@ fn fs_thickness(in: Splat) -> @location(0) vec4<f32> {
     if (hit.y < 0.0) {
         discard;
     }
-    return vec4<f32>(hit.y * fluid.thickness_gain, 0.0, 0.0, 1.0);
+    return vec4<f32>(hit.y, 0.0, 0.0, 1.0);
 }

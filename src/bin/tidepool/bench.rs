@@ -2,7 +2,7 @@ use serde::Serialize;
 use std::time::Instant;
 use tidepool::gpu::GpuContext;
 use tidepool::scene::preset;
-use tidepool::sim::{Solver, SortMethod};
+use tidepool::sim::{Simulation, SortMethod};
 
 const FRAME: f32 = 1.0 / 60.0;
 
@@ -45,7 +45,7 @@ struct Report {
 pub fn run(args: Args) -> Result<(), String> {
     let sorts = match args.sort.as_str() {
         "both" => vec![SortMethod::Counting, SortMethod::Bitonic],
-        s => vec![s.parse::<SortMethod>()?],
+        s => vec![SortMethod::parse(s).map_err(|e| e.to_string())?],
     };
     if args.particles.is_empty() || args.particles.contains(&0) {
         return Err("--particles needs positive counts, e.g. 16000,64000".into());
@@ -67,8 +67,8 @@ pub fn run(args: Args) -> Result<(), String> {
             let mut scene = preset("dam-break").expect("dam-break is a preset");
             scene.particles = Some(n);
             scene.params.sort = sort;
-            let (state, params) = scene.build().map_err(|e| e.to_string())?;
-            let mut solver = Solver::new(&ctx, &state, &params).map_err(|e| e.to_string())?;
+            let setup = scene.setup().map_err(|e| e.to_string())?;
+            let mut solver = Simulation::gpu(&ctx, &setup).map_err(|e| e.to_string())?;
             for _ in 0..2 {
                 solver.step(FRAME);
                 solver.wait_idle();

@@ -24,7 +24,7 @@ enum Command {
     Simulate(simulate::Args),
     /// Time every solver pass on the GPU at several particle counts.
     Bench(bench::Args),
-    /// Time every render pass of both render modes offscreen.
+    /// Time every render pass of every render method offscreen.
     RenderBench(render_bench::Args),
 }
 

@@ -1,12 +1,13 @@
-//! `tidepool render-bench`: per-pass GPU time of both render modes at a fixed particle count
+//! `tidepool render-bench`: per-pass GPU time of every render method at a fixed particle count
 //! and resolution, offscreen on the default adapter.
 
 use serde::Serialize;
 use tidepool::gpu::GpuContext;
 use tidepool::render::camera::OrbitCamera;
-use tidepool::render::{RenderMode, Renderer, Scene};
+use tidepool::render::method::RenderMode;
+use tidepool::render::{Frame, Renderer};
 use tidepool::scene::preset;
-use tidepool::sim::Solver;
+use tidepool::sim::Simulation;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -68,14 +69,14 @@ pub fn run(args: Args) -> Result<(), String> {
     }
     let mut scene = preset("dam-break").ok_or("the dam-break preset is missing")?;
     scene.particles = Some(args.particles);
-    let (state, params) = scene.build().map_err(|e| e.to_string())?;
-    let mut solver = Solver::new(&ctx, &state, &params).map_err(|e| e.to_string())?;
+    let setup = scene.setup().map_err(|e| e.to_string())?;
+    let mut solver = Simulation::gpu(&ctx, &setup).map_err(|e| e.to_string())?;
     for _ in 0..args.settle {
         solver.step(1.0 / 60.0);
     }
     solver.wait_idle();
     let format = wgpu::TextureFormat::Rgba8UnormSrgb;
-    let (_target, view) = tidepool::render::texture(
+    let (_target, view) = tidepool::gpu::texture(
         &ctx.device,
         "render bench target",
         size,
@@ -84,21 +85,22 @@ pub fn run(args: Args) -> Result<(), String> {
     );
     let camera = OrbitCamera::framing(solver.container(), size.0 as f32 / size.1 as f32);
     let mut rows = Vec::new();
-    for mode in [RenderMode::Particles, RenderMode::ScreenSpace] {
-        let mut renderer = Renderer::new(&ctx.device, &ctx.queue, format, true);
+    for mode in RenderMode::all() {
+        let mut renderer = Renderer::new(&ctx, format);
         renderer.style.mode = mode;
         renderer.set_profiling(true);
         let mut sums: Vec<(&'static str, f64)> = Vec::new();
         for frame in 0..args.frames + 2 {
-            let (positions, velocities) = solver.current_buffers();
+            let (positions, velocities) = solver
+                .gpu_buffers()
+                .ok_or("the GPU simulation has no buffers")?;
             let mut encoder = ctx.device.create_command_encoder(&Default::default());
             renderer.render(
-                &ctx.device,
-                &ctx.queue,
+                &ctx,
                 &mut encoder,
                 &view,
                 size,
-                &Scene {
+                &Frame {
                     camera: &camera,
                     container: solver.container(),
                     positions,

@@ -1,4 +1,4 @@
-use crate::engine::{load_scene, Engine};
+use crate::engine::{load_scene, start};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 use std::io::Write;
@@ -47,8 +47,10 @@ pub fn run(args: Args) -> Result<(), String> {
     if let Some(n) = args.particles {
         scene.particles = Some(n);
     }
-    let (state, params) = scene.build().map_err(|e| e.to_string())?;
-    let (mut engine, adapter) = Engine::new(args.cpu, &scene, &state, &params)?;
+    let setup = scene.setup().map_err(|e| e.to_string())?;
+    let (state, params) = (&setup.state, &setup.params);
+    let mut sim = start(args.cpu, &setup)?;
+    let adapter = sim.describe();
     eprintln!("tidepool: {} particles on {adapter}", state.len());
     let plan = params.plan(FRAME);
     let meta = json!({
@@ -89,9 +91,9 @@ pub fn run(args: Args) -> Result<(), String> {
     );
     let mut next = 0.0;
     loop {
-        let t = engine.time();
+        let t = sim.time();
         if t + 1e-9 >= next {
-            let s = engine.state()?;
+            let s = pollster::block_on(sim.read_state()).map_err(|e| e.to_string())?;
             for p in s.by_id() {
                 let (x, v) = (p.position, p.velocity);
                 writeln!(
@@ -112,17 +114,17 @@ pub fn run(args: Args) -> Result<(), String> {
         if t >= args.seconds - 1e-9 {
             break;
         }
-        let plan = engine.step(FRAME);
-        bar.set_position((engine.time() * 1000.0) as u64);
+        let plan = sim.step(FRAME);
+        bar.set_position((sim.time() * 1000.0) as u64);
         bar.set_message(format!(
             "t = {:.3} s, {} substeps of {:.2e} s",
-            engine.time(),
+            sim.time(),
             plan.substeps,
             plan.dt
         ));
     }
     out.flush().map_err(io)?;
     bar.finish_and_clear();
-    eprintln!("tidepool: simulated {:.3} s", engine.time());
+    eprintln!("tidepool: simulated {:.3} s", sim.time());
     Ok(())
 }

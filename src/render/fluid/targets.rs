@@ -4,7 +4,6 @@
 pub const DEPTH: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
 pub const THICKNESS: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
 pub const NORMALS: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
-pub const SCENE: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
 pub struct Target {
     pub texture: wgpu::Texture,
@@ -20,7 +19,7 @@ fn target(
     let usage = wgpu::TextureUsages::RENDER_ATTACHMENT
         | wgpu::TextureUsages::TEXTURE_BINDING
         | wgpu::TextureUsages::COPY_SRC;
-    let (texture, view) = super::super::texture(device, label, size, format, usage);
+    let (texture, view) = crate::gpu::texture(device, label, size, format, usage);
     Target { texture, view }
 }
 
@@ -35,23 +34,19 @@ pub struct Targets {
     pub normals: Target,
     pub thickness: Target,
     pub thickness_temp: Target,
-    /// Everything but the fluid, in linear RGB: what refraction looks through.
-    pub scene: Target,
-    /// Hardware depth for the splats (nearest surface) and for the scene pass; the shade
-    /// pass reads the scene's, so obstacles in front of the water hide it.
+    /// Hardware depth for the splats: the nearest surface wins.
     pub splat_depth: wgpu::TextureView,
-    pub scene_depth: wgpu::TextureView,
+}
+
+/// The thickness target's size for a colour target of `size`.
+fn thickness_size(size: (u32, u32), scale: f32) -> (u32, u32) {
+    let scaled = |v: u32| ((v as f32 * scale).round() as u32).max(1);
+    (scaled(size.0), scaled(size.1))
 }
 
 impl Targets {
     pub fn new(device: &wgpu::Device, size: (u32, u32), thickness_scale: f32) -> Self {
-        let scaled = |v: u32| ((v as f32 * thickness_scale).round() as u32).max(1);
-        let thickness_size = (scaled(size.0), scaled(size.1));
-        let depth = |label| {
-            target(device, label, size, super::super::DEPTH_FORMAT)
-                .texture
-                .create_view(&Default::default())
-        };
+        let thickness_size = thickness_size(size, thickness_scale);
         Self {
             size,
             thickness_size,
@@ -61,15 +56,12 @@ impl Targets {
             normals: target(device, "fluid normals", size, NORMALS),
             thickness: target(device, "fluid thickness", thickness_size, THICKNESS),
             thickness_temp: target(device, "fluid thickness temp", thickness_size, THICKNESS),
-            scene: target(device, "scene behind the fluid", size, SCENE),
-            splat_depth: depth("splat depth"),
-            scene_depth: depth("scene depth"),
+            splat_depth: target(device, "splat depth", size, super::super::DEPTH_FORMAT).view,
         }
     }
 
     /// Whether these targets serve a colour target of `size` at `thickness_scale`.
     pub fn fit(&self, size: (u32, u32), thickness_scale: f32) -> bool {
-        let scaled = |v: u32| ((v as f32 * thickness_scale).round() as u32).max(1);
-        self.size == size && self.thickness_size == (scaled(size.0), scaled(size.1))
+        self.size == size && self.thickness_size == thickness_size(size, thickness_scale)
     }
 }

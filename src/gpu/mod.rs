@@ -1,43 +1,64 @@
-//! Adapter and device acquisition, with the limits and features the solver asks for.
+//! The GPU layer shared by the solver and the renderer: the device, a cache that builds each
+//! pipeline once per device, bind/dispatch helpers, read-backs, pass timers, the uniform
+//! layout macro and WGSL module sources.
 
-use std::fmt;
+mod cache;
+pub mod layout;
+mod readback;
+pub mod shader;
+mod timer;
+mod util;
 
-/// A device ready for the solver, and what it runs on.
+pub use readback::{read_buffer, Readback};
+pub use timer::{GpuTimer, PassTimings};
+pub use util::{
+    bind_group, buffers, compute_pipeline, dispatch, groups, storage, texture, uniform,
+};
+
+use cache::Cache;
+use std::sync::Arc;
+
+/// A device ready for the solver and the renderer, and what it runs on.
 pub struct GpuContext {
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
     pub adapter_info: wgpu::AdapterInfo,
     /// Whether passes can be timed with timestamp queries.
     pub timestamps: bool,
+    cache: Cache,
 }
 
-#[derive(Debug)]
+/// One limit the adapter offers less of than Tidepool needs.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Shortfall {
+    pub limit: &'static str,
+    pub needed: u64,
+    pub offered: u64,
+}
+
+#[derive(Debug, thiserror::Error)]
 pub enum GpuError {
+    #[error("no GPU adapter is available ({0})")]
     NoAdapter(String),
-    /// The adapter offers less than the solver needs: `(limit, needed, offered)`.
-    Limits(Vec<(&'static str, u64, u64)>),
+    #[error("this GPU offers less than Tidepool needs:{}", shortfalls(.0))]
+    Limits(Vec<Shortfall>),
+    #[error("the GPU adapter refused to create a device ({0})")]
     Device(String),
 }
 
-impl fmt::Display for GpuError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            GpuError::NoAdapter(e) => write!(f, "no GPU adapter is available ({e})"),
-            GpuError::Limits(short) => {
-                write!(f, "this GPU offers less than Tidepool needs:")?;
-                for (name, needed, offered) in short {
-                    write!(f, " {name} is {offered}, at least {needed} is needed;")?;
-                }
-                Ok(())
-            }
-            GpuError::Device(e) => write!(f, "the GPU adapter refused to create a device ({e})"),
-        }
-    }
+fn shortfalls(short: &[Shortfall]) -> String {
+    short
+        .iter()
+        .map(|s| {
+            format!(
+                " {} is {}, at least {} is needed;",
+                s.limit, s.offered, s.needed
+            )
+        })
+        .collect()
 }
 
-impl std::error::Error for GpuError {}
-
-/// The limits the solver needs: WebGPU's defaults (what every conforming adapter, phones
+/// The limits Tidepool needs: WebGPU's defaults (what every conforming adapter, phones
 /// included, must offer), with buffer sizes raised to what this adapter allows so that large
 /// particle counts fit where the hardware has room.
 pub fn required_limits(adapter: &wgpu::Limits) -> wgpu::Limits {
@@ -52,6 +73,19 @@ pub fn required_limits(adapter: &wgpu::Limits) -> wgpu::Limits {
     }
 }
 
+/// What `offered` lacks of [`required_limits`].
+pub fn shortfall(offered: &wgpu::Limits) -> Vec<Shortfall> {
+    let mut short = Vec::new();
+    required_limits(offered).check_limits_with_fail_fn(offered, false, |limit, needed, has| {
+        short.push(Shortfall {
+            limit,
+            needed,
+            offered: has,
+        });
+    });
+    short
+}
+
 impl GpuContext {
     /// Creates the device on a chosen adapter.
     pub async fn from_adapter(adapter: wgpu::Adapter) -> Result<Self, GpuError> {
@@ -62,11 +96,7 @@ impl GpuContext {
             wgpu::Features::empty()
         };
         let offered = adapter.limits();
-        let limits = required_limits(&offered);
-        let mut short = Vec::new();
-        limits.check_limits_with_fail_fn(&offered, false, |name, needed, has| {
-            short.push((name, needed, has));
-        });
+        let short = shortfall(&offered);
         if !short.is_empty() {
             return Err(GpuError::Limits(short));
         }
@@ -74,7 +104,7 @@ impl GpuContext {
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("tidepool"),
                 required_features: features,
-                required_limits: limits,
+                required_limits: required_limits(&offered),
                 experimental_features: wgpu::ExperimentalFeatures::disabled(),
                 memory_hints: wgpu::MemoryHints::Performance,
                 trace: wgpu::Trace::Off,
@@ -86,6 +116,7 @@ impl GpuContext {
             queue,
             adapter_info: adapter.get_info(),
             timestamps,
+            cache: Cache::default(),
         })
     }
 
@@ -114,6 +145,27 @@ impl GpuContext {
         let i = &self.adapter_info;
         format!("{} ({:?}, {})", i.name, i.backend, i.driver_info)
     }
+
+    /// Something built once per device (pipelines, mostly) and shared by every user after:
+    /// `make` runs the first time a `T` is asked for under `variant`.
+    pub fn shared<T: cache::Cacheable>(
+        &self,
+        variant: impl std::hash::Hash,
+        make: impl FnOnce(&wgpu::Device) -> T,
+    ) -> Arc<T> {
+        self.cache.get(&self.device, variant, make)
+    }
+
+    /// How many things [`Self::shared`] has built on this device so far.
+    pub fn built(&self) -> usize {
+        self.cache.len()
+    }
+
+    /// Blocks until the GPU has finished all submitted work (native only).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn wait_idle(&self) {
+        let _ = self.device.poll(wgpu::PollType::wait_indefinitely());
+    }
 }
 
 #[cfg(test)]
@@ -126,18 +178,21 @@ mod tests {
             max_storage_buffers_per_shader_stage: 4,
             ..wgpu::Limits::default()
         };
-        let mut short = Vec::new();
-        required_limits(&offered).check_limits_with_fail_fn(&offered, false, |n, a, b| {
-            short.push((n, a, b));
-        });
-        assert_eq!(short, vec![("max_storage_buffers_per_shader_stage", 8, 4)]);
+        let short = shortfall(&offered);
+        assert_eq!(
+            short,
+            vec![Shortfall {
+                limit: "max_storage_buffers_per_shader_stage",
+                needed: 8,
+                offered: 4
+            }]
+        );
         let e = GpuError::Limits(short).to_string();
         assert!(
             e.contains("max_storage_buffers_per_shader_stage is 4, at least 8"),
             "{e}"
         );
         // A conforming adapter is never short.
-        let d = wgpu::Limits::default();
-        assert!(required_limits(&d).check_limits(&d));
+        assert!(shortfall(&wgpu::Limits::default()).is_empty());
     }
 }

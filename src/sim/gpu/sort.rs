@@ -2,11 +2,53 @@
 //! index) and `offsets` (key k owns sorted slots `offsets[k]..offsets[k + 1]`). Counting sort
 //! and bitonic sort produce the same structure and can be swapped between substeps.
 
-use super::constants::{SCAN_BLOCK, WORKGROUP_SIZE};
-use super::gpu_util::{bind, dispatch, groups, pipeline, storage, uniform};
-use super::layout::{BitonicParams, ScanParams, SortParams};
-use super::params::SortMethod;
-use crate::shaders;
+use crate::gpu::{
+    bind_group, buffers, compute_pipeline, dispatch, groups, storage, uniform, GpuContext,
+};
+use crate::sim::constants::{SCAN_BLOCK, WORKGROUP_SIZE};
+use crate::sim::layout::{BitonicParams, ScanParams, SortParams};
+use crate::sim::params::SortMethod;
+use crate::sim::shaders;
+use std::sync::Arc;
+
+/// The sorts' pipelines, built once per device.
+pub struct SortPipelines {
+    clear: wgpu::ComputePipeline,
+    histogram: wgpu::ComputePipeline,
+    scatter: wgpu::ComputePipeline,
+    scan_blocks: wgpu::ComputePipeline,
+    add_block_sums: wgpu::ComputePipeline,
+    init: wgpu::ComputePipeline,
+    compare: wgpu::ComputePipeline,
+    finish: wgpu::ComputePipeline,
+}
+
+impl SortPipelines {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let counting = shaders::COUNTING_SORT.create(device);
+        let scan = shaders::SCAN.create(device);
+        let bitonic = shaders::BITONIC_SORT.create(device);
+        let p = compute_pipeline;
+        Self {
+            clear: p(device, &counting, "clear"),
+            histogram: p(device, &counting, "histogram"),
+            scatter: p(device, &counting, "scatter"),
+            scan_blocks: p(device, &scan, "scan_blocks"),
+            add_block_sums: p(device, &scan, "add_block_sums"),
+            init: p(device, &bitonic, "init"),
+            compare: p(device, &bitonic, "compare_exchange"),
+            finish: p(device, &bitonic, "finish"),
+        }
+    }
+}
+
+fn bind(
+    device: &wgpu::Device,
+    p: &wgpu::ComputePipeline,
+    list: &[(u32, &wgpu::Buffer)],
+) -> wgpu::BindGroup {
+    bind_group(device, &p.get_bind_group_layout(0), &buffers(list))
+}
 
 /// Keys in, neighbour structure out, for up to a fixed key count and a fixed table size.
 pub struct GpuSort {
@@ -21,39 +63,48 @@ pub struct GpuSort {
     /// `table_size + 1` start indices.
     pub offsets: wgpu::Buffer,
     params: wgpu::Buffer,
+    pipelines: Arc<SortPipelines>,
     counting: CountingSort,
     bitonic: Option<BitonicSort>,
 }
 
 struct CountingSort {
-    clear: (wgpu::ComputePipeline, wgpu::BindGroup),
-    histogram: (wgpu::ComputePipeline, wgpu::BindGroup),
-    scatter: (wgpu::ComputePipeline, wgpu::BindGroup),
+    clear: wgpu::BindGroup,
+    histogram: wgpu::BindGroup,
+    scatter: wgpu::BindGroup,
     scan: Scan,
     _rank: wgpu::Buffer,
 }
 
 /// Exclusive scan of `offsets` in place, level by level.
 struct Scan {
-    scan_blocks: wgpu::ComputePipeline,
-    add_block_sums: wgpu::ComputePipeline,
     /// Per level: element count, scan bind group, add bind group.
     levels: Vec<(u32, wgpu::BindGroup, wgpu::BindGroup)>,
     _buffers: Vec<wgpu::Buffer>,
 }
 
 struct BitonicSort {
-    init: (wgpu::ComputePipeline, wgpu::BindGroup),
-    compare: wgpu::ComputePipeline,
+    init: wgpu::BindGroup,
     stages: Vec<wgpu::BindGroup>,
-    finish: (wgpu::ComputePipeline, wgpu::BindGroup),
+    finish: wgpu::BindGroup,
     padded: u32,
     _buffers: [wgpu::Buffer; 2],
 }
 
 impl GpuSort {
-    /// Room for `count` keys; [`Self::set_count`] may lower the number sorted later.
-    pub fn new(device: &wgpu::Device, count: u32, table_size: u32) -> Self {
+    /// Room for `count` keys on `ctx`'s device; [`Self::set_count`] may lower the number
+    /// sorted later.
+    pub fn new(ctx: &GpuContext, count: u32, table_size: u32) -> Self {
+        let pipelines = ctx.shared((), super::passes::Pipelines::new).sort.clone();
+        Self::with_pipelines(&ctx.device, pipelines, count, table_size)
+    }
+
+    pub(crate) fn with_pipelines(
+        device: &wgpu::Device,
+        pipelines: Arc<SortPipelines>,
+        count: u32,
+        table_size: u32,
+    ) -> Self {
         let keys = storage(device, "keys", u64::from(count) * 4);
         let order = storage(device, "order", u64::from(count) * 4);
         let offsets = storage(device, "offsets", u64::from(table_size + 1) * 4);
@@ -67,8 +118,9 @@ impl GpuSort {
                 _pad0: 0,
             },
         );
-        let counting =
-            CountingSort::new(device, &params, &keys, &order, &offsets, count, table_size);
+        let counting = CountingSort::new(
+            device, &pipelines, &params, &keys, &order, &offsets, count, table_size,
+        );
         Self {
             count,
             capacity: count,
@@ -77,6 +129,7 @@ impl GpuSort {
             order,
             offsets,
             params,
+            pipelines,
             counting,
             bitonic: None,
         }
@@ -118,19 +171,26 @@ impl GpuSort {
     /// Records the sort into `pass`; [`Self::prepare`] must have seen `method`.
     pub fn encode(&self, pass: &mut wgpu::ComputePass<'_>, method: SortMethod) {
         match method {
-            SortMethod::Counting => self.counting.encode(pass, self.count, self.table_size),
-            SortMethod::Bitonic => self
-                .bitonic
-                .as_ref()
-                .expect("GpuSort::prepare was not called for bitonic sort")
-                .encode(pass, self.count, self.table_size),
+            SortMethod::Counting => {
+                self.counting
+                    .encode(&self.pipelines, pass, self.count, self.table_size)
+            }
+            SortMethod::Bitonic => match &self.bitonic {
+                Some(b) => b.encode(&self.pipelines, pass, self.count, self.table_size),
+                // Not prepared: the counting sort yields the same structure.
+                None => self
+                    .counting
+                    .encode(&self.pipelines, pass, self.count, self.table_size),
+            },
         }
     }
 }
 
 impl CountingSort {
+    #[allow(clippy::too_many_arguments)]
     fn new(
         device: &wgpu::Device,
+        p: &SortPipelines,
         params: &wgpu::Buffer,
         keys: &wgpu::Buffer,
         order: &wgpu::Buffer,
@@ -138,59 +198,55 @@ impl CountingSort {
         count: u32,
         table_size: u32,
     ) -> Self {
-        let module = shaders::COUNTING_SORT.create(device);
         let rank = storage(device, "rank", u64::from(count) * 4);
-        let clear = pipeline(device, &module, "clear");
-        let histogram = pipeline(device, &module, "histogram");
-        let scatter = pipeline(device, &module, "scatter");
-        let clear_bg = bind(device, &clear, &[(0, params), (2, offsets)]);
-        let histogram_bg = bind(
-            device,
-            &histogram,
-            &[(0, params), (1, keys), (2, offsets), (3, &rank)],
-        );
-        let scatter_bg = bind(
-            device,
-            &scatter,
-            &[(0, params), (1, keys), (3, &rank), (4, offsets), (5, order)],
-        );
         Self {
-            clear: (clear, clear_bg),
-            histogram: (histogram, histogram_bg),
-            scatter: (scatter, scatter_bg),
-            scan: Scan::new(device, offsets, table_size + 1),
+            clear: bind(device, &p.clear, &[(0, params), (2, offsets)]),
+            histogram: bind(
+                device,
+                &p.histogram,
+                &[(0, params), (1, keys), (2, offsets), (3, &rank)],
+            ),
+            scatter: bind(
+                device,
+                &p.scatter,
+                &[(0, params), (1, keys), (3, &rank), (4, offsets), (5, order)],
+            ),
+            scan: Scan::new(device, p, offsets, table_size + 1),
             _rank: rank,
         }
     }
 
-    fn encode(&self, pass: &mut wgpu::ComputePass<'_>, count: u32, table_size: u32) {
+    fn encode(
+        &self,
+        p: &SortPipelines,
+        pass: &mut wgpu::ComputePass<'_>,
+        count: u32,
+        table_size: u32,
+    ) {
         dispatch(
             pass,
-            &self.clear.0,
-            &self.clear.1,
+            &p.clear,
+            &self.clear,
             groups(table_size + 1, WORKGROUP_SIZE),
         );
         dispatch(
             pass,
-            &self.histogram.0,
-            &self.histogram.1,
+            &p.histogram,
+            &self.histogram,
             groups(count, WORKGROUP_SIZE),
         );
-        self.scan.encode(pass);
+        self.scan.encode(p, pass);
         dispatch(
             pass,
-            &self.scatter.0,
-            &self.scatter.1,
+            &p.scatter,
+            &self.scatter,
             groups(count, WORKGROUP_SIZE),
         );
     }
 }
 
 impl Scan {
-    fn new(device: &wgpu::Device, data: &wgpu::Buffer, len: u32) -> Self {
-        let module = shaders::SCAN.create(device);
-        let scan_blocks = pipeline(device, &module, "scan_blocks");
-        let add_block_sums = pipeline(device, &module, "add_block_sums");
+    fn new(device: &wgpu::Device, p: &SortPipelines, data: &wgpu::Buffer, len: u32) -> Self {
         let mut levels = Vec::new();
         let mut buffers: Vec<wgpu::Buffer> = Vec::new();
         let mut level_len = len;
@@ -208,12 +264,12 @@ impl Scan {
             let level_data = buffers.last().unwrap_or(data);
             let scan_bg = bind(
                 device,
-                &scan_blocks,
+                &p.scan_blocks,
                 &[(0, &params), (1, level_data), (2, &sums)],
             );
             let add_bg = bind(
                 device,
-                &add_block_sums,
+                &p.add_block_sums,
                 &[(0, &params), (1, level_data), (3, &sums)],
             );
             levels.push((level_len, scan_bg, add_bg));
@@ -225,22 +281,20 @@ impl Scan {
             level_len = blocks;
         }
         Self {
-            scan_blocks,
-            add_block_sums,
             levels,
             _buffers: buffers,
         }
     }
 
-    fn encode(&self, pass: &mut wgpu::ComputePass<'_>) {
+    fn encode(&self, p: &SortPipelines, pass: &mut wgpu::ComputePass<'_>) {
         for (len, scan_bg, _) in &self.levels {
-            dispatch(pass, &self.scan_blocks, scan_bg, len.div_ceil(SCAN_BLOCK));
+            dispatch(pass, &p.scan_blocks, scan_bg, len.div_ceil(SCAN_BLOCK));
         }
         // The top level fits one block and is complete; fold each level's sums back down.
         for (len, _, add_bg) in self.levels.iter().rev().skip(1) {
             dispatch(
                 pass,
-                &self.add_block_sums,
+                &p.add_block_sums,
                 add_bg,
                 groups(*len, WORKGROUP_SIZE),
             );
@@ -250,20 +304,17 @@ impl Scan {
 
 impl BitonicSort {
     fn new(device: &wgpu::Device, sort: &GpuSort) -> Self {
-        let module = shaders::BITONIC_SORT.create(device);
+        let p = &sort.pipelines;
         let padded = sort.capacity.next_power_of_two();
         let pairs = storage(device, "bitonic pairs", u64::from(padded) * 8);
-        let init = pipeline(device, &module, "init");
-        let compare = pipeline(device, &module, "compare_exchange");
-        let finish = pipeline(device, &module, "finish");
-        let init_bg = bind(
+        let init = bind(
             device,
-            &init,
+            &p.init,
             &[(1, &pairs), (2, &sort.params), (3, &sort.keys)],
         );
-        let finish_bg = bind(
+        let finish = bind(
             device,
-            &finish,
+            &p.finish,
             &[
                 (1, &pairs),
                 (2, &sort.params),
@@ -302,60 +353,52 @@ impl BitonicSort {
                 usage: wgpu::BufferUsages::UNIFORM,
             },
         );
-        let layout = compare.get_bind_group_layout(0);
+        let layout = p.compare.get_bind_group_layout(0);
         let stages = (0..steps.len() as u64)
             .map(|s| {
-                device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("bitonic stage"),
-                    layout: &layout,
-                    entries: &[
-                        wgpu::BindGroupEntry {
-                            binding: 0,
-                            resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                                buffer: &stage_buffer,
-                                offset: s * stride,
-                                size: wgpu::BufferSize::new(16),
-                            }),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 1,
-                            resource: pairs.as_entire_binding(),
-                        },
-                    ],
-                })
+                let stage = wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &stage_buffer,
+                    offset: s * stride,
+                    size: wgpu::BufferSize::new(16),
+                });
+                bind_group(
+                    device,
+                    &layout,
+                    &[(0, stage), (1, pairs.as_entire_binding())],
+                )
             })
             .collect();
         Self {
-            init: (init, init_bg),
-            compare,
+            init,
             stages,
-            finish: (finish, finish_bg),
+            finish,
             padded,
             _buffers: [pairs, stage_buffer],
         }
     }
 
-    fn encode(&self, pass: &mut wgpu::ComputePass<'_>, count: u32, table_size: u32) {
+    fn encode(
+        &self,
+        p: &SortPipelines,
+        pass: &mut wgpu::ComputePass<'_>,
+        count: u32,
+        table_size: u32,
+    ) {
         dispatch(
             pass,
-            &self.init.0,
-            &self.init.1,
+            &p.init,
+            &self.init,
             groups(self.padded, WORKGROUP_SIZE),
         );
         for stage in &self.stages {
             dispatch(
                 pass,
-                &self.compare,
+                &p.compare,
                 stage,
                 groups(self.padded / 2, WORKGROUP_SIZE),
             );
         }
         let items = count.max(table_size + 1);
-        dispatch(
-            pass,
-            &self.finish.0,
-            &self.finish.1,
-            groups(items, WORKGROUP_SIZE),
-        );
+        dispatch(pass, &p.finish, &self.finish, groups(items, WORKGROUP_SIZE));
     }
 }

@@ -1,0 +1,648 @@
+//! The app in plain Rust: a simulation, a renderer, the camera, gestures, the tool, the
+//! settings and the scene builder, driven one frame at a time. The browser shell
+//! (`crate::web`) only feeds it DOM events and a canvas texture; everything here is tested
+//! natively on any wgpu adapter.
+
+pub mod budget;
+mod error;
+pub mod input;
+pub mod settings;
+pub mod startup;
+mod stats;
+
+pub use error::AppError;
+pub use stats::Stats;
+
+use crate::gpu::GpuContext;
+use crate::render::camera::{from_ndc, to_ndc, OrbitCamera};
+use crate::render::{Frame, Renderer};
+use crate::scene::edit::{drag_change, Builder, Handle, Item, List, NewItem};
+use crate::scene::{share, CameraSpec, Scene};
+use crate::settings::{Effect, Value};
+use crate::sim::{Aabb, PendingPick, Pointer, Simulation, MAX_PARTICLES};
+use budget::SubstepBudget;
+use glam::{Vec2, Vec3};
+use input::{Action, Gestures};
+use settings::{Limits, Settings, Tool, MIN_PARTICLES};
+use startup::{Device, Options};
+use stats::FrameClock;
+
+pub struct App {
+    ctx: GpuContext,
+    sim: Simulation,
+    renderer: Renderer,
+    camera: OrbitCamera,
+    /// The camera is still the automatic framing (the user has not moved it), so it is
+    /// re-framed when the canvas changes shape.
+    auto_framed: bool,
+    pub gestures: Gestures,
+    pick: Option<PendingPick>,
+    /// The tool's finger position (CSS px) and the point it holds at that depth.
+    tool: Option<(Vec2, Vec3)>,
+    /// Whether the press holding the tool pulls.
+    press_pull: bool,
+    settings: Settings,
+    limits: Limits,
+    pub paused: bool,
+    steps_queued: u32,
+    budget: SubstepBudget,
+    /// Simulated seconds per wall second over the last frame.
+    realtime: f64,
+    clock: FrameClock,
+    /// The canvas's size in CSS pixels and the drawing buffer's in device pixels.
+    viewport: Vec2,
+    drawing: (u32, u32),
+    timings: Option<crate::gpu::PassTimings>,
+    render_timings: Option<crate::gpu::PassTimings>,
+    /// What was changed from the options the page asked for, in words.
+    notices: Vec<String>,
+    device: Device,
+    /// The scene builder, while the user edits.
+    builder: Option<Builder>,
+}
+
+/// One request of the scene builder.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Edit {
+    Add(NewItem),
+    Delete(List, usize),
+    /// A field of an item; `axis` for a vector's component.
+    Set {
+        list: List,
+        index: usize,
+        key: String,
+        axis: Option<usize>,
+        value: f64,
+    },
+    /// A handle dragged `delta` CSS pixels from where the drag began.
+    Drag {
+        list: List,
+        index: usize,
+        handle: Handle,
+        delta: Vec2,
+    },
+    EndDrag,
+    Undo,
+    Redo,
+}
+
+/// Room the builder keeps for the particle count to grow while an item is dragged, so a
+/// drag never allocates: the count at the start times this.
+const EDIT_HEADROOM: f64 = 1.25;
+
+/// The camera a scene names, with the zoom limits of the framing for its tank.
+fn camera_from(c: CameraSpec, tank: Aabb, aspect: f32) -> OrbitCamera {
+    let framing = OrbitCamera::framing(tank, aspect);
+    OrbitCamera {
+        target: Vec3::from(c.target),
+        yaw: c.yaw,
+        pitch: c.pitch.clamp(
+            -crate::render::camera::MAX_PITCH,
+            crate::render::camera::MAX_PITCH,
+        ),
+        distance: c.distance.clamp(framing.min_distance, framing.max_distance),
+        ..framing
+    }
+}
+
+/// Most particles one buffer binding of this device holds (the bitonic sort's pairs, up to
+/// 16 B each, are the largest).
+pub fn max_particles(ctx: &GpuContext) -> u32 {
+    (ctx.device.limits().max_storage_buffer_binding_size / 32)
+        .min(MAX_PARTICLES as u64)
+        .min(u64::from(u32::MAX)) as u32
+}
+
+impl App {
+    /// Starts the app on `ctx`, drawing into targets of `format`. `adapter` and `software`
+    /// describe the adapter as the browser sees it (wgpu's own name where it does not say),
+    /// `phone` whether this is a small touch-first screen; `css` and `pixel_ratio` size the
+    /// canvas.
+    pub fn new(
+        ctx: GpuContext,
+        format: wgpu::TextureFormat,
+        device: Device,
+        options: &Options,
+        pixel_ratio: f64,
+        css: Vec2,
+    ) -> Result<Self, AppError> {
+        let start = startup::plan(options, &device);
+        let mut notices = start.notices;
+        let render_scale = settings::default_render_scale(pixel_ratio);
+        let camera_spec = start.scene.camera;
+        let spacing = start.scene.spacing;
+        let mut settings = Settings::from_scene(start.scene, start.particles, render_scale);
+        let sim = match Self::build(&ctx, &settings, spacing) {
+            Ok(sim) => sim,
+            Err(e) => {
+                notices.push(format!(
+                    "The scene could not be built ({e}); showing the dam break."
+                ));
+                settings = Settings::from_scene(share::fallback(), start.particles, render_scale);
+                Self::build(&ctx, &settings, share::fallback().spacing)?
+            }
+        };
+        settings.params = sim.params().clone();
+        let mut renderer = Renderer::new(&ctx, format);
+        renderer.set_profiling(true);
+        let limits = Limits {
+            spacing: sim.spacing(),
+            max_particles: device.max_particles,
+        };
+        let viewport = css.max(Vec2::ONE);
+        let aspect = viewport.x / viewport.y;
+        let camera = camera_spec.map_or_else(
+            || OrbitCamera::framing(sim.container(), aspect),
+            |c| camera_from(c, sim.container(), aspect),
+        );
+        let mut app = Self {
+            ctx,
+            sim,
+            renderer,
+            camera,
+            auto_framed: camera_spec.is_none(),
+            gestures: Gestures::default(),
+            pick: None,
+            tool: None,
+            press_pull: false,
+            settings,
+            limits,
+            paused: false,
+            steps_queued: 0,
+            budget: SubstepBudget::default(),
+            realtime: 1.0,
+            clock: FrameClock::default(),
+            viewport,
+            drawing: (1, 1),
+            timings: None,
+            render_timings: None,
+            notices,
+            device,
+            builder: None,
+        };
+        app.sim.set_profiling(true);
+        Ok(app)
+    }
+
+    /// A simulation for `settings`, whose smoothing radius is relative to `spacing`.
+    fn build(ctx: &GpuContext, settings: &Settings, spacing: f32) -> Result<Simulation, AppError> {
+        let setup = settings.scene(spacing).setup()?;
+        Ok(Simulation::gpu(ctx, &setup)?)
+    }
+
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    pub fn limits(&self) -> &Limits {
+        &self.limits
+    }
+
+    pub fn simulation(&self) -> &Simulation {
+        &self.sim
+    }
+
+    pub fn camera(&self) -> &OrbitCamera {
+        &self.camera
+    }
+
+    pub fn notices(&self) -> &[String] {
+        &self.notices
+    }
+
+    pub fn context(&self) -> &GpuContext {
+        &self.ctx
+    }
+
+    /// The drawing-buffer size for a canvas of `css` pixels at `pixel_ratio` device pixels
+    /// per CSS pixel: the render scale applied, within the device's texture limit. Call once
+    /// per frame before [`Self::frame`]; returns the new size when it changed.
+    pub fn resize(&mut self, css: Vec2, pixel_ratio: f64) -> Option<(u32, u32)> {
+        let css = if css.is_finite() {
+            css.max(Vec2::ONE)
+        } else {
+            Vec2::ONE
+        };
+        let ratio = if pixel_ratio.is_finite() && pixel_ratio > 0.0 {
+            pixel_ratio as f32
+        } else {
+            1.0
+        } * self.settings.render_scale;
+        let max = self.ctx.device.limits().max_texture_dimension_2d;
+        let size = (
+            ((css.x * ratio).round() as u32).clamp(1, max),
+            ((css.y * ratio).round() as u32).clamp(1, max),
+        );
+        let reshaped = css != self.viewport;
+        self.viewport = css;
+        if reshaped && self.auto_framed {
+            self.reset_view();
+        }
+        (size != self.drawing).then(|| {
+            self.drawing = size;
+            size
+        })
+    }
+
+    fn aspect(&self) -> f32 {
+        self.viewport.x / self.viewport.y
+    }
+
+    /// One animation frame at `now` ms: picks, the tool, and the simulation's step within
+    /// the substep budget.
+    pub fn frame(&mut self, now: f64) {
+        let elapsed = self.clock.tick(now);
+        self.poll_pick();
+        self.aim_tool();
+        if let Some(t) = self.sim.timings() {
+            self.timings = Some(t);
+        }
+        self.render_timings = self.renderer.timings();
+        if !self.paused {
+            let seconds = self.budget.allow(elapsed, self.sim.params());
+            self.sim.step(seconds as f32);
+            self.realtime = seconds * f64::from(self.sim.params().time_scale) / elapsed.max(1e-6);
+        } else if self.steps_queued > 0 {
+            self.steps_queued -= 1;
+            self.sim.step(1.0 / 60.0);
+        }
+    }
+
+    /// Draws the current state into `target`, the drawing buffer's size, and submits it.
+    pub fn draw(&mut self, target: &wgpu::TextureView) {
+        let Some((positions, velocities)) = self.sim.gpu_buffers() else {
+            return;
+        };
+        self.renderer.style = self.settings.style;
+        let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
+        self.renderer.render(
+            &self.ctx,
+            &mut encoder,
+            target,
+            self.drawing,
+            &Frame {
+                camera: &self.camera,
+                container: self.sim.container(),
+                positions,
+                velocities,
+                count: self.sim.particle_count(),
+                particle_radius: 0.5 * self.sim.spacing(),
+                obstacles: self.sim.obstacles(),
+            },
+        );
+        self.ctx.queue.submit([encoder.finish()]);
+        self.renderer.after_submit();
+    }
+
+    /// Feeds gesture actions to the camera, the picker and the tool.
+    pub fn apply(&mut self, actions: Vec<Action>) {
+        let height = self.viewport.y;
+        for a in actions {
+            match a {
+                Action::Orbit(d) => {
+                    self.camera.orbit(d, height);
+                    self.auto_framed &= d == Vec2::ZERO;
+                }
+                Action::Pan(d) => {
+                    self.camera.pan(d, height);
+                    self.auto_framed &= d == Vec2::ZERO;
+                }
+                Action::Zoom(f) => {
+                    self.camera.zoom(f);
+                    self.auto_framed = false;
+                }
+                Action::ResetView => self.reset_view(),
+                Action::Probe { at, .. } => {
+                    let ray = self.camera.ray(to_ndc(at, self.viewport), self.aspect());
+                    self.pick = Some(self.sim.pick(ray, self.sim.spacing()));
+                }
+                Action::Interact { at, pull } => {
+                    if let Some((_, held)) = self.tool {
+                        self.tool = Some((at, held));
+                    }
+                    self.press_pull = pull;
+                }
+                Action::EndInteract => {
+                    self.tool = None;
+                    self.sim.set_pointer(None);
+                }
+            }
+        }
+    }
+
+    fn poll_pick(&mut self) {
+        let Some(pending) = self.pick.as_mut() else {
+            return;
+        };
+        let Some(hit) = pending.try_take() else {
+            return;
+        };
+        let ray = pending.ray;
+        self.pick = None;
+        if let Some(t) = hit {
+            // The Interact action that follows puts the finger's position in.
+            self.tool = Some((Vec2::ZERO, ray.at(t)));
+        }
+        let actions = self.gestures.resolve_probe(hit.is_some());
+        self.apply(actions);
+    }
+
+    /// Moves the tool to the point under the finger, at the depth where it first touched.
+    fn aim_tool(&mut self) {
+        let Some((at, held)) = self.tool else {
+            return;
+        };
+        let ray = self.camera.ray(to_ndc(at, self.viewport), self.aspect());
+        let point = self.camera.on_depth_plane(ray, held);
+        self.sim.set_pointer(Some(Pointer {
+            point,
+            pull: self.press_pull,
+        }));
+    }
+
+    pub fn reset_view(&mut self) {
+        self.camera = OrbitCamera::framing(self.sim.container(), self.aspect());
+        self.auto_framed = true;
+    }
+
+    pub fn step_once(&mut self) {
+        self.steps_queued += 1;
+    }
+
+    /// Starts the scene over from the current settings.
+    pub fn reset(&mut self) -> Result<(), AppError> {
+        self.rebuild(self.sim.spacing())
+    }
+
+    /// The running simulation restarted from the current settings, in place; `spacing` is
+    /// what the smoothing radius in the settings is relative to.
+    fn rebuild(&mut self, spacing: f32) -> Result<(), AppError> {
+        let setup = self.settings.scene(spacing).setup()?;
+        self.sim.restart(&setup)?;
+        self.settings.params = self.sim.params().clone();
+        self.limits.spacing = self.sim.spacing();
+        self.tool = None;
+        self.pick = None;
+        self.timings = None;
+        Ok(())
+    }
+
+    /// Starts the named preset afresh, with its own tank and parameters.
+    fn load_preset(&mut self) -> Result<(), AppError> {
+        let name = self.settings.scene.clone();
+        let fresh =
+            Settings::for_preset(&name, self.settings.particles, self.settings.render_scale)
+                .ok_or_else(|| AppError::Refused(format!("there is no scene called \"{name}\"")))?;
+        let spacing = fresh.layout.spacing;
+        self.settings.container = fresh.container;
+        self.settings.params = fresh.params;
+        self.settings.layout = fresh.layout;
+        self.rebuild(spacing)?;
+        self.reset_view();
+        Ok(())
+    }
+
+    /// Sets one setting; on refusal nothing changes and the error says why.
+    pub fn set(&mut self, name: &str, value: &Value) -> Result<(), AppError> {
+        let before = self.settings.clone();
+        let effect = self.settings.set(&self.limits, name, value)?;
+        let result = match effect {
+            Effect::Params => self
+                .sim
+                .set_params(&self.settings.params)
+                .map_err(AppError::from),
+            Effect::Container => {
+                let min = self.sim.container().min;
+                let r = self
+                    .sim
+                    .set_container(Aabb::new(min, min + Vec3::from(self.settings.container)))
+                    .map_err(AppError::from);
+                if r.is_ok() && self.auto_framed {
+                    self.reset_view();
+                }
+                r
+            }
+            Effect::Preset => self.load_preset(),
+            Effect::Rebuild => self.reset(),
+            Effect::Tool => {
+                self.gestures.pull_by_default = self.settings.tool == Tool::Pull;
+                Ok(())
+            }
+            Effect::Style => Ok(()),
+        };
+        if result.is_err() {
+            self.settings = before;
+        }
+        result
+    }
+
+    /// Returns every setting to the running scene's defaults, keeping the particle count.
+    pub fn reset_defaults(&mut self) -> Result<(), AppError> {
+        let keep = (self.settings.particles, self.settings.render_scale);
+        let name = self.settings.scene.clone();
+        self.settings = Settings::for_preset(&name, keep.0, keep.1)
+            .ok_or_else(|| AppError::Refused(format!("there is no scene called \"{name}\"")))?;
+        self.gestures.pull_by_default = false;
+        self.load_preset()
+    }
+
+    /// The running scene as a description: what a share link or an export holds, camera
+    /// included.
+    pub fn scene(&self) -> Scene {
+        let mut scene = self.settings.scene(self.sim.spacing());
+        let c = &self.camera;
+        scene.camera = Some(CameraSpec {
+            target: c.target.to_array(),
+            yaw: c.yaw,
+            pitch: c.pitch,
+            distance: c.distance,
+        });
+        scene
+    }
+
+    /// Replaces the running scene with one from a link or a file; returns what was changed
+    /// from what it asked for.
+    pub fn load(&mut self, decoded: share::Decoded) -> Result<Vec<String>, AppError> {
+        let mut changes = decoded.changes;
+        let scene = decoded.scene;
+        let cap = self.device.budget_cap();
+        let particles = scene
+            .particles
+            .unwrap_or(self.settings.particles)
+            .clamp(MIN_PARTICLES, cap);
+        if scene.particles.is_some_and(|n| n != particles) {
+            changes.push(format!(
+                "Using {particles} particles, the most this device runs well."
+            ));
+        }
+        let before = self.settings.clone();
+        let mut camera = scene.camera;
+        let spacing = scene.spacing;
+        self.settings = Settings::from_scene(scene, particles, self.settings.render_scale);
+        if let Err(e) = self.rebuild(spacing) {
+            changes.push(format!(
+                "The scene could not be built ({e}); showing the dam break."
+            ));
+            let fallback = share::fallback();
+            camera = None;
+            let spacing = fallback.spacing;
+            self.settings = Settings::from_scene(fallback, particles, self.settings.render_scale);
+            if let Err(e) = self.rebuild(spacing) {
+                self.settings = before;
+                return Err(e);
+            }
+        }
+        match camera {
+            Some(c) => {
+                self.camera = camera_from(c, self.sim.container(), self.aspect());
+                self.auto_framed = false;
+            }
+            None => self.reset_view(),
+        }
+        Ok(changes)
+    }
+
+    /// Opens the scene builder on the running scene's starting layout, paused; returns its
+    /// items.
+    pub fn begin_edit(&mut self) -> Result<Vec<Item>, AppError> {
+        let builder = Builder::new(self.scene());
+        self.paused = true;
+        let headroom = (f64::from(self.sim.particle_count()) * EDIT_HEADROOM) as usize;
+        self.show(builder.scene().clone(), headroom)?;
+        let items = builder.items();
+        self.builder = Some(builder);
+        Ok(items)
+    }
+
+    /// Whether the builder is open.
+    pub fn editing(&self) -> bool {
+        self.builder.is_some()
+    }
+
+    /// The builder's items, and whether undo and redo have anything to step to.
+    pub fn edit_state(&self) -> Option<(Vec<Item>, bool, bool)> {
+        let b = self.builder.as_ref()?;
+        Some((b.items(), b.can_undo(), b.can_redo()))
+    }
+
+    /// Applies one builder request and shows the result at once, updating the running
+    /// simulation in place; returns what the checks changed, in words.
+    pub fn edit(&mut self, edit: Edit) -> Result<Vec<String>, AppError> {
+        let aspect_viewport = self.viewport;
+        let camera = self.camera;
+        let b = self
+            .builder
+            .as_mut()
+            .ok_or_else(|| AppError::Refused("the scene builder is not open".into()))?;
+        let refused = |e: crate::scene::edit::EditError| AppError::Refused(e.to_string());
+        let changes = match edit {
+            Edit::Add(kind) => b.add(kind),
+            Edit::Delete(list, index) => b.delete(list, index).map_err(refused)?,
+            Edit::Set {
+                list,
+                index,
+                key,
+                axis,
+                value,
+            } => b
+                .set_field(list, index, &key, axis, value)
+                .map_err(refused)?,
+            Edit::Drag {
+                list,
+                index,
+                handle,
+                delta,
+            } => {
+                let at = b
+                    .origin(list, index)
+                    .ok_or_else(|| {
+                        AppError::Refused(format!("there is no item {index} in {list}"))
+                    })?
+                    .centre;
+                let change = drag_change(&camera, aspect_viewport, Vec3::from(at), handle, delta);
+                b.drag(list, index, change).map_err(refused)?
+            }
+            Edit::EndDrag => {
+                b.end_drag();
+                Vec::new()
+            }
+            Edit::Undo => {
+                b.undo();
+                Vec::new()
+            }
+            Edit::Redo => {
+                b.redo();
+                Vec::new()
+            }
+        };
+        let scene = b.scene().clone();
+        let keep = self.sim.capacity() as usize;
+        self.show(scene, keep)?;
+        Ok(changes)
+    }
+
+    /// Closes the builder, keeping the edited scene; `play` runs it.
+    pub fn end_edit(&mut self, play: bool) {
+        if let Some(mut b) = self.builder.take() {
+            b.end_drag();
+        }
+        self.paused = !play;
+    }
+
+    /// Shows `scene` from its start, in place, with room for at least `capacity` particles;
+    /// the camera stays where it is.
+    fn show(&mut self, scene: Scene, capacity: usize) -> Result<(), AppError> {
+        let particles = scene.particles.unwrap_or(self.settings.particles);
+        let settings = Settings::from_scene(scene, particles, self.settings.render_scale);
+        let mut setup = settings.scene(settings.layout.spacing).setup()?;
+        setup.capacity = setup.capacity.max(capacity);
+        self.sim.restart(&setup)?;
+        self.settings = Settings {
+            params: self.sim.params().clone(),
+            tool: self.settings.tool,
+            ..settings
+        };
+        self.limits.spacing = self.sim.spacing();
+        self.tool = None;
+        self.pick = None;
+        Ok(())
+    }
+
+    /// Where a world point shows on the canvas, CSS pixels from its top left.
+    pub fn project(&self, p: Vec3) -> Option<Vec2> {
+        self.camera
+            .project(p, self.aspect())
+            .map(|ndc| from_ndc(ndc, self.viewport))
+    }
+
+    pub fn stats(&self) -> Stats {
+        let plan = self.sim.last_plan();
+        let named = |t: &Option<crate::gpu::PassTimings>| {
+            t.as_ref().map(|t| {
+                t.stages
+                    .iter()
+                    .map(|(s, ms)| (s.to_string(), *ms))
+                    .collect()
+            })
+        };
+        Stats {
+            fps: self.clock.fps(),
+            frame_ms: self.clock.mean() * 1000.0,
+            particles: self.sim.particle_count(),
+            sim_time: self.sim.time(),
+            substeps: plan.substeps,
+            dt: plan.dt,
+            slowed: plan.slowed || self.realtime < 0.95,
+            realtime: self.realtime,
+            paused: self.paused,
+            interacting: self.gestures.interacting(),
+            tool: self.sim.pointer().map(|p| p.point.to_array()),
+            canvas: [self.drawing.0, self.drawing.1],
+            gpu_ms: named(&self.timings),
+            render_gpu_ms: named(&self.render_timings),
+            timestamps: self.sim.has_timestamps(),
+            adapter: self.device.adapter.clone(),
+            first_frame_ms: self.clock.first(),
+        }
+    }
+}

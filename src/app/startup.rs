@@ -1,0 +1,210 @@
+//! What the app starts with: the scene and particle count from a host page's options, sized
+//! to the device, with every change from what was asked for noted in words.
+
+use super::settings::MIN_PARTICLES;
+use crate::scene::{preset, share, Scene};
+use crate::settings::shorten;
+
+/// Particles a scene starts with on each class of device.
+pub const PARTICLES_SOFTWARE: u32 = 3_000;
+pub const PARTICLES_PHONE: u32 = 12_000;
+pub const PARTICLES_DESKTOP: u32 = 40_000;
+/// How many times its default particle count a device accepts from a scene.
+pub const BUDGET_CAP_FACTOR: u32 = 4;
+
+/// Start-up choices a host page may pass; anything out of range is clamped with a notice.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Options {
+    pub scene: Option<String>,
+    pub particles: Option<f64>,
+    /// A share string (or a whole share URL); it wins over `scene`.
+    pub link: Option<String>,
+}
+
+/// What the app knows of the device it runs on.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Device {
+    /// The adapter as the browser or wgpu describes it.
+    pub adapter: String,
+    /// A software adapter (SwiftShader, llvmpipe): far slower than any GPU.
+    pub software: bool,
+    /// A touch-first device with a small screen.
+    pub phone: bool,
+    /// Most particles its buffers hold.
+    pub max_particles: u32,
+}
+
+impl Device {
+    /// The particles a scene gets here when nobody asks for a number.
+    pub fn default_particles(&self) -> u32 {
+        if self.software {
+            PARTICLES_SOFTWARE
+        } else if self.phone {
+            PARTICLES_PHONE
+        } else {
+            PARTICLES_DESKTOP
+        }
+    }
+
+    /// The largest budget a loaded scene gets: a few times the default, so a link asking for
+    /// millions cannot stall a phone.
+    pub fn budget_cap(&self) -> u32 {
+        (self.default_particles() * BUDGET_CAP_FACTOR)
+            .min(self.max_particles)
+            .max(MIN_PARTICLES)
+    }
+}
+
+/// Whether an adapter called `name` (or flagged as a fallback) is a software adapter.
+pub fn is_software(name: &str, fallback: bool) -> bool {
+    let name = name.to_lowercase();
+    fallback
+        || ["swiftshader", "llvmpipe", "lavapipe", "software"]
+            .iter()
+            .any(|k| name.contains(k))
+}
+
+/// The scene and particle count to start with.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Start {
+    pub scene: Scene,
+    pub particles: u32,
+    /// What was changed from the options, in words.
+    pub notices: Vec<String>,
+}
+
+pub fn plan(options: &Options, device: &Device) -> Start {
+    let mut notices = Vec::new();
+    let default = device.default_particles();
+    let asked = match options.particles {
+        None => None,
+        Some(n) if n.is_finite() => {
+            let clamped = n.round().clamp(
+                f64::from(MIN_PARTICLES),
+                f64::from(device.max_particles.max(MIN_PARTICLES)),
+            );
+            if clamped != n {
+                notices.push(format!(
+                    "Asked for {n} particles; using {clamped}, the nearest this device allows."
+                ));
+            }
+            Some(clamped as u32)
+        }
+        Some(n) => {
+            notices.push(format!(
+                "Ignored the particle count {n}: it is not a number."
+            ));
+            None
+        }
+    };
+    let scene = match (options.link.as_deref(), options.scene.as_deref()) {
+        (Some(link), _) => {
+            let decoded = share::decode(link);
+            notices.extend(decoded.changes);
+            decoded.scene
+        }
+        (None, Some(s)) => preset(s).unwrap_or_else(|| {
+            notices.push(format!(
+                "There is no scene called \"{}\"; showing the dam break.",
+                shorten(s)
+            ));
+            share::fallback()
+        }),
+        (None, None) => share::fallback(),
+    };
+    // A scene's own budget, within what this device runs, unless the page asked for one.
+    let cap = device.budget_cap();
+    let particles = match (asked, scene.particles) {
+        (Some(n), _) => n,
+        (None, Some(n)) if n > cap => {
+            notices.push(format!(
+                "The scene asks for {n} particles; this device runs at most {cap}, so it uses that many."
+            ));
+            cap
+        }
+        (None, Some(n)) => n.max(MIN_PARTICLES),
+        (None, None) => default,
+    };
+    Start {
+        scene,
+        particles,
+        notices,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn phone() -> Device {
+        Device {
+            adapter: "Mali-G78".into(),
+            software: false,
+            phone: true,
+            max_particles: 4_000_000,
+        }
+    }
+
+    #[test]
+    fn the_device_class_sets_the_default_and_the_cap() {
+        assert_eq!(
+            plan(&Options::default(), &phone()).particles,
+            PARTICLES_PHONE
+        );
+        let software = Device {
+            software: is_software("Google SwiftShader", false),
+            ..phone()
+        };
+        assert_eq!(
+            plan(&Options::default(), &software).particles,
+            PARTICLES_SOFTWARE
+        );
+        assert_eq!(software.budget_cap(), 12_000);
+        assert!(is_software("llvmpipe (LLVM 15.0.6, 256 bits)", false));
+        assert!(!is_software("NVIDIA H100", false));
+    }
+
+    #[test]
+    fn absurd_options_are_clamped_with_a_notice() {
+        let d = phone();
+        let s = plan(
+            &Options {
+                particles: Some(1e9),
+                ..Options::default()
+            },
+            &d,
+        );
+        assert_eq!(s.particles, d.max_particles);
+        assert!(s.notices[0].contains("1000000000"), "{:?}", s.notices);
+        let s = plan(
+            &Options {
+                particles: Some(f64::NAN),
+                scene: Some("<script>".into()),
+                ..Options::default()
+            },
+            &d,
+        );
+        assert_eq!(s.particles, PARTICLES_PHONE);
+        assert_eq!(s.notices.len(), 2, "{:?}", s.notices);
+        assert_eq!(s.scene, share::fallback());
+    }
+
+    #[test]
+    fn a_scene_budget_beyond_the_device_is_capped() {
+        let mut scene = preset("fountain").unwrap();
+        scene.particles = Some(1_000_000);
+        let s = plan(
+            &Options {
+                link: Some(share::encode(&scene)),
+                ..Options::default()
+            },
+            &phone(),
+        );
+        assert_eq!(s.particles, phone().budget_cap());
+        assert!(
+            s.notices.iter().any(|n| n.contains("at most")),
+            "{:?}",
+            s.notices
+        );
+    }
+}

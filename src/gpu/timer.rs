@@ -1,0 +1,183 @@
+//! Per-pass GPU time from timestamp queries, read back without ever stalling a frame: a frame
+//! records timestamps only while no earlier readback is still in flight.
+
+use std::sync::atomic::{AtomicU8, Ordering};
+use std::sync::Arc;
+
+/// GPU milliseconds per pass, summed over the repeats (substeps) of one timed frame.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PassTimings {
+    /// How many times the frame ran the passes (the solver's substeps; 1 for rendering).
+    pub substeps: u32,
+    /// `(pass name, ms)` in pipeline order.
+    pub stages: Vec<(&'static str, f64)>,
+}
+
+impl PassTimings {
+    pub fn total_ms(&self) -> f64 {
+        self.stages.iter().map(|(_, ms)| ms).sum()
+    }
+}
+
+const IDLE: u8 = 0;
+const PENDING: u8 = 1;
+const MAPPED: u8 = 2;
+const FAILED: u8 = 3;
+
+pub struct GpuTimer {
+    names: Vec<&'static str>,
+    queries: wgpu::QuerySet,
+    resolve: wgpu::Buffer,
+    readback: wgpu::Buffer,
+    capacity: u32,
+    period_ns: f64,
+    state: Arc<AtomicU8>,
+    /// Substeps recorded into the frame whose readback is in flight.
+    in_flight: u32,
+    latest: Option<PassTimings>,
+}
+
+impl GpuTimer {
+    /// Room for `max_repeats` runs of each named pass per frame.
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        names: Vec<&'static str>,
+        max_repeats: u32,
+    ) -> Self {
+        let capacity = 2 * names.len() as u32 * max_repeats;
+        let bytes = u64::from(capacity) * 8;
+        Self {
+            names,
+            queries: device.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("pass timestamps"),
+                ty: wgpu::QueryType::Timestamp,
+                count: capacity,
+            }),
+            resolve: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("timestamp resolve"),
+                size: bytes,
+                usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            }),
+            readback: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("timestamp readback"),
+                size: bytes,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            capacity,
+            period_ns: f64::from(queue.get_timestamp_period()),
+            state: Arc::new(AtomicU8::new(IDLE)),
+            in_flight: 0,
+            latest: None,
+        }
+    }
+
+    /// Whether this frame may record timestamps (no readback is in flight).
+    pub fn can_record(&mut self) -> bool {
+        self.collect();
+        self.state.load(Ordering::Acquire) == IDLE
+    }
+
+    fn base(&self, repeat: u32, pass: usize) -> u32 {
+        let base = 2 * (repeat * self.names.len() as u32 + pass as u32);
+        debug_assert!(base + 1 < self.capacity);
+        base
+    }
+
+    /// Timestamp writes for compute pass `pass` of run `repeat`.
+    pub fn writes(&self, repeat: u32, pass: usize) -> wgpu::ComputePassTimestampWrites<'_> {
+        let base = self.base(repeat, pass);
+        wgpu::ComputePassTimestampWrites {
+            query_set: &self.queries,
+            beginning_of_pass_write_index: Some(base),
+            end_of_pass_write_index: Some(base + 1),
+        }
+    }
+
+    /// Timestamp writes for a render pass that begins (`begin`) and/or ends (`end`) the
+    /// timed pass `pass`: a timed pass may span several render passes.
+    pub fn render_writes(
+        &self,
+        pass: usize,
+        begin: bool,
+        end: bool,
+    ) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
+        let base = self.base(0, pass);
+        (begin || end).then(|| wgpu::RenderPassTimestampWrites {
+            query_set: &self.queries,
+            beginning_of_pass_write_index: begin.then_some(base),
+            end_of_pass_write_index: end.then_some(base + 1),
+        })
+    }
+
+    /// Resolves the recorded queries at the end of a timed frame's commands.
+    pub fn resolve(&mut self, encoder: &mut wgpu::CommandEncoder, substeps: u32) {
+        let used = 2 * self.names.len() as u32 * substeps;
+        encoder.resolve_query_set(&self.queries, 0..used, &self.resolve, 0);
+        encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.readback, 0, u64::from(used) * 8);
+        self.in_flight = substeps;
+    }
+
+    /// Starts the readback of a resolved frame; call after its submission.
+    pub fn map(&self) {
+        self.state.store(PENDING, Ordering::Release);
+        let state = self.state.clone();
+        let bytes = u64::from(self.in_flight) * 2 * self.names.len() as u64 * 8;
+        self.readback
+            .map_async(wgpu::MapMode::Read, 0..bytes, move |result| {
+                state.store(
+                    if result.is_ok() { MAPPED } else { FAILED },
+                    Ordering::Release,
+                );
+            });
+    }
+
+    /// Reads a finished readback, if any, into [`Self::latest`].
+    fn collect(&mut self) {
+        match self.state.load(Ordering::Acquire) {
+            MAPPED => {
+                let bytes = u64::from(self.in_flight) * 2 * self.names.len() as u64 * 8;
+                let ticks: Vec<u64> = match self.readback.get_mapped_range(0..bytes) {
+                    Ok(view) => bytemuck::pod_collect_to_vec(&view),
+                    Err(_) => Vec::new(),
+                };
+                self.readback.unmap();
+                if !ticks.is_empty() {
+                    self.latest = Some(self.summarise(&ticks));
+                }
+                self.state.store(IDLE, Ordering::Release);
+            }
+            FAILED => self.state.store(IDLE, Ordering::Release),
+            _ => {}
+        }
+    }
+
+    fn summarise(&self, ticks: &[u64]) -> PassTimings {
+        let stages = self
+            .names
+            .iter()
+            .enumerate()
+            .map(|(s, name)| {
+                let ns: f64 = (0..self.in_flight)
+                    .map(|sub| {
+                        let base = 2 * (sub as usize * self.names.len() + s);
+                        ticks[base + 1].saturating_sub(ticks[base]) as f64 * self.period_ns
+                    })
+                    .sum();
+                (*name, ns / 1e6)
+            })
+            .collect();
+        PassTimings {
+            substeps: self.in_flight,
+            stages,
+        }
+    }
+
+    /// The most recent complete timings.
+    pub fn latest(&mut self) -> Option<PassTimings> {
+        self.collect();
+        self.latest.clone()
+    }
+}

@@ -1,0 +1,123 @@
+//! The render-method seam: every way of drawing the water implements [`RenderMethod`] and
+//! has one line in [`METHODS`]. The renderer draws the surroundings once per frame in its
+//! scene pass (`scene colour` + `scene depth`), then the chosen method draws the water over
+//! them into the output target.
+
+use super::scene_pass::SceneTargets;
+use super::uniforms::ViewUniforms;
+use super::{Frame, Style};
+use crate::gpu::{GpuContext, GpuTimer};
+use crate::settings::SettingError;
+
+pub trait RenderMethod {
+    /// Re-creates what depends on the output size or the style, only when that changed;
+    /// called before every frame.
+    fn resize(&mut self, ctx: &GpuContext, size: (u32, u32), style: &Style);
+    /// Records the method's passes: the water over `frame.scene`, into `frame.target`.
+    fn encode(&mut self, frame: &mut MethodFrame<'_>);
+    /// Intermediate textures by name, for tests and debugging.
+    fn intermediates(&self) -> Vec<(&'static str, &wgpu::Texture)> {
+        Vec::new()
+    }
+}
+
+/// One registry line: a method's name, the passes it times (after the scene pass), and how
+/// to make one for an output format.
+pub struct Method {
+    pub name: &'static str,
+    pub passes: &'static [&'static str],
+    pub create: fn(&GpuContext, wgpu::TextureFormat) -> Box<dyn RenderMethod>,
+}
+
+/// Every render method, the default first.
+pub const METHODS: &[Method] = &[super::fluid::METHOD, super::particles::METHOD];
+
+/// The timed pass every method starts with.
+pub const SCENE_PASS: &str = "scene";
+
+/// A method by its place in [`METHODS`]; serialised by name.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct RenderMode(usize);
+
+impl RenderMode {
+    pub fn parse(name: &str) -> Result<Self, SettingError> {
+        METHODS
+            .iter()
+            .position(|m| m.name == name)
+            .map(RenderMode)
+            .ok_or_else(|| SettingError::UnknownOption {
+                what: "render mode".into(),
+                got: name.into(),
+                options: Self::names(),
+            })
+    }
+
+    pub fn names() -> Vec<&'static str> {
+        METHODS.iter().map(|m| m.name).collect()
+    }
+
+    pub fn all() -> impl Iterator<Item = RenderMode> {
+        (0..METHODS.len()).map(RenderMode)
+    }
+
+    pub fn name(self) -> &'static str {
+        METHODS[self.0].name
+    }
+
+    pub fn index(self) -> usize {
+        self.0
+    }
+
+    /// The timed passes of a frame in this mode, the scene pass first.
+    pub fn passes(self) -> Vec<&'static str> {
+        std::iter::once(SCENE_PASS)
+            .chain(METHODS[self.0].passes.iter().copied())
+            .collect()
+    }
+}
+
+impl serde::Serialize for RenderMode {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for RenderMode {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let name = <std::borrow::Cow<'de, str>>::deserialize(d)?;
+        Self::parse(&name).map_err(serde::de::Error::custom)
+    }
+}
+
+/// What a method draws one frame with.
+pub struct MethodFrame<'a> {
+    pub ctx: &'a GpuContext,
+    pub encoder: &'a mut wgpu::CommandEncoder,
+    pub target: &'a wgpu::TextureView,
+    pub size: (u32, u32),
+    /// The surroundings, drawn this frame: linear colour and depth.
+    pub scene: &'a SceneTargets,
+    /// Camera and colours for the output target (sRGB-encoding it where its format does
+    /// not).
+    pub view: ViewUniforms,
+    pub frame: &'a Frame<'a>,
+    pub style: &'a Style,
+    pub stamps: Stamps<'a>,
+}
+
+/// Where a method's passes write their timestamps, if this frame is timed.
+#[derive(Clone, Copy)]
+pub struct Stamps<'a>(pub(super) Option<&'a GpuTimer>);
+
+impl<'a> Stamps<'a> {
+    /// Timestamp writes for a render pass that begins and/or ends the method's timed pass
+    /// `pass` (an index into its [`Method::passes`]).
+    pub fn writes(
+        self,
+        pass: usize,
+        begin: bool,
+        end: bool,
+    ) -> Option<wgpu::RenderPassTimestampWrites<'a>> {
+        self.0?.render_writes(pass + 1, begin, end)
+    }
+}

@@ -1,0 +1,171 @@
+//! Render pipelines and passes as the renderer's passes use them: vertices pulled from the
+//! vertex index, one colour target, an optional depth test.
+
+use super::DEPTH_FORMAT;
+
+/// How a pipeline uses the pass's depth attachment.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum Depth {
+    /// The pass has none.
+    None,
+    /// Test against it and write the nearer depth.
+    Test(wgpu::CompareFunction),
+    /// The pass has one, but this draw neither tests nor writes it.
+    Ignore,
+}
+
+/// Adds each fragment's colour to the target's.
+pub const ADD: wgpu::BlendState = wgpu::BlendState {
+    color: wgpu::BlendComponent {
+        src_factor: wgpu::BlendFactor::One,
+        dst_factor: wgpu::BlendFactor::One,
+        operation: wgpu::BlendOperation::Add,
+    },
+    alpha: wgpu::BlendComponent::REPLACE,
+};
+
+pub struct Draw<'a> {
+    pub module: &'a wgpu::ShaderModule,
+    pub vertex: &'a str,
+    pub fragment: &'a str,
+    pub format: wgpu::TextureFormat,
+    pub topology: wgpu::PrimitiveTopology,
+    pub depth: Depth,
+    pub blend: Option<wgpu::BlendState>,
+}
+
+impl<'a> Draw<'a> {
+    /// `vs_main`/`fs_main` triangles, no depth, no blending.
+    pub fn new(module: &'a wgpu::ShaderModule, format: wgpu::TextureFormat) -> Self {
+        Self {
+            module,
+            vertex: "vs_main",
+            fragment: "fs_main",
+            format,
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            depth: Depth::None,
+            blend: None,
+        }
+    }
+
+    /// The full-screen triangle of `fullscreen.wgsl`.
+    pub fn fullscreen(module: &'a wgpu::ShaderModule, format: wgpu::TextureFormat) -> Self {
+        Self {
+            vertex: "vs_fullscreen",
+            ..Self::new(module, format)
+        }
+    }
+
+    pub fn depth(self, depth: Depth) -> Self {
+        Self { depth, ..self }
+    }
+
+    pub fn pipeline(&self, device: &wgpu::Device) -> wgpu::RenderPipeline {
+        let depth_stencil = match self.depth {
+            Depth::None => None,
+            Depth::Test(compare) => Some((true, compare)),
+            Depth::Ignore => Some((false, wgpu::CompareFunction::Always)),
+        }
+        .map(|(write, compare)| wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(write),
+            depth_compare: Some(compare),
+            stencil: Default::default(),
+            bias: Default::default(),
+        });
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(self.fragment),
+            layout: None,
+            vertex: wgpu::VertexState {
+                module: self.module,
+                entry_point: Some(self.vertex),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: self.topology,
+                ..Default::default()
+            },
+            depth_stencil,
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: self.module,
+                entry_point: Some(self.fragment),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: self.format,
+                    blend: self.blend,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
+    }
+}
+
+/// What a render pass does with its depth attachment.
+pub enum DepthOps<'a> {
+    /// Starts cleared; kept when `store`.
+    Clear(&'a wgpu::TextureView, bool),
+    /// Starts with what an earlier pass left.
+    Load(&'a wgpu::TextureView),
+}
+
+/// A render pass onto `target`, cleared to `clear`.
+pub fn begin<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    label: &str,
+    target: &wgpu::TextureView,
+    clear: wgpu::Color,
+    depth: Option<DepthOps<'_>>,
+    timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+) -> wgpu::RenderPass<'e> {
+    let depth_stencil_attachment = depth.map(|d| {
+        let (view, load, store) = match d {
+            DepthOps::Clear(view, store) => (view, wgpu::LoadOp::Clear(1.0), store),
+            DepthOps::Load(view) => (view, wgpu::LoadOp::Load, false),
+        };
+        wgpu::RenderPassDepthStencilAttachment {
+            view,
+            depth_ops: Some(wgpu::Operations {
+                load,
+                store: if store {
+                    wgpu::StoreOp::Store
+                } else {
+                    wgpu::StoreOp::Discard
+                },
+            }),
+            stencil_ops: None,
+        }
+    });
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: target,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(clear),
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment,
+        timestamp_writes: timestamps,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
+
+/// Sets `pipeline` and `group` and draws `vertices` × `instances`.
+pub fn draw(
+    pass: &mut wgpu::RenderPass<'_>,
+    pipeline: &wgpu::RenderPipeline,
+    group: &wgpu::BindGroup,
+    vertices: u32,
+    instances: u32,
+) {
+    pass.set_pipeline(pipeline);
+    pass.set_bind_group(0, group, &[]);
+    pass.draw(0..vertices, 0..instances);
+}

@@ -1,0 +1,312 @@
+//! How the water looks, as the panel sets it: every render setting declared once in
+//! [`SETTINGS`], and [`Style`], which holds their values.
+
+use super::colormap::{srgb_to_linear, Colormap};
+use super::method::{RenderMode, METHODS};
+use crate::settings::{choice, colour, named, number, shortest, Setting, SettingError, Value};
+
+named! {
+    /// Depth smoothing filters.
+    pub enum Filter("filter", default Bilateral) {
+        /// Separable bilateral Gaussian: spatial and depth-difference weights.
+        Bilateral => "bilateral",
+        /// The narrow-range filter of Truong & Yuksel (2018): samples far behind are clamped
+        /// to a narrow depth range around the centre, samples far in front are left out.
+        NarrowRange => "narrow-range",
+    }
+}
+
+named! {
+    /// What the screen-space mode shows: the shaded water, or one intermediate target.
+    pub enum DebugView("debug view", default None) {
+        None => "none",
+        Depth => "depth",
+        SmoothedDepth => "smoothed-depth",
+        Normals => "normals",
+        Thickness => "thickness",
+    }
+}
+
+named! {
+    /// The thickness target's size relative to the colour target's.
+    pub enum ThicknessResolution("thickness resolution", default Half) {
+        Quarter => "quarter",
+        Half => "half",
+        Full => "full",
+    }
+}
+
+impl ThicknessResolution {
+    pub fn scale(self) -> f32 {
+        match self {
+            ThicknessResolution::Quarter => 0.25,
+            ThicknessResolution::Half => 0.5,
+            ThicknessResolution::Full => 1.0,
+        }
+    }
+
+    /// The resolution whose scale is nearest `scale`.
+    pub fn nearest(scale: f64) -> Self {
+        let off = |r: &Self| (f64::from(r.scale()) - scale).abs();
+        Self::ALL
+            .iter()
+            .copied()
+            .min_by(|a, b| off(a).total_cmp(&off(b)))
+            .unwrap_or_default()
+    }
+}
+
+const WATER: &str = "Water";
+
+/// Every render setting, in panel order.
+pub const SETTINGS: [Setting; 10] = [
+    choice(
+        "render_mode",
+        "Render mode",
+        "View",
+        METHODS[0].name,
+        RenderMode::names,
+    )
+    .help("how the water is drawn"),
+    choice(
+        "colormap",
+        "Colormap",
+        "View",
+        Colormap::DEFAULT.name(),
+        Colormap::names,
+    )
+    .help("particle colours by speed"),
+    number(
+        "speed_range",
+        "Colour range",
+        "View",
+        "m/s",
+        2.5,
+        (0.05, 100.0),
+    )
+    .slider(0.2, 10.0)
+    .step(0.1)
+    .effect(crate::settings::Effect::Style)
+    .help("speed at the top of the colormap"),
+    choice(
+        "filter",
+        "Smoothing filter",
+        WATER,
+        Filter::DEFAULT.name(),
+        Filter::names,
+    )
+    .help("depth smoothing of the screen-space surface"),
+    number(
+        "filter_radius",
+        "Smoothing radius",
+        WATER,
+        "radii",
+        5.0,
+        (0.5, 16.0),
+    )
+    .slider(1.0, 12.0)
+    .step(0.5)
+    .effect(crate::settings::Effect::Style)
+    .help("smoothing radius in world space, in drawn particle radii"),
+    number(
+        "filter_iterations",
+        "Smoothing passes",
+        WATER,
+        "",
+        2.0,
+        (0.0, 8.0),
+    )
+    .step(1.0)
+    .integer()
+    .effect(crate::settings::Effect::Style)
+    .help("separable smoothing iterations; 0 turns smoothing off"),
+    choice(
+        "thickness_resolution",
+        "Thickness resolution",
+        WATER,
+        ThicknessResolution::DEFAULT.name(),
+        ThicknessResolution::names,
+    )
+    .help("size of the thickness target relative to the canvas"),
+    colour("water_colour", "Water colour", WATER, "#2781b3").help("what thick water tints toward"),
+    number("absorption", "Absorption", WATER, "1/m", 10.0, (0.0, 200.0))
+        .slider(0.0, 30.0)
+        .step(0.5)
+        .effect(crate::settings::Effect::Style)
+        .help("Beer–Lambert absorption of the colour's complement"),
+    choice(
+        "debug_view",
+        "Debug view",
+        WATER,
+        DebugView::DEFAULT.name(),
+        DebugView::names,
+    )
+    .help("show one intermediate target of the screen-space chain instead"),
+];
+
+/// The render setting called `name`.
+pub fn setting(name: &str) -> Option<&'static Setting> {
+    SETTINGS.iter().find(|s| s.name == name)
+}
+
+/// Settings of the screen-space water.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FluidStyle {
+    pub filter: Filter,
+    /// Smoothing radius in world space, in drawn particle radii; the pixel radius follows
+    /// depth so the look does not change with distance.
+    pub filter_radius: f32,
+    /// Separable smoothing iterations; 0 turns smoothing off.
+    pub filter_iterations: u32,
+    pub thickness: ThicknessResolution,
+    /// Water colour, linear RGB.
+    pub water_colour: [f32; 3],
+    /// How fast light is absorbed, 1/m, for the colour's complement.
+    pub absorption: f32,
+    pub debug: DebugView,
+}
+
+/// How the fluid looks.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Style {
+    pub mode: RenderMode,
+    pub colormap: Colormap,
+    /// Speed at the top of the colormap, m/s.
+    pub speed_range: f32,
+    pub fluid: FluidStyle,
+}
+
+impl Default for Style {
+    fn default() -> Self {
+        let mut s = Style {
+            mode: RenderMode::default(),
+            colormap: Colormap::DEFAULT,
+            speed_range: 0.0,
+            fluid: FluidStyle {
+                filter: Filter::DEFAULT,
+                filter_radius: 0.0,
+                filter_iterations: 0,
+                thickness: ThicknessResolution::DEFAULT,
+                water_colour: [0.0; 3],
+                absorption: 0.0,
+                debug: DebugView::DEFAULT,
+            },
+        };
+        for setting in &SETTINGS {
+            let default = match setting.kind {
+                crate::settings::Kind::Number(n) => Value::Number(n.default),
+                crate::settings::Kind::Choice { default, .. }
+                | crate::settings::Kind::Colour { default } => Value::Text(default.into()),
+            };
+            s.set(setting.name, &default)
+                .unwrap_or_else(|e| unreachable!("the default of {} is valid: {e}", setting.name));
+        }
+        s
+    }
+}
+
+impl Style {
+    /// The value of the render setting called `name`.
+    pub fn get(&self, name: &str) -> Option<Value> {
+        let f = &self.fluid;
+        let text = |t: &str| Some(Value::Text(t.into()));
+        let n = |x: f32| Some(Value::Number(shortest(x)));
+        match name {
+            "render_mode" => text(self.mode.name()),
+            "colormap" => text(self.colormap.name()),
+            "speed_range" => n(self.speed_range),
+            "filter" => text(f.filter.name()),
+            "filter_radius" => n(f.filter_radius),
+            "filter_iterations" => Some(Value::Number(f64::from(f.filter_iterations))),
+            "thickness_resolution" => text(f.thickness.name()),
+            "water_colour" => text(&format_colour(f.water_colour)),
+            "absorption" => n(f.absorption),
+            "debug_view" => text(f.debug.name()),
+            _ => None,
+        }
+    }
+
+    /// Sets one render setting after checking it; on refusal nothing changes.
+    pub fn set(&mut self, name: &str, value: &Value) -> Result<(), SettingError> {
+        let s = setting(name).ok_or_else(|| SettingError::Unknown(name.into()))?;
+        let number = || s.check_number(value, None);
+        let text = || value.text(name);
+        let f = &mut self.fluid;
+        match name {
+            "render_mode" => self.mode = RenderMode::parse(text()?)?,
+            "colormap" => self.colormap = Colormap::parse(text()?)?,
+            "speed_range" => self.speed_range = number()? as f32,
+            "filter" => f.filter = Filter::parse(text()?)?,
+            "filter_radius" => f.filter_radius = number()? as f32,
+            "filter_iterations" => f.filter_iterations = number()? as u32,
+            "thickness_resolution" => f.thickness = ThicknessResolution::parse(text()?)?,
+            "water_colour" => f.water_colour = parse_colour(name, text()?)?,
+            "absorption" => f.absorption = number()? as f32,
+            "debug_view" => f.debug = DebugView::parse(text()?)?,
+            _ => return Err(SettingError::Unknown(name.into())),
+        }
+        Ok(())
+    }
+}
+
+/// Parses `#rrggbb` into linear RGB.
+pub fn parse_colour(name: &str, text: &str) -> Result<[f32; 3], SettingError> {
+    let hex = text.strip_prefix('#').unwrap_or(text);
+    let bad = || SettingError::NotAColour {
+        name: name.into(),
+        got: text.into(),
+    };
+    if hex.len() != 6 || !hex.bytes().all(|b| b.is_ascii_hexdigit()) {
+        return Err(bad());
+    }
+    let v = u32::from_str_radix(hex, 16).map_err(|_| bad())?;
+    let ch = |shift: u32| srgb_to_linear(((v >> shift) & 0xff) as f32 / 255.0);
+    Ok([ch(16), ch(8), ch(0)])
+}
+
+/// Linear RGB as `#rrggbb`.
+pub fn format_colour(c: [f32; 3]) -> String {
+    let enc = |x: f32| (super::colormap::linear_to_srgb(x.clamp(0.0, 1.0)) * 255.0).round() as u8;
+    format!("#{:02x}{:02x}{:02x}", enc(c[0]), enc(c[1]), enc(c[2]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_setting_reads_back_its_default() {
+        let s = Style::default();
+        for setting in &SETTINGS {
+            assert!(s.get(setting.name).is_some(), "{}", setting.name);
+        }
+        assert_eq!(s.fluid.filter_iterations, 2);
+        assert_eq!(s.fluid.thickness.scale(), 0.5);
+        assert_eq!(s.get("water_colour"), Some(Value::Text("#2781b3".into())));
+    }
+
+    #[test]
+    fn colours_round_trip_and_bad_ones_are_refused() {
+        for hex in ["#1a6fb5", "#000000", "#ffffff"] {
+            assert_eq!(format_colour(parse_colour("c", hex).unwrap()), hex);
+        }
+        for bad in ["#12345", "blue", "#gggggg", "#1234567", "<b>"] {
+            assert!(parse_colour("c", bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn choices_refuse_unknown_names_in_words() {
+        let mut s = Style::default();
+        let e = s
+            .set("filter", &Value::Text("box".into()))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("bilateral or narrow-range"), "{e}");
+        assert_eq!(
+            ThicknessResolution::nearest(0.3),
+            ThicknessResolution::Quarter
+        );
+        assert_eq!(s, Style::default());
+    }
+}

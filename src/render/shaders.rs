@@ -1,0 +1,123 @@
+//! The renderer's WGSL modules, each given the solver's constants and the renderer's own.
+
+use super::colormap::STOPS;
+use super::BACKGROUND;
+use crate::gpu::shader::{wgsl, ShaderModuleSource};
+use crate::sim::shaders::OBSTACLES;
+
+fn prelude() -> String {
+    let [r, g, b] = BACKGROUND;
+    format!(
+        "{}const COLORMAP_STOPS: u32 = {STOPS}u;\n\
+         const BACKGROUND: vec3<f32> = vec3<f32>({r:?}, {g:?}, {b:?});\n",
+        crate::sim::constants::wgsl_prelude()
+    )
+}
+
+const fn module(
+    label: &'static str,
+    files: &'static [(&'static str, &'static str)],
+) -> ShaderModuleSource {
+    ShaderModuleSource {
+        label,
+        prelude,
+        files,
+    }
+}
+
+const VIEW: (&str, &str) = wgsl!("render/view.wgsl");
+const FULLSCREEN: (&str, &str) = wgsl!("render/fullscreen.wgsl");
+const IMPOSTOR: (&str, &str) = wgsl!("render/impostor.wgsl");
+const FLUID_COMMON: (&str, &str) = wgsl!("render/fluid/common.wgsl");
+const FILTER: (&str, &str) = wgsl!("render/fluid/filter.wgsl");
+const SMOOTH: (&str, &str) = wgsl!("render/fluid/smooth.wgsl");
+
+pub const FLOOR: ShaderModuleSource = module("floor", &[VIEW, wgsl!("render/floor.wgsl")]);
+pub const SOLIDS: ShaderModuleSource = module(
+    "obstacles",
+    &[VIEW, OBSTACLES, wgsl!("render/obstacles.wgsl")],
+);
+pub const CONTAINER: ShaderModuleSource =
+    module("container", &[VIEW, wgsl!("render/container.wgsl")]);
+pub const COMPOSITE: ShaderModuleSource = module(
+    "composite",
+    &[VIEW, FULLSCREEN, wgsl!("render/composite.wgsl")],
+);
+pub const PARTICLES: ShaderModuleSource = module(
+    "particles",
+    &[VIEW, IMPOSTOR, wgsl!("render/particles.wgsl")],
+);
+pub const FLUID_SPLAT: ShaderModuleSource = module(
+    "fluid splat",
+    &[
+        VIEW,
+        IMPOSTOR,
+        FLUID_COMMON,
+        wgsl!("render/fluid/splat.wgsl"),
+    ],
+);
+pub const SMOOTH_BILATERAL: ShaderModuleSource = module(
+    "smooth bilateral",
+    &[
+        VIEW,
+        FULLSCREEN,
+        FLUID_COMMON,
+        FILTER,
+        SMOOTH,
+        wgsl!("render/fluid/smooth_bilateral.wgsl"),
+    ],
+);
+pub const SMOOTH_NARROW_RANGE: ShaderModuleSource = module(
+    "smooth narrow range",
+    &[
+        VIEW,
+        FULLSCREEN,
+        FLUID_COMMON,
+        FILTER,
+        SMOOTH,
+        wgsl!("render/fluid/smooth_narrow_range.wgsl"),
+    ],
+);
+pub const BLUR_THICKNESS: ShaderModuleSource = module(
+    "blur thickness",
+    &[
+        VIEW,
+        FULLSCREEN,
+        FLUID_COMMON,
+        FILTER,
+        wgsl!("render/fluid/blur_thickness.wgsl"),
+    ],
+);
+pub const FLUID_NORMALS: ShaderModuleSource = module(
+    "fluid normals",
+    &[
+        VIEW,
+        FULLSCREEN,
+        FLUID_COMMON,
+        wgsl!("render/fluid/normals.wgsl"),
+    ],
+);
+pub const FLUID_SHADE: ShaderModuleSource = module(
+    "fluid shade",
+    &[
+        VIEW,
+        FULLSCREEN,
+        FLUID_COMMON,
+        wgsl!("render/fluid/shade.wgsl"),
+    ],
+);
+
+/// Every module the renderer compiles.
+pub const ALL: &[ShaderModuleSource] = &[
+    FLOOR,
+    SOLIDS,
+    CONTAINER,
+    COMPOSITE,
+    PARTICLES,
+    FLUID_SPLAT,
+    SMOOTH_BILATERAL,
+    SMOOTH_NARROW_RANGE,
+    BLUR_THICKNESS,
+    FLUID_NORMALS,
+    FLUID_SHADE,
+];

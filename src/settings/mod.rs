@@ -1,0 +1,15 @@
+//! What a user can set, described once. Each setting (a solver parameter, a render setting,
+//! the tool, the tank) is declared as one [`Setting`] next to the type whose field it sets:
+//! its name, label, panel group, unit, default, valid and slider range, step, whether it is
+//! whole or a choice, and the [`Effect`] a change needs. Validation, clamping, the panel's
+//! specs, the share-link sanitizer and the README's table are all derived from these
+//! declarations; `app::settings::registry` lists every one of them.
+
+mod named;
+mod setting;
+mod value;
+
+pub use setting::{choice, colour, number, Effect, Kind, Number, Range, Setting};
+pub use value::{either, shorten, shortest, SettingError, Value};
+
+pub(crate) use named::named;

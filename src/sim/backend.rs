@@ -1,0 +1,80 @@
+//! What runs the substeps: the GPU solver or its CPU twin. Both implement [`Backend`]; the
+//! [`super::Simulation`] in front of them owns the parameters, the tank, obstacles, wall
+//! motion, emitters and the tool, checks every change once, and hands each frame's
+//! substeps to whichever backend it has.
+
+use super::error::SimError;
+use super::params::Params;
+use super::pick::{PendingPick, Ray};
+use super::state::{Aabb, Fluid, InitialState, Obstacle, ParticleState, Pointer};
+use crate::gpu::PassTimings;
+use glam::Vec3;
+
+/// What every substep of one frame needs, whoever runs it.
+#[derive(Clone, Copy, Debug)]
+pub struct Substeps<'a> {
+    pub count: u32,
+    pub dt: f32,
+    pub params: &'a Params,
+    pub fluid: Fluid,
+    pub container: Aabb,
+    pub pointer: Option<Pointer>,
+}
+
+pub trait Backend {
+    /// What runs the substeps, in words: the adapter, or the CPU and its threads.
+    fn describe(&self) -> String;
+    fn particle_count(&self) -> u32;
+    /// Most particles it holds without new buffers.
+    fn capacity(&self) -> u32;
+    /// Replaces every particle with `state`, in room for `capacity`; what it holds is
+    /// reused when that is enough. The caller has checked the state.
+    fn load(&mut self, state: &InitialState, capacity: usize) -> Result<(), SimError>;
+    /// Adds particles after the live ones; the caller has checked that they are finite and
+    /// fit.
+    fn append(&mut self, positions: &[Vec3], velocities: &[Vec3]);
+    /// The static obstacles, already checked.
+    fn set_obstacles(&mut self, obstacles: &[Obstacle]);
+    /// Newly accepted parameters (the GPU makes the chosen sort's buffers).
+    fn configure(&mut self, params: &Params);
+    fn run(&mut self, frame: &Substeps<'_>, substeps: u32);
+    /// Starts copying the particles back; never per frame.
+    fn read(&self) -> PendingState;
+    /// Where `ray` first enters a particle sphere of `radius`.
+    fn pick(&self, ray: Ray, radius: f32) -> PendingPick;
+    /// Memory it holds per particle, bytes.
+    fn bytes_per_particle(&self) -> f64;
+    /// How many times it has allocated particle storage: loads that fit reuse it.
+    fn allocations(&self) -> u32;
+    /// The current positions and velocities (`vec4<f32>` each, id in `pos.w`), for a
+    /// renderer on the same device.
+    fn gpu_buffers(&self) -> Option<(&wgpu::Buffer, &wgpu::Buffer)> {
+        None
+    }
+    fn has_timestamps(&self) -> bool {
+        false
+    }
+    /// Records per-pass GPU time on frames where no earlier readback is pending.
+    fn set_profiling(&mut self, _on: bool) {}
+    /// The latest per-pass timings, summed over one frame's substeps.
+    fn timings(&mut self) -> Option<PassTimings> {
+        None
+    }
+    /// Blocks until submitted work is done (native GPU).
+    fn wait_idle(&self) {}
+}
+
+/// Particles on their way back from a backend.
+pub enum PendingState {
+    Gpu(super::gpu::StateReadback),
+    Ready(ParticleState),
+}
+
+impl PendingState {
+    pub async fn finish(self) -> Result<ParticleState, SimError> {
+        match self {
+            PendingState::Gpu(r) => r.finish().await,
+            PendingState::Ready(s) => Ok(s),
+        }
+    }
+}

@@ -1,0 +1,402 @@
+//! The GPU solver: buffers, and one frame of substeps as a chain of compute passes. The
+//! pipelines are built once per device ([`passes::Pipelines`]); a new scene only allocates
+//! buffers, and only when the old ones are too small.
+//!
+//! State lives in two ping-pong sets of `vec4` buffers, `pos[c]` and `vel[c]`. A substep that
+//! starts from set `c` uses the other set as scratch and leaves its result there:
+//!
+//! | pass      | reads                          | writes                          |
+//! |-----------|--------------------------------|---------------------------------|
+//! | predict   | pos[c], vel[c]                 | vel[c] (+g·dt), pos[1−c] = x*, keys |
+//! | sort      | keys                           | order, offsets                  |
+//! | reorder   | order, pos[1−c], vel[c]        | pos[c] = sorted x*, vel[1−c] = sorted v* |
+//! | density   | pos[c], offsets                | density                         |
+//! | pressure  | pos[c], offsets, density, vel[1−c] | vel[c] = v* + a·dt          |
+//! | integrate | pos[c], offsets, density, vel[c], vel[1−c] (v*) | vel[1−c], pos[1−c], recovered |
+
+mod passes;
+mod pick;
+pub mod sort;
+
+use super::backend::{Backend, PendingState, Substeps};
+use super::constants::{VEC4_BYTES, WORKGROUP_SIZE};
+use super::error::SimError;
+use super::layout::{Obstacles, SimParams};
+use super::params::{Params, SortMethod, MAX_SUBSTEPS};
+use super::pick::{PendingPick, Ray};
+use super::setup::MAX_PARTICLES;
+use super::state::{InitialState, Obstacle, Particle, ParticleState};
+use super::timing::Stage;
+use crate::gpu::{dispatch, groups, storage, GpuContext, GpuTimer, PassTimings, Readback};
+use glam::{Vec3, Vec4};
+use passes::{Groups, Pipelines};
+use pick::GpuPicker;
+use sort::GpuSort;
+use std::sync::Arc;
+
+pub struct GpuBackend {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    adapter: String,
+    pipelines: Arc<Pipelines>,
+    /// Most particles one buffer binding holds on this device.
+    max_particles: usize,
+    particles: Particles,
+    uniforms: wgpu::Buffer,
+    obstacle_block: wgpu::Buffer,
+    picker: GpuPicker,
+    count: u32,
+    /// Which ping-pong set holds the current state.
+    cur: usize,
+    sort_method: SortMethod,
+    timer: Option<GpuTimer>,
+    profiling: bool,
+    allocations: u32,
+}
+
+/// The per-particle buffers, sized for a capacity, and the bind groups over them.
+struct Particles {
+    capacity: u32,
+    pos: [wgpu::Buffer; 2],
+    vel: [wgpu::Buffer; 2],
+    density: wgpu::Buffer,
+    recovered: wgpu::Buffer,
+    sort: GpuSort,
+    groups: [Groups; 2],
+}
+
+fn vec4s(v: &[Vec3], w: impl Fn(usize) -> f32) -> Vec<Vec4> {
+    v.iter().enumerate().map(|(i, p)| p.extend(w(i))).collect()
+}
+
+impl Particles {
+    fn new(
+        device: &wgpu::Device,
+        pipelines: &Pipelines,
+        uniforms: &wgpu::Buffer,
+        obstacles: &wgpu::Buffer,
+        capacity: u32,
+    ) -> Self {
+        let bytes = u64::from(capacity) * VEC4_BYTES;
+        let pos = ["pos 0", "pos 1"].map(|l| storage(device, l, bytes));
+        let vel = ["vel 0", "vel 1"].map(|l| storage(device, l, bytes));
+        let density = storage(device, "density", u64::from(capacity) * 8);
+        let recovered = storage(device, "recovered", 4);
+        // The hash table has as many slots as the buffers hold particles.
+        let sort = GpuSort::with_pipelines(device, pipelines.sort.clone(), capacity, capacity);
+        let groups = [0, 1].map(|c| {
+            pipelines.bind(
+                device,
+                c,
+                &passes::Buffers {
+                    uniforms,
+                    obstacles,
+                    pos: &pos,
+                    vel: &vel,
+                    density: &density,
+                    recovered: &recovered,
+                    sort: &sort,
+                },
+            )
+        });
+        Self {
+            capacity,
+            pos,
+            vel,
+            density,
+            recovered,
+            sort,
+            groups,
+        }
+    }
+}
+
+impl GpuBackend {
+    pub fn new(ctx: &GpuContext, state: &InitialState, capacity: usize) -> Result<Self, SimError> {
+        let device = ctx.device.clone();
+        let pipelines = ctx.shared((), Pipelines::new);
+        let max_particles = ((device.limits().max_storage_buffer_binding_size / (2 * VEC4_BYTES))
+            as usize)
+            .min(MAX_PARTICLES);
+        let capacity = fit(capacity.max(state.len()), max_particles)?;
+        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("sim params"),
+            size: std::mem::size_of::<SimParams>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let obstacle_block = crate::gpu::uniform(&device, "obstacles", &Obstacles::new(&[]));
+        let particles = Particles::new(&device, &pipelines, &uniforms, &obstacle_block, capacity);
+        let picker = GpuPicker::new(
+            &device,
+            &pipelines.pick,
+            [&particles.pos[0], &particles.pos[1]],
+        );
+        let mut backend = Self {
+            queue: ctx.queue.clone(),
+            adapter: ctx.adapter_name(),
+            pipelines,
+            max_particles,
+            particles,
+            uniforms,
+            obstacle_block,
+            picker,
+            count: 0,
+            cur: 0,
+            sort_method: SortMethod::DEFAULT,
+            timer: ctx
+                .timestamps
+                .then(|| GpuTimer::new(&device, &ctx.queue, Stage::NAMES.to_vec(), MAX_SUBSTEPS)),
+            profiling: false,
+            allocations: 1,
+            device,
+        };
+        backend.upload(state);
+        Ok(backend)
+    }
+
+    /// Writes `state` as the particles, ids in order.
+    fn upload(&mut self, state: &InitialState) {
+        self.cur = 0;
+        let p = &self.particles;
+        // The id rides in pos.w as an exact float (ids < 2²⁴ by MAX_PARTICLES).
+        self.queue.write_buffer(
+            &p.pos[0],
+            0,
+            bytemuck::cast_slice(&vec4s(&state.positions, |i| i as f32)),
+        );
+        self.queue.write_buffer(
+            &p.vel[0],
+            0,
+            bytemuck::cast_slice(&vec4s(&state.velocities, |_| 0.0)),
+        );
+        self.queue.write_buffer(&p.recovered, 0, &[0; 4]);
+        self.count = state.len() as u32;
+        self.particles.sort.set_count(&self.queue, self.count);
+    }
+}
+
+fn fit(capacity: usize, max: usize) -> Result<u32, SimError> {
+    if capacity > max {
+        return Err(SimError::TooManyParticles {
+            requested: capacity,
+            max,
+        });
+    }
+    Ok(capacity as u32)
+}
+
+impl Backend for GpuBackend {
+    fn describe(&self) -> String {
+        self.adapter.clone()
+    }
+
+    fn particle_count(&self) -> u32 {
+        self.count
+    }
+
+    fn capacity(&self) -> u32 {
+        self.particles.capacity
+    }
+
+    fn load(&mut self, state: &InitialState, capacity: usize) -> Result<(), SimError> {
+        let capacity = fit(capacity.max(state.len()), self.max_particles)?;
+        if capacity > self.particles.capacity {
+            self.particles = Particles::new(
+                &self.device,
+                &self.pipelines,
+                &self.uniforms,
+                &self.obstacle_block,
+                capacity,
+            );
+            self.picker = GpuPicker::new(
+                &self.device,
+                &self.pipelines.pick,
+                [&self.particles.pos[0], &self.particles.pos[1]],
+            );
+            self.particles.sort.prepare(&self.device, self.sort_method);
+            self.allocations += 1;
+        }
+        self.upload(state);
+        Ok(())
+    }
+
+    fn append(&mut self, positions: &[Vec3], velocities: &[Vec3]) {
+        let first = self.count;
+        let pos = vec4s(positions, |i| (first as usize + i) as f32);
+        let vel = vec4s(velocities, |_| 0.0);
+        let at = u64::from(first) * VEC4_BYTES;
+        let p = &self.particles;
+        self.queue
+            .write_buffer(&p.pos[self.cur], at, bytemuck::cast_slice(&pos));
+        self.queue
+            .write_buffer(&p.vel[self.cur], at, bytemuck::cast_slice(&vel));
+        self.count += positions.len() as u32;
+        self.particles.sort.set_count(&self.queue, self.count);
+    }
+
+    fn set_obstacles(&mut self, obstacles: &[Obstacle]) {
+        self.queue.write_buffer(
+            &self.obstacle_block,
+            0,
+            bytemuck::bytes_of(&Obstacles::new(obstacles)),
+        );
+    }
+
+    fn configure(&mut self, params: &Params) {
+        self.particles.sort.prepare(&self.device, params.sort);
+        self.sort_method = params.sort;
+    }
+
+    fn run(&mut self, frame: &Substeps<'_>, substeps: u32) {
+        let uniforms = SimParams::new(
+            frame.params,
+            &frame.fluid,
+            &frame.container,
+            self.count,
+            self.particles.capacity,
+            frame.dt,
+            frame.pointer,
+        );
+        self.queue
+            .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        let timed = self.profiling && self.timer.as_mut().is_some_and(|t| t.can_record());
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("solver frame"),
+            });
+        for s in 0..substeps {
+            self.encode_substep(&mut encoder, timed.then_some(s));
+            self.cur = 1 - self.cur;
+        }
+        if timed {
+            if let Some(t) = self.timer.as_mut() {
+                t.resolve(&mut encoder, substeps);
+            }
+        }
+        self.queue.submit([encoder.finish()]);
+        if timed {
+            if let Some(t) = &self.timer {
+                t.map();
+            }
+        }
+    }
+
+    fn read(&self) -> PendingState {
+        let n = self.count as usize;
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        let d = &self.device;
+        let p = &self.particles;
+        let pos = Readback::encode(d, &mut encoder, &p.pos[self.cur], n);
+        let vel = Readback::encode(d, &mut encoder, &p.vel[self.cur], n);
+        let density = Readback::encode(d, &mut encoder, &p.density, n);
+        let recovered = Readback::encode(d, &mut encoder, &p.recovered, 1);
+        self.queue.submit([encoder.finish()]);
+        PendingState::Gpu(StateReadback {
+            device: self.device.clone(),
+            pos: pos.map(),
+            vel: vel.map(),
+            density: density.map(),
+            recovered: recovered.map(),
+        })
+    }
+
+    fn pick(&self, ray: Ray, radius: f32) -> PendingPick {
+        self.picker
+            .pick(&self.device, &self.queue, self.cur, self.count, ray, radius)
+    }
+
+    /// Positions and velocities (4·16 B), density (8 B) and the sort's share.
+    fn bytes_per_particle(&self) -> f64 {
+        4.0 * VEC4_BYTES as f64 + 8.0 + self.particles.sort.bytes_per_item()
+    }
+
+    fn allocations(&self) -> u32 {
+        self.allocations
+    }
+
+    fn gpu_buffers(&self) -> Option<(&wgpu::Buffer, &wgpu::Buffer)> {
+        let p = &self.particles;
+        Some((&p.pos[self.cur], &p.vel[self.cur]))
+    }
+
+    fn has_timestamps(&self) -> bool {
+        self.timer.is_some()
+    }
+
+    fn set_profiling(&mut self, on: bool) {
+        self.profiling = on && self.timer.is_some();
+    }
+
+    fn timings(&mut self) -> Option<PassTimings> {
+        self.timer.as_mut()?.latest()
+    }
+
+    fn wait_idle(&self) {
+        #[cfg(not(target_arch = "wasm32"))]
+        let _ = self.device.poll(wgpu::PollType::wait_indefinitely());
+    }
+}
+
+impl GpuBackend {
+    fn encode_substep(&self, encoder: &mut wgpu::CommandEncoder, timed: Option<u32>) {
+        let n = groups(self.count, WORKGROUP_SIZE);
+        let p = &self.pipelines;
+        let g = &self.particles.groups[self.cur];
+        for (s, stage) in Stage::ALL.iter().enumerate() {
+            let timestamp_writes = match (timed, &self.timer) {
+                (Some(sub), Some(t)) => Some(t.writes(sub, s)),
+                _ => None,
+            };
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some(stage.name()),
+                timestamp_writes,
+            });
+            match stage {
+                Stage::Predict => dispatch(&mut pass, &p.predict, &g.predict, n),
+                Stage::Sort => self.particles.sort.encode(&mut pass, self.sort_method),
+                Stage::Reorder => dispatch(&mut pass, &p.reorder, &g.reorder, n),
+                Stage::Density => dispatch(&mut pass, &p.density, &g.density, n),
+                Stage::Pressure => dispatch(&mut pass, &p.pressure, &g.pressure, n),
+                Stage::Integrate => dispatch(&mut pass, &p.integrate, &g.integrate, n),
+            }
+        }
+    }
+}
+
+/// The particles on their way back from the GPU; see [`Backend::read`].
+pub struct StateReadback {
+    device: wgpu::Device,
+    pos: Readback<Vec4>,
+    vel: Readback<Vec4>,
+    density: Readback<[f32; 2]>,
+    recovered: Readback<u32>,
+}
+
+impl StateReadback {
+    pub async fn finish(self) -> Result<ParticleState, SimError> {
+        let d = &self.device;
+        let failed = |_| SimError::Readback;
+        let pos = self.pos.wait(d).await.map_err(failed)?;
+        let vel = self.vel.wait(d).await.map_err(failed)?;
+        let density = self.density.wait(d).await.map_err(failed)?;
+        let recovered = self.recovered.wait(d).await.map_err(failed)?;
+        let particles = pos
+            .iter()
+            .zip(&vel)
+            .zip(&density)
+            .map(|((p, v), d)| Particle {
+                id: p.w as u32,
+                position: p.truncate(),
+                velocity: v.truncate(),
+                density: d[0],
+                near_density: d[1],
+            })
+            .collect();
+        Ok(ParticleState {
+            particles,
+            recovered: recovered.first().copied().unwrap_or(0),
+        })
+    }
+}
