@@ -75,19 +75,17 @@ fn render(filter: Filter, iterations: u32, debug: DebugView) -> Image {
             })
     };
     let format = wgpu::TextureFormat::Rgba8UnormSrgb;
-    let (target, view) = offscreen::target(&ctx, (W, H), format);
     let mut renderer = Renderer::new(&ctx, format);
     renderer.set_profiling(true);
     renderer.style.mode = RenderMode::parse("screen-space").unwrap();
     renderer.style.fluid.filter = filter;
     renderer.style.fluid.filter_iterations = iterations;
     renderer.style.fluid.debug = debug;
-    let mut encoder = ctx.device.create_command_encoder(&Default::default());
-    renderer.render(
+    let colour = offscreen::draw(
         &ctx,
-        &mut encoder,
-        &view,
+        &mut renderer,
         (W, H),
+        format,
         &Frame {
             camera: &camera(),
             container: Aabb::new(Vec3::ZERO, Vec3::new(0.6, 0.5, 0.6)),
@@ -98,9 +96,6 @@ fn render(filter: Filter, iterations: u32, debug: DebugView) -> Image {
             obstacles: &[],
         },
     );
-    ctx.queue.submit([encoder.finish()]);
-    renderer.after_submit();
-    let _ = ctx.device.poll(wgpu::PollType::wait_indefinitely());
     if ctx.timestamps {
         let t = renderer.timings().expect("timings of a profiled frame");
         let names: Vec<_> = t.stages.iter().map(|(n, _)| *n).collect();
@@ -118,7 +113,7 @@ fn render(filter: Filter, iterations: u32, debug: DebugView) -> Image {
     };
     let normals: Vec<u16> = offscreen::read_texture(&ctx, texture("normals"), 8);
     Image {
-        colour: offscreen::read_texture(&ctx, &target, 4),
+        colour,
         depth: offscreen::read_texture(&ctx, texture("smoothed depth"), 4),
         normals: normals
             .chunks(4)

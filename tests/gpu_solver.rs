@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{on_cpu, on_gpu, read};
+use common::{on_cpu, on_gpu, read, twins_apart};
 use glam::Vec3;
 use rand::{Rng, SeedableRng};
 use tidepool::scene::preset;
@@ -96,7 +96,6 @@ fn gpu_substep_matches_cpu_twin() {
     for v in &mut state.velocities {
         *v = Vec3::new(rng.random(), rng.random(), rng.random()) - 0.5;
     }
-    let h = params.smoothing_radius;
     let dt = params.max_dt();
     for sort in [SortMethod::Counting, SortMethod::Bitonic] {
         let params = Params {
@@ -105,16 +104,7 @@ fn gpu_substep_matches_cpu_twin() {
         };
         let mut gpu = on_gpu(&ctx, &state, &params);
         let mut cpu = on_cpu(&state, &params);
-        gpu.substep(dt);
-        cpu.substep(dt);
-        let (g, c) = (read(&gpu).by_id(), read(&cpu).by_id());
-        assert_eq!(g.len(), c.len());
-        let (mut dx, mut dv) = (0.0f32, 0.0f32);
-        for (a, b) in g.iter().zip(&c) {
-            assert_eq!(a.id, b.id);
-            dx = dx.max((a.position - b.position).length() / h);
-            dv = dv.max((a.velocity - b.velocity).length() / b.velocity.length().max(0.01));
-        }
+        let (dx, dv) = twins_apart(&mut gpu, &mut cpu, 1, dt);
         assert!(dx < 1e-4, "{sort:?}: positions differ by {dx:e}·h");
         assert!(dv < 1e-3, "{sort:?}: velocities differ by {dv:e} relative");
     }

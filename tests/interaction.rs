@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{on_cpu, on_gpu, read};
+use common::{on_cpu, on_gpu, read, twins_apart};
 use glam::Vec3;
 use rand::{Rng, SeedableRng};
 use tidepool::scene::preset;
@@ -19,7 +19,6 @@ fn pool(particles: u32) -> (tidepool::sim::InitialState, Params) {
 fn gpu_substep_with_tool_matches_cpu_twin() {
     let ctx = common::gpu();
     let (state, params) = pool(2500);
-    let h = params.smoothing_radius;
     let dt = params.max_dt();
     let centre = Vec3::new(0.3, 0.18, 0.15);
     for pull in [false, true] {
@@ -31,16 +30,7 @@ fn gpu_substep_with_tool_matches_cpu_twin() {
         let mut cpu = on_cpu(&state, &params);
         gpu.set_pointer(tool);
         cpu.set_pointer(tool);
-        for _ in 0..3 {
-            gpu.substep(dt);
-            cpu.substep(dt);
-        }
-        let (g, c) = (read(&gpu).by_id(), read(&cpu).by_id());
-        let mut dx = 0.0f32;
-        for (a, b) in g.iter().zip(&c) {
-            assert_eq!(a.id, b.id);
-            dx = dx.max((a.position - b.position).length() / h);
-        }
+        let (dx, _) = twins_apart(&mut gpu, &mut cpu, 3, dt);
         assert!(dx < 1e-3, "pull={pull}: positions differ by {dx:e}·h");
     }
 }

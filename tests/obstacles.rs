@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{on_cpu, on_gpu, read};
+use common::{on_cpu, on_gpu, read, twins_apart};
 use glam::Vec3;
 use tidepool::scene::preset;
 use tidepool::sim::{InitialState, Obstacle, Params, ParticleState};
@@ -59,16 +59,7 @@ fn collision_response_matches_the_cpu_twin() {
     let mut cpu = on_cpu(&state, &params);
     gpu.set_obstacles(&inside).unwrap();
     cpu.set_obstacles(&inside).unwrap();
-    let dt = params.max_dt();
-    for _ in 0..3 {
-        gpu.substep(dt);
-        cpu.substep(dt);
-    }
-    let (g, c) = (read(&gpu).by_id(), read(&cpu).by_id());
-    let mut dx = 0.0f32;
-    for (a, b) in g.iter().zip(&c) {
-        dx = dx.max((a.position - b.position).length() / params.smoothing_radius);
-    }
+    let (dx, _) = twins_apart(&mut gpu, &mut cpu, 3, params.max_dt());
     assert!(dx < 1e-3, "positions differ by {dx:e}·h");
     assert_outside(&read(&gpu), &inside, "GPU");
     assert_outside(&read(&cpu), &inside, "CPU");

@@ -36,16 +36,14 @@ fn render_scene(
     let solver = Simulation::gpu(&ctx, &setup).unwrap();
     let state = setup.state;
     let camera = OrbitCamera::framing(state.container, W as f32 / H as f32);
-    let (target, view) = offscreen::target(&ctx, (W, H), format);
     let mut renderer = Renderer::new(&ctx, format);
     renderer.style.mode = mode;
     let (pos, vel) = solver.gpu_buffers().unwrap();
-    let mut encoder = ctx.device.create_command_encoder(&Default::default());
-    renderer.render(
+    let mut pixels = offscreen::draw(
         &ctx,
-        &mut encoder,
-        &view,
+        &mut renderer,
         (W, H),
+        format,
         &Frame {
             camera: &camera,
             container: state.container,
@@ -56,8 +54,6 @@ fn render_scene(
             obstacles: solver.obstacles(),
         },
     );
-    ctx.queue.submit([encoder.finish()]);
-    let mut pixels: Vec<[u8; 4]> = offscreen::read_texture(&ctx, &target, 4);
     if format == wgpu::TextureFormat::Bgra8Unorm {
         for p in &mut pixels {
             p.swap(0, 2);

@@ -13,23 +13,16 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let ci = cell_of(pi);
     var sum = 0.0;
     var near_sum = 0.0;
-    for (var dz = -1; dz <= 1; dz++) {
-        for (var dy = -1; dy <= 1; dy++) {
-            for (var dx = -1; dx <= 1; dx++) {
-                let c = ci + vec3<i32>(dx, dy, dz);
-                let range = key_range(c);
-                for (var j = range.x; j < range.y; j++) {
-                    let pj = pred[j].xyz;
-                    let d = pj - pi;
-                    let r2 = dot(d, d);
-                    if (r2 >= params.h2 || !in_cell(pj, c)) {
-                        continue;
-                    }
-                    let q = 1.0 - sqrt(r2) * params.inv_h;
-                    let q2 = q * q;
-                    sum += q2;
-                    near_sum += q2 * q;
-                }
+    for (var n = 0; n < 27; n++) {
+        let c = neighbour_cell(ci, n);
+        let range = key_range(c);
+        for (var j = range.x; j < range.y; j++) {
+            let r2 = near(j, c, pi);
+            if (r2 >= 0.0) {
+                let q = 1.0 - sqrt(r2) * params.inv_h;
+                let q2 = q * q;
+                sum += q2;
+                near_sum += q2 * q;
             }
         }
     }

@@ -89,22 +89,17 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let ci = cell_of(pi);
     let ui = vel_in[i].xyz;
     var blend = vec3<f32>(0.0);
-    for (var dz = -1; dz <= 1; dz++) {
-        for (var dy = -1; dy <= 1; dy++) {
-            for (var dx = -1; dx <= 1; dx++) {
-                let c = ci + vec3<i32>(dx, dy, dz);
-                let range = key_range(c);
-                for (var j = range.x; j < range.y; j++) {
-                    let pj = pred[j].xyz;
-                    let d = pi - pj;
-                    let r2 = dot(d, d);
-                    if (r2 >= params.h2 || !in_cell(pj, c)) {
-                        continue;
-                    }
-                    let w = params.h2 - r2;
-                    blend += (params.mass / density[j].x) * (vel_in[j].xyz - ui) * (w * w * w);
-                }
+    for (var n = 0; n < 27; n++) {
+        let c = neighbour_cell(ci, n);
+        let range = key_range(c);
+        for (var j = range.x; j < range.y; j++) {
+            let r2 = near(j, c, pi);
+            if (r2 < 0.0) {
+                continue;
             }
+            // A particle's own term is zero (u_i − u_i), so it needs no skipping.
+            let w = params.h2 - r2;
+            blend += (params.mass / density[j].x) * (vel_in[j].xyz - ui) * (w * w * w);
         }
     }
     var u = ui + params.xsph * params.poly6_coeff * blend;

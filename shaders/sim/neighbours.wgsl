@@ -14,3 +14,21 @@ fn key_range(c: vec3<i32>) -> vec2<u32> {
 fn in_cell(p: vec3<f32>, c: vec3<i32>) -> bool {
     return all(cell_of(p) == c);
 }
+
+// The n-th of the 27 cells around `ci` (n = 0..26, x fastest): the order the CPU twin visits
+// them in, so neighbour sums add up in the same order.
+fn neighbour_cell(ci: vec3<i32>, n: i32) -> vec3<i32> {
+    return ci + vec3<i32>(n % 3 - 1, (n / 3) % 3 - 1, n / 9 - 1);
+}
+
+// Squared distance from `pi` to sorted particle `j` if it lies within h and really in cell
+// `c` (not a key collision, nor a cell already visited under a shared key); else −1.
+fn near(j: u32, c: vec3<i32>, pi: vec3<f32>) -> f32 {
+    let pj = pred[j].xyz;
+    let d = pj - pi;
+    let r2 = dot(d, d);
+    if (r2 >= params.h2 || !in_cell(pj, c)) {
+        return -1.0;
+    }
+    return r2;
+}

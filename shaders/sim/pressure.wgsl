@@ -32,38 +32,34 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let p_i = pressure_of(rho_i.x);
     let pn_i = near_pressure_of(rho_i.y);
     var acc = vec3<f32>(0.0);
-    for (var dz = -1; dz <= 1; dz++) {
-        for (var dy = -1; dy <= 1; dy++) {
-            for (var dx = -1; dx <= 1; dx++) {
-                let c = ci + vec3<i32>(dx, dy, dz);
-                let range = key_range(c);
-                for (var j = range.x; j < range.y; j++) {
-                    if (j == i) {
-                        continue;
-                    }
-                    let xj = pred[j];
-                    let d = pi - xj.xyz;
-                    let r2 = dot(d, d);
-                    if (r2 >= params.h2 || !in_cell(xj.xyz, c)) {
-                        continue;
-                    }
-                    let r = sqrt(r2);
-                    // Coincident particles get an arbitrary but antisymmetric direction
-                    // (ordered by id) so the pair still separates.
-                    var dir = vec3<f32>(0.0, select(-1.0, 1.0, xi.w > xj.w), 0.0);
-                    if (r > 1e-6 * params.h) {
-                        dir = d / r;
-                    }
-                    let q = 1.0 - r * params.inv_h;
-                    let rho_j = density[j];
-                    let p_j = pressure_of(rho_j.x);
-                    let pn_j = near_pressure_of(rho_j.y);
-                    let slope = params.density_grad_coeff * q;
-                    let near_slope = params.near_grad_coeff * q * q;
-                    let shared_p = 0.5 * (p_i + p_j) * slope + 0.5 * (pn_i + pn_j) * near_slope;
-                    acc -= (params.mass / rho_j.x) * shared_p * dir;
-                }
+    for (var n = 0; n < 27; n++) {
+        let c = neighbour_cell(ci, n);
+        let range = key_range(c);
+        for (var j = range.x; j < range.y; j++) {
+            if (j == i) {
+                continue;
             }
+            let r2 = near(j, c, pi);
+            if (r2 < 0.0) {
+                continue;
+            }
+            let xj = pred[j];
+            let d = pi - xj.xyz;
+            let r = sqrt(r2);
+            // Coincident particles get an arbitrary but antisymmetric direction (ordered by
+            // id) so the pair still separates.
+            var dir = vec3<f32>(0.0, select(-1.0, 1.0, xi.w > xj.w), 0.0);
+            if (r > 1e-6 * params.h) {
+                dir = d / r;
+            }
+            let q = 1.0 - r * params.inv_h;
+            let rho_j = density[j];
+            let p_j = pressure_of(rho_j.x);
+            let pn_j = near_pressure_of(rho_j.y);
+            let slope = params.density_grad_coeff * q;
+            let near_slope = params.near_grad_coeff * q * q;
+            let shared_p = 0.5 * (p_i + p_j) * slope + 0.5 * (pn_i + pn_j) * near_slope;
+            acc -= (params.mass / rho_j.x) * shared_p * dir;
         }
     }
     acc /= rho_i.x;

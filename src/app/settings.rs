@@ -26,7 +26,14 @@ pub const MIN_PARTICLES: u32 = 100;
 /// 1.5, a quarter of its native pixel count.
 pub const DEFAULT_MAX_PIXEL_RATIO: f64 = 1.5;
 
-const TANK: (f64, f64) = (0.1, 5.0);
+/// One edge of the tank, m: the slider reaches `slider_max`.
+const fn tank(name: &'static str, label: &'static str, default: f64, slider_max: f64) -> Setting {
+    number(name, label, "Scene", "m", default, (0.1, 5.0))
+        .slider(0.1, slider_max)
+        .step(0.01)
+        .effect(Effect::Container)
+        .default_note("the scene's")
+}
 
 const RENDER_SCALE: Setting = number("render_scale", "Render scale", "View", "", 1.0, (0.25, 1.0))
     .step(0.05)
@@ -53,24 +60,10 @@ pub const APP_SETTINGS: [Setting; 7] = [
     .effect(Effect::Rebuild)
     .default_note("40 000 desktop, 12 000 phone, 3 000 software adapter")
     .help("about how many particles the scene is refilled with, up to what the device holds"),
-    number("container_x", "Tank length", "Scene", "m", 1.6, TANK)
-        .slider(0.2, 3.0)
-        .step(0.01)
-        .effect(Effect::Container)
-        .default_note("the scene's")
+    tank("container_x", "Tank length", 1.6, 3.0)
         .help("tank size along x; its min corner stays put"),
-    number("container_y", "Tank height", "Scene", "m", 0.6, TANK)
-        .slider(0.2, 2.0)
-        .step(0.01)
-        .effect(Effect::Container)
-        .default_note("the scene's")
-        .help("tank size along y"),
-    number("container_z", "Tank width", "Scene", "m", 0.3, TANK)
-        .slider(0.1, 2.0)
-        .step(0.01)
-        .effect(Effect::Container)
-        .default_note("the scene's")
-        .help("tank size along z"),
+    tank("container_y", "Tank height", 0.6, 2.0).help("tank size along y"),
+    tank("container_z", "Tank width", 0.3, 2.0).help("tank size along z"),
     RENDER_SCALE,
     choice("tool", "Tool", "Tool", Tool::DEFAULT.name(), Tool::names)
         .effect(Effect::Tool)

@@ -9,9 +9,11 @@ pub struct ShaderModuleSource {
     pub label: &'static str,
     /// WGSL `const` declarations of the Rust constants the files use.
     pub prelude: fn() -> String,
-    /// `(path under shaders/, contents)`.
-    pub files: &'static [(&'static str, &'static str)],
+    pub files: Files,
 }
+
+/// `(path under shaders/, contents)` of a module's files, in order.
+pub type Files = &'static [(&'static str, &'static str)];
 
 /// `(path, contents)` of a file under `shaders/`, embedded at compile time.
 macro_rules! wgsl {

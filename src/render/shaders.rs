@@ -2,7 +2,7 @@
 
 use super::colormap::STOPS;
 use super::BACKGROUND;
-use crate::gpu::shader::{wgsl, ShaderModuleSource};
+use crate::gpu::shader::{wgsl, Files, ShaderModuleSource};
 use crate::sim::shaders::OBSTACLES;
 
 fn prelude() -> String {
@@ -14,10 +14,7 @@ fn prelude() -> String {
     )
 }
 
-const fn module(
-    label: &'static str,
-    files: &'static [(&'static str, &'static str)],
-) -> ShaderModuleSource {
+const fn module(label: &'static str, files: Files) -> ShaderModuleSource {
     ShaderModuleSource {
         label,
         prelude,

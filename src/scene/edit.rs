@@ -228,24 +228,12 @@ impl Builder {
 
     pub fn undo(&mut self) -> bool {
         self.end_drag();
-        match self.undo.pop() {
-            Some(s) => {
-                self.redo.push(std::mem::replace(&mut self.scene, s));
-                true
-            }
-            None => false,
-        }
+        travel(&mut self.undo, &mut self.redo, &mut self.scene)
     }
 
     pub fn redo(&mut self) -> bool {
         self.end_drag();
-        match self.redo.pop() {
-            Some(s) => {
-                self.undo.push(std::mem::replace(&mut self.scene, s));
-                true
-            }
-            None => false,
-        }
+        travel(&mut self.redo, &mut self.undo, &mut self.scene)
     }
 
     fn item(&self, list: List, index: usize) -> Result<Item, EditError> {
@@ -281,6 +269,17 @@ impl Builder {
             self.undo.remove(0);
         }
         self.redo.clear();
+    }
+}
+
+/// Moves `scene` to the last of `from`, keeping where it was on `to`.
+fn travel(from: &mut Vec<Scene>, to: &mut Vec<Scene>, scene: &mut Scene) -> bool {
+    match from.pop() {
+        Some(s) => {
+            to.push(std::mem::replace(scene, s));
+            true
+        }
+        None => false,
     }
 }
 

@@ -136,6 +136,24 @@ pub struct Setting {
     pub effect: Effect,
 }
 
+const fn setting(
+    (name, label, group): (&'static str, &'static str, &'static str),
+    unit: &'static str,
+    kind: Kind,
+    effect: Effect,
+) -> Setting {
+    Setting {
+        name,
+        label,
+        group,
+        unit,
+        help: "",
+        default_note: "",
+        kind,
+        effect,
+    }
+}
+
 /// A number setting with a valid range; the slider spans all of it unless narrowed.
 pub const fn number(
     name: &'static str,
@@ -145,22 +163,19 @@ pub const fn number(
     default: f64,
     (min, max): (f64, f64),
 ) -> Setting {
-    Setting {
-        name,
-        label,
-        group,
+    let number = Number {
+        default,
+        valid: Range::new(min, max),
+        slider: Range::new(min, max),
+        step: 0.0,
+        integer: false,
+    };
+    setting(
+        (name, label, group),
         unit,
-        help: "",
-        default_note: "",
-        kind: Kind::Number(Number {
-            default,
-            valid: Range::new(min, max),
-            slider: Range::new(min, max),
-            step: 0.0,
-            integer: false,
-        }),
-        effect: Effect::Params,
-    }
+        Kind::Number(number),
+        Effect::Params,
+    )
 }
 
 /// A choice among `options()`.
@@ -171,16 +186,8 @@ pub const fn choice(
     default: &'static str,
     options: fn() -> Vec<&'static str>,
 ) -> Setting {
-    Setting {
-        name,
-        label,
-        group,
-        unit: "",
-        help: "",
-        default_note: "",
-        kind: Kind::Choice { default, options },
-        effect: Effect::Style,
-    }
+    let kind = Kind::Choice { default, options };
+    setting((name, label, group), "", kind, Effect::Style)
 }
 
 /// A colour, `#rrggbb`.
@@ -190,16 +197,12 @@ pub const fn colour(
     group: &'static str,
     default: &'static str,
 ) -> Setting {
-    Setting {
-        name,
-        label,
-        group,
-        unit: "",
-        help: "",
-        default_note: "",
-        kind: Kind::Colour { default },
-        effect: Effect::Style,
-    }
+    setting(
+        (name, label, group),
+        "",
+        Kind::Colour { default },
+        Effect::Style,
+    )
 }
 
 impl Setting {

@@ -20,22 +20,18 @@ pub const MAX_SUBSTEPS: u32 = 64;
 /// Longest frame the solver integrates at once, s: a stalled tab must not make one huge step.
 pub const MAX_FRAME_SECONDS: f32 = 1.0 / 15.0;
 
-const GRAVITY: (f64, f64) = (-100.0, 100.0);
+/// One component of gravity, m/s².
+const fn gravity(name: &'static str, label: &'static str, default: f64) -> Setting {
+    number(name, label, "Forces", "m/s²", default, (-100.0, 100.0))
+        .slider(-20.0, 20.0)
+        .step(0.1)
+}
 
 /// Every solver parameter, the push/pull tool's two included, in panel order.
 pub const SETTINGS: [Setting; 17] = [
-    number("gravity_x", "Gravity x", "Forces", "m/s²", 0.0, GRAVITY)
-        .slider(-20.0, 20.0)
-        .step(0.1)
-        .help("gravitational acceleration, x"),
-    number("gravity_y", "Gravity y", "Forces", "m/s²", -9.81, GRAVITY)
-        .slider(-20.0, 20.0)
-        .step(0.1)
-        .help("gravitational acceleration, y (up)"),
-    number("gravity_z", "Gravity z", "Forces", "m/s²", 0.0, GRAVITY)
-        .slider(-20.0, 20.0)
-        .step(0.1)
-        .help("gravitational acceleration, z"),
+    gravity("gravity_x", "Gravity x", 0.0).help("gravitational acceleration, x"),
+    gravity("gravity_y", "Gravity y", -9.81).help("gravitational acceleration, y (up)"),
+    gravity("gravity_z", "Gravity z", 0.0).help("gravitational acceleration, z"),
     number(
         "smoothing_radius",
         "Smoothing radius",

@@ -1,19 +1,17 @@
 //! The solver's WGSL modules, each given the solver's constants ([`super::constants`]).
 
 use super::constants::wgsl_prelude;
-use crate::gpu::shader::{wgsl, ShaderModuleSource};
+use crate::gpu::shader::{wgsl, Files, ShaderModuleSource};
 
 const COMMON: (&str, &str) = wgsl!("sim/common.wgsl");
 const NEIGHBOURS: (&str, &str) = wgsl!("sim/neighbours.wgsl");
 pub(crate) const OBSTACLES: (&str, &str) = wgsl!("sim/obstacles.wgsl");
 
-const fn module(
-    label: &'static str,
-    files: &'static [(&'static str, &'static str)],
-) -> ShaderModuleSource {
+const fn module(label: &'static str, files: Files) -> ShaderModuleSource {
+    let prelude = wgsl_prelude;
     ShaderModuleSource {
         label,
-        prelude: wgsl_prelude,
+        prelude,
         files,
     }
 }

@@ -7,7 +7,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { PNG } from 'pngjs';
 import {
-  launch, watchErrors, openApp, waitFrames, readParticles, ensureArtifacts, PHONE, TIMEOUT, sharedBrowser,
+  launch, watchErrors, openApp, waitFrames, readParticles, ensureArtifacts, PHONE, TIMEOUT, sharedBrowser, freshPage,
 } from './harness.mjs';
 
 const env = sharedBrowser();
@@ -26,10 +26,7 @@ function under({ positions, velocities }, centre, radius) {
 }
 
 test('the page loads without errors and the simulation advances', TIMEOUT, async (t) => {
-  const context = await env.browser.newContext({ viewport: { width: 960, height: 640 } });
-  t.after(() => context.close());
-  const page = await context.newPage();
-  const errors = watchErrors(page);
+  const { context, page, errors } = await freshPage(t, env, { viewport: { width: 960, height: 640 } });
   assert.equal(await openApp(page, env.server.url, '?particles=1500'), 'running');
   const n = await page.evaluate(() => window.tidepool.particleCount());
   assert.ok(n > 1000 && n < 2000, `${n} particles`);
@@ -65,10 +62,7 @@ test('the page loads without errors and the simulation advances', TIMEOUT, async
 });
 
 test('a panel slider sets the parameter; bad API values throw and the app runs on', TIMEOUT, async (t) => {
-  const context = await env.browser.newContext({ viewport: { width: 1200, height: 800 } });
-  t.after(() => context.close());
-  const page = await context.newPage();
-  const errors = watchErrors(page);
+  const { context, page, errors } = await freshPage(t, env, { viewport: { width: 1200, height: 800 } });
   assert.equal(await openApp(page, env.server.url, '?particles=1000'), 'running');
   await page.locator('#tp-p-viscosity').fill('7.5');
   assert.equal(await page.evaluate(() => window.tidepool.params().viscosity), 7.5);
@@ -107,10 +101,7 @@ test('a panel slider sets the parameter; bad API values throw and the app runs o
 });
 
 test('on a phone, a touch drag pushes the water and a pinch zooms', TIMEOUT, async (t) => {
-  const context = await env.browser.newContext(PHONE);
-  t.after(() => context.close());
-  const page = await context.newPage();
-  const errors = watchErrors(page);
+  const { context, page, errors } = await freshPage(t, env, PHONE);
   assert.equal(await openApp(page, env.server.url, '?scene=pool&particles=1500'), 'running');
   await waitFrames(page, 4);
   const cdp = await context.newCDPSession(page);
@@ -167,9 +158,7 @@ test('on a phone, a touch drag pushes the water and a pinch zooms', TIMEOUT, asy
 });
 
 test('on a phone the panel is a collapsible sheet and the canvas stays visible', TIMEOUT, async (t) => {
-  const context = await env.browser.newContext(PHONE);
-  t.after(() => context.close());
-  const page = await context.newPage();
+  const { page } = await freshPage(t, env, PHONE);
   assert.equal(await openApp(page, env.server.url, '?particles=800'), 'running');
   const toggle = page.locator('#tp-panel-toggle');
   const body = page.locator('#tp-panel-body');
@@ -207,9 +196,7 @@ test('on a phone the panel is a collapsible sheet and the canvas stays visible',
 });
 
 test('the keyboard pauses, steps and hides the panel', TIMEOUT, async (t) => {
-  const context = await env.browser.newContext({ viewport: { width: 1000, height: 700 } });
-  t.after(() => context.close());
-  const page = await context.newPage();
+  const { page } = await freshPage(t, env, { viewport: { width: 1000, height: 700 } });
   assert.equal(await openApp(page, env.server.url, '?particles=600'), 'running');
   await page.locator('#tp-canvas').click({ position: { x: 20, y: 20 } });
   await page.keyboard.press('Space');
@@ -240,10 +227,7 @@ test('without WebGPU the page says so and names browsers that have it', TIMEOUT,
 });
 
 test('screen-space water and every debug view render without errors', TIMEOUT, async (t) => {
-  const context = await env.browser.newContext({ viewport: { width: 900, height: 600 } });
-  t.after(() => context.close());
-  const page = await context.newPage();
-  const errors = watchErrors(page);
+  const { context, page, errors } = await freshPage(t, env, { viewport: { width: 900, height: 600 } });
   assert.equal(await openApp(page, env.server.url, '?particles=1500'), 'running');
   assert.equal(await page.evaluate(() => window.tidepool.params().render_mode), 'screen-space');
   const dir = ensureArtifacts();

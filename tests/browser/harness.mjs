@@ -106,6 +106,15 @@ export function watchErrors(page) {
   return errors;
 }
 
+// A fresh context and page on a shared browser, closed when test `t` ends, with the page's
+// console and page errors collected.
+export async function freshPage(t, env, options = {}) {
+  const context = await env.browser.newContext(options);
+  t.after(() => context.close());
+  const page = await context.newPage();
+  return { context, page, errors: watchErrors(page) };
+}
+
 // Opens the app and waits until it runs (or has shown why it cannot).
 export async function openApp(page, url, query = '') {
   await page.goto(`${url}${query}`);

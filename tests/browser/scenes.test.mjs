@@ -5,15 +5,12 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import http from 'node:http';
 import path from 'node:path';
-import { watchErrors, openApp, waitFrames, ensureArtifacts, TIMEOUT, sharedBrowser } from './harness.mjs';
+import { watchErrors, openApp, waitFrames, ensureArtifacts, TIMEOUT, sharedBrowser, freshPage } from './harness.mjs';
 
 const env = sharedBrowser();
 
 test('a share link restores the scene, its parameters and its camera', TIMEOUT, async (t) => {
-  const context = await env.browser.newContext({ viewport: { width: 1100, height: 700 } });
-  t.after(() => context.close());
-  const page = await context.newPage();
-  const errors = watchErrors(page);
+  const { context, page, errors } = await freshPage(t, env, { viewport: { width: 1100, height: 700 } });
   assert.equal(await openApp(page, env.server.url, '?scene=obstacle-course&particles=1200'), 'running');
   await page.evaluate(() => {
     window.tidepool.setParam('viscosity', 4.5);
@@ -41,10 +38,7 @@ test('a share link restores the scene, its parameters and its camera', TIMEOUT, 
 });
 
 test('a hostile link shows a notice and the app runs', TIMEOUT, async (t) => {
-  const context = await env.browser.newContext({ viewport: { width: 900, height: 600 } });
-  t.after(() => context.close());
-  const page = await context.newPage();
-  const errors = watchErrors(page);
+  const { context, page, errors } = await freshPage(t, env, { viewport: { width: 900, height: 600 } });
   const hostile = encodeURIComponent('2.<img src=x onerror=alert(1)>');
   assert.equal(await openApp(page, env.server.url, `?s=${hostile}&particles=800`), 'running');
   const toast = page.locator('#tp-toast');
@@ -84,10 +78,7 @@ test('embedded in an iframe on another origin, it renders and pauses when scroll
   });
   await new Promise((r) => host.listen(0, '127.0.0.1', r));
   t.after(() => new Promise((r) => host.close(r)));
-  const context = await env.browser.newContext({ viewport: { width: 800, height: 600 } });
-  t.after(() => context.close());
-  const page = await context.newPage();
-  const errors = watchErrors(page);
+  const { context, page, errors } = await freshPage(t, env, { viewport: { width: 800, height: 600 } });
   await page.goto(`http://127.0.0.1:${host.address().port}/`);
   const frame = await (await page.locator('#sim').elementHandle()).contentFrame();
   await frame.waitForFunction(() => document.documentElement.dataset.state === 'running', null, { timeout: 120_000 });
@@ -116,10 +107,7 @@ test('embedded in an iframe on another origin, it renders and pauses when scroll
 });
 
 test('the builder adds an obstacle by touch, drags it, and Share round-trips it', TIMEOUT, async (t) => {
-  const context = await env.browser.newContext({ viewport: { width: 1100, height: 700 }, hasTouch: true });
-  t.after(() => context.close());
-  const page = await context.newPage();
-  const errors = watchErrors(page);
+  const { context, page, errors } = await freshPage(t, env, { viewport: { width: 1100, height: 700 }, hasTouch: true });
   assert.equal(await openApp(page, env.server.url, '?scene=pool&particles=800'), 'running');
   await page.locator('#tp-edit').tap();
   assert.equal(await page.evaluate(() => window.tidepool.isPaused()), true);

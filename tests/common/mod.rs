@@ -30,3 +30,28 @@ pub fn on_cpu(state: &InitialState, params: &Params) -> Simulation {
 pub fn read(sim: &Simulation) -> ParticleState {
     pollster::block_on(sim.read_state()).unwrap()
 }
+
+/// Runs `substeps` substeps of `dt` on both simulations, then compares them particle by
+/// particle: the largest position difference in smoothing radii, and the largest velocity
+/// difference relative to the CPU twin's speed (at least 1 cm/s).
+pub fn twins_apart(
+    gpu: &mut Simulation,
+    cpu: &mut Simulation,
+    substeps: u32,
+    dt: f32,
+) -> (f32, f32) {
+    for _ in 0..substeps {
+        gpu.substep(dt);
+        cpu.substep(dt);
+    }
+    let h = cpu.params().smoothing_radius;
+    let (g, c) = (read(gpu).by_id(), read(cpu).by_id());
+    assert_eq!(g.len(), c.len());
+    let (mut dx, mut dv) = (0.0f32, 0.0f32);
+    for (a, b) in g.iter().zip(&c) {
+        assert_eq!(a.id, b.id);
+        dx = dx.max((a.position - b.position).length() / h);
+        dv = dv.max((a.velocity - b.velocity).length() / b.velocity.length().max(0.01));
+    }
+    (dx, dv)
+}

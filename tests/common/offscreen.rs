@@ -51,3 +51,21 @@ pub fn save_png(name: &str, (width, height): (u32, u32), pixels: &[[u8; 4]]) {
         .write_image_data(bytemuck::cast_slice(pixels))
         .unwrap();
 }
+
+/// Draws `frame` with `renderer` into a new offscreen target of `size` (a 4-byte `format`)
+/// and reads its pixels back, waiting for the frame's timestamps too.
+pub fn draw(
+    ctx: &GpuContext,
+    renderer: &mut tidepool::render::Renderer,
+    size: (u32, u32),
+    format: wgpu::TextureFormat,
+    frame: &tidepool::render::Frame<'_>,
+) -> Vec<[u8; 4]> {
+    let (target, view) = target(ctx, size, format);
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    renderer.render(ctx, &mut encoder, &view, size, frame);
+    ctx.queue.submit([encoder.finish()]);
+    renderer.after_submit();
+    ctx.wait_idle();
+    read_texture(ctx, &target, 4)
+}

@@ -14,12 +14,8 @@ pub struct Args {
     /// counting, bitonic or both.
     #[arg(long, default_value = "both")]
     sort: String,
-    /// Frames timed per configuration (after two warm-up frames).
-    #[arg(long, default_value_t = 5)]
-    frames: u32,
-    /// Print JSON instead of a table.
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    timing: crate::Timing,
 }
 
 #[derive(Serialize)]
@@ -50,12 +46,10 @@ pub fn run(args: Args) -> Result<(), String> {
     if args.particles.is_empty() || args.particles.contains(&0) {
         return Err("--particles needs positive counts, e.g. 16000,64000".into());
     }
-    if args.frames == 0 {
-        return Err("--frames must be at least 1".into());
-    }
+    let frames = args.timing.frames()?;
     let ctx = GpuContext::native().map_err(|e| e.to_string())?;
     let adapter = ctx.adapter_name();
-    if !args.json {
+    if !args.timing.json {
         println!("adapter: {adapter}");
         if !ctx.timestamps {
             println!("(no timestamp queries on this adapter: wall time per substep only)");
@@ -77,7 +71,7 @@ pub fn run(args: Args) -> Result<(), String> {
             let (mut wall, mut substeps, mut passes) = (0.0f64, 0u32, vec![0.0f64; 6]);
             let mut names = Vec::new();
             let mut timed = 0u32;
-            for _ in 0..args.frames {
+            for _ in 0..frames {
                 let start = Instant::now();
                 let plan = solver.step(FRAME);
                 solver.wait_idle();
@@ -103,26 +97,20 @@ pub fn run(args: Args) -> Result<(), String> {
             let row = Row {
                 particles: solver.particle_count(),
                 sort: sort.name(),
-                substeps: substeps / args.frames,
+                substeps: substeps / frames,
                 clock,
                 ms_per_substep: per_substep,
                 ns_per_particle_substep: per_substep * 1e6 / f64::from(solver.particle_count()),
                 bytes_per_particle: solver.bytes_per_particle(),
                 passes,
             };
-            if !args.json {
+            if !args.timing.json {
                 print_row(&row, rows.is_empty());
             }
             rows.push(row);
         }
     }
-    if args.json {
-        let report = Report { adapter, rows };
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?
-        );
-    }
+    args.timing.json(&Report { adapter, rows })?;
     Ok(())
 }
 

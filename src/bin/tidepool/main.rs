@@ -7,6 +7,37 @@ mod simulate;
 
 use clap::{Parser, Subcommand};
 
+/// How many frames a benchmark times and how it reports them.
+#[derive(clap::Args)]
+pub struct Timing {
+    /// Frames timed per configuration (after two warm-up frames).
+    #[arg(long, default_value_t = 5)]
+    frames: u32,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+impl Timing {
+    pub fn frames(&self) -> Result<u32, String> {
+        if self.frames == 0 {
+            return Err("--frames must be at least 1".into());
+        }
+        Ok(self.frames)
+    }
+
+    /// Prints `report` as JSON if asked to; returns whether it did.
+    pub fn json(&self, report: &impl serde::Serialize) -> Result<bool, String> {
+        if self.json {
+            println!(
+                "{}",
+                serde_json::to_string_pretty(report).map_err(|e| e.to_string())?
+            );
+        }
+        Ok(self.json)
+    }
+}
+
 #[derive(Parser)]
 #[command(
     name = "tidepool",

@@ -20,12 +20,8 @@ pub struct Args {
     /// Simulated frames before drawing, so the water has left its starting box.
     #[arg(long, default_value_t = 20)]
     settle: u32,
-    /// Frames timed per mode (after two warm-up frames).
-    #[arg(long, default_value_t = 5)]
-    frames: u32,
-    /// Print JSON instead of a table.
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    timing: crate::Timing,
 }
 
 #[derive(Serialize)]
@@ -57,9 +53,7 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
 
 pub fn run(args: Args) -> Result<(), String> {
     let size = parse_size(&args.size)?;
-    if args.frames == 0 {
-        return Err("--frames must be at least 1".into());
-    }
+    let frames = args.timing.frames()?;
     let ctx = GpuContext::native().map_err(|e| e.to_string())?;
     if !ctx.timestamps {
         return Err(format!(
@@ -90,7 +84,7 @@ pub fn run(args: Args) -> Result<(), String> {
         renderer.style.mode = mode;
         renderer.set_profiling(true);
         let mut sums: Vec<(&'static str, f64)> = Vec::new();
-        for frame in 0..args.frames + 2 {
+        for frame in 0..frames + 2 {
             let (positions, velocities) = solver
                 .gpu_buffers()
                 .ok_or("the GPU simulation has no buffers")?;
@@ -121,7 +115,7 @@ pub fn run(args: Args) -> Result<(), String> {
                 sums = t.stages.iter().map(|(n, _)| (*n, 0.0)).collect();
             }
             for (sum, (_, ms)) in sums.iter_mut().zip(&t.stages) {
-                sum.1 += ms / f64::from(args.frames);
+                sum.1 += ms / f64::from(frames);
             }
         }
         rows.push(Row {
@@ -136,17 +130,13 @@ pub fn run(args: Args) -> Result<(), String> {
         size,
         rows,
     };
-    if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?
-        );
+    if args.timing.json(&report)? {
         return Ok(());
     }
     println!("adapter: {}", report.adapter);
     println!(
         "{} particles at {}x{}, GPU ms per frame (mean of {} frames)",
-        report.particles, size.0, size.1, args.frames
+        report.particles, size.0, size.1, frames
     );
     for row in &report.rows {
         let passes: Vec<String> = row

@@ -10,6 +10,7 @@ use crate::sim::layout::{BitonicParams, ScanParams, SortParams};
 use crate::sim::params::SortMethod;
 use crate::sim::shaders;
 use std::sync::Arc;
+use wgpu::ComputePass;
 
 /// The sorts' pipelines, built once per device.
 pub struct SortPipelines {
@@ -173,14 +174,14 @@ impl GpuSort {
         match method {
             SortMethod::Counting => {
                 self.counting
-                    .encode(&self.pipelines, pass, self.count, self.table_size)
+                    .encode(&self.pipelines, pass, (self.count, self.table_size))
             }
             SortMethod::Bitonic => match &self.bitonic {
-                Some(b) => b.encode(&self.pipelines, pass, self.count, self.table_size),
+                Some(b) => b.encode(&self.pipelines, pass, (self.count, self.table_size)),
                 // Not prepared: the counting sort yields the same structure.
                 None => self
                     .counting
-                    .encode(&self.pipelines, pass, self.count, self.table_size),
+                    .encode(&self.pipelines, pass, (self.count, self.table_size)),
             },
         }
     }
@@ -216,18 +217,12 @@ impl CountingSort {
         }
     }
 
-    fn encode(
-        &self,
-        p: &SortPipelines,
-        pass: &mut wgpu::ComputePass<'_>,
-        count: u32,
-        table_size: u32,
-    ) {
+    fn encode(&self, p: &SortPipelines, pass: &mut ComputePass<'_>, (count, table): (u32, u32)) {
         dispatch(
             pass,
             &p.clear,
             &self.clear,
-            groups(table_size + 1, WORKGROUP_SIZE),
+            groups(table + 1, WORKGROUP_SIZE),
         );
         dispatch(
             pass,
@@ -377,13 +372,7 @@ impl BitonicSort {
         }
     }
 
-    fn encode(
-        &self,
-        p: &SortPipelines,
-        pass: &mut wgpu::ComputePass<'_>,
-        count: u32,
-        table_size: u32,
-    ) {
+    fn encode(&self, p: &SortPipelines, pass: &mut ComputePass<'_>, (count, table): (u32, u32)) {
         dispatch(
             pass,
             &p.init,
@@ -398,7 +387,7 @@ impl BitonicSort {
                 groups(self.padded / 2, WORKGROUP_SIZE),
             );
         }
-        let items = count.max(table_size + 1);
+        let items = count.max(table + 1);
         dispatch(pass, &p.finish, &self.finish, groups(items, WORKGROUP_SIZE));
     }
 }
