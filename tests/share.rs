@@ -279,3 +279,248 @@ fn a_link_in_an_older_format_still_opens() {
     assert!(d.scene.obstacles.is_empty() && d.scene.emitters.is_empty());
     assert!(d.scene.build().is_ok());
 }
+
+type Setter = Box<dyn Fn(&mut Scene, f32)>;
+
+/// Every limit the decoder clamps to, with a way to set that field of a scene: the base
+/// scene holds every kind of field, and each one alone is moved to its range's ends.
+fn limits() -> Vec<(String, tidepool::settings::Range, Setter)> {
+    use tidepool::render::settings::SETTINGS as RENDER;
+    use tidepool::scene::limits::{CAMERA_DISTANCE, CAMERA_PITCH, PARTICLES, RADIUS, SPACING};
+    use tidepool::sim::emitter::Emitter;
+    use tidepool::sim::params::SETTINGS as SOLVER;
+    use tidepool::sim::MovingWall;
+    let field = |what: &str, range, set: Setter| (what.to_string(), range, set);
+    let mut out = vec![
+        field(
+            "spacing",
+            SPACING,
+            Box::new(|s, x| {
+                s.spacing = x;
+                s.params.smoothing_radius = 2.0 * x;
+            }),
+        ),
+        field(
+            "particles",
+            PARTICLES,
+            Box::new(|s, x| s.particles = Some(x as u32)),
+        ),
+        field(
+            "fluid sphere radius",
+            RADIUS,
+            Box::new(|s, x| s.fluid_spheres[0].radius = x),
+        ),
+        field(
+            "fluid sphere centre",
+            EXTENT,
+            Box::new(|s, x| s.fluid_spheres[0].centre[1] = x),
+        ),
+        field(
+            "rock radius",
+            RADIUS,
+            Box::new(|s, x| {
+                if let Obstacle::Sphere { radius, .. } = &mut s.obstacles[0] {
+                    *radius = x;
+                }
+            }),
+        ),
+        field(
+            "camera pitch",
+            CAMERA_PITCH,
+            Box::new(|s, x| s.camera.as_mut().unwrap().pitch = x),
+        ),
+        field(
+            "camera distance",
+            CAMERA_DISTANCE,
+            Box::new(|s, x| s.camera.as_mut().unwrap().distance = x),
+        ),
+        field(
+            "camera target",
+            EXTENT,
+            Box::new(|s, x| s.camera.as_mut().unwrap().target[2] = x),
+        ),
+        field(
+            "emitter position",
+            EXTENT,
+            Box::new(|s, x| s.emitters[0].position[0] = x),
+        ),
+        field(
+            "emitter rate",
+            Emitter::RATE,
+            Box::new(|s, x| s.emitters[0].rate = x),
+        ),
+        field(
+            "emitter speed",
+            Emitter::SPEED,
+            Box::new(|s, x| s.emitters[0].speed = x),
+        ),
+        field(
+            "emitter radius",
+            Emitter::RADIUS,
+            Box::new(|s, x| s.emitters[0].radius = x),
+        ),
+        field(
+            "wall amplitude",
+            MovingWall::AMPLITUDE,
+            Box::new(|s, x| s.moving_wall.as_mut().unwrap().amplitude = x),
+        ),
+        field(
+            "wall period",
+            MovingWall::PERIOD,
+            Box::new(|s, x| s.moving_wall.as_mut().unwrap().period = x),
+        ),
+    ];
+    for setting in SOLVER.iter().filter(|s| s.numeric().is_some()) {
+        // The smoothing radius is bound to the spacing; its own case is "spacing".
+        if setting.name == "smoothing_radius" {
+            continue;
+        }
+        let name = setting.name;
+        // Out of range on purpose, so through the JSON rather than the checked setter.
+        let set: Setter = Box::new(move |s, x| {
+            let mut json = serde_json::to_value(&s.params).unwrap();
+            let value = if name == "substeps" {
+                serde_json::json!(x as i64)
+            } else {
+                serde_json::json!(x)
+            };
+            match name.strip_prefix("gravity_") {
+                Some(axis) => json["gravity"][usize::from(axis.as_bytes()[0] - b'x')] = value,
+                None => json[name] = value,
+            }
+            if let Ok(p) = serde_json::from_value(json) {
+                s.params = p;
+            }
+        });
+        out.push(field(name, setting.valid().unwrap(), set));
+    }
+    for setting in RENDER.iter().filter(|s| s.numeric().is_some()) {
+        let name = setting.name;
+        let set: Setter = Box::new(move |s, x| {
+            let r = &mut s.render;
+            match name {
+                "speed_range" => r.speed_range = x,
+                "filter_radius" => r.filter_radius = x,
+                "filter_iterations" if x >= 0.0 => r.filter_iterations = x as u32,
+                "filter_iterations" => {}
+                "absorption" => r.absorption = x,
+                other => panic!("the test does not know the render setting {other}"),
+            }
+        });
+        out.push(field(name, setting.valid().unwrap(), set));
+    }
+    out
+}
+
+fn every_field() -> Scene {
+    let mut s = preset("obstacle-course").unwrap();
+    s.particles = Some(20_000);
+    s.fluid_spheres.push(SphereSpec {
+        centre: [0.5, 0.3, 0.2],
+        radius: 0.1,
+    });
+    s.emitters.push(tidepool::sim::emitter::Emitter {
+        position: [0.5, 0.5, 0.2],
+        direction: [0.0, -1.0, 0.0],
+        rate: 1000.0,
+        speed: 1.0,
+        radius: 0.03,
+    });
+    s.moving_wall = Some(tidepool::sim::MovingWall {
+        axis: 0,
+        amplitude: 0.1,
+        period: 1.0,
+    });
+    s.camera = Some(CameraSpec {
+        target: [0.5, 0.2, 0.2],
+        yaw: 0.3,
+        pitch: 0.4,
+        distance: 2.0,
+    });
+    s
+}
+
+/// The f32 just past `x` away from the range.
+fn beyond(x: f64, up: bool) -> f32 {
+    let v = x as f32;
+    let v = if up { v.next_up() } else { v.next_down() };
+    // Whole-number fields round: step a whole unit.
+    if x.fract() == 0.0 && x.abs() >= 1.0 && x.abs() < 1e7 {
+        if up {
+            v.max(x as f32 + 1.0)
+        } else {
+            v.min(x as f32 - 1.0)
+        }
+    } else {
+        v
+    }
+}
+
+#[test]
+fn within_limits_is_as_strict_as_the_decoder_at_every_range_end() {
+    let base = every_field();
+    assert!(within_limits(&base), "the base scene is within limits");
+    for (what, range, set) in limits() {
+        for (end, up) in [(range.min, false), (range.max, true)] {
+            let mut at = base.clone();
+            set(&mut at, end as f32);
+            assert!(
+                within_limits(&at),
+                "{what} = {end} (a range end) is refused"
+            );
+            // The decoder keeps a value at its range end exactly, without a word.
+            let d = decode(&encode(&at));
+            assert!(d.changes.is_empty(), "{what} = {end}: {:?}", d.changes);
+            let mut past = base.clone();
+            set(&mut past, beyond(end, up));
+            if past == base {
+                // The field cannot hold a value past this end (a count below zero).
+                continue;
+            }
+            assert!(
+                !within_limits(&past),
+                "{what} = {} (past {end}) passes",
+                beyond(end, up)
+            );
+            // …and brings a value past it back to the end, saying so.
+            let d = decode(&encode(&past));
+            assert!(
+                within_limits(&d.scene),
+                "{what} past {end} decodes out of limits"
+            );
+            assert!(!d.changes.is_empty(), "{what} past {end} changed silently");
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(3000))]
+
+    /// Hostile numbers in every clamped field, range ends and their f32 neighbours included.
+    #[test]
+    fn every_field_decodes_within_limits_at_and_past_its_ends(
+        field in 0usize..64,
+        end in 0usize..2,
+        ulps in -3i32..=3,
+        wild in prop::option::of(hostile_number()),
+    ) {
+        let fields = limits();
+        let (what, range, set) = &fields[field % fields.len()];
+        let mut scene = every_field();
+        let mut value = (if end == 0 { range.min } else { range.max }) as f32;
+        for _ in 0..ulps.abs() {
+            value = if ulps > 0 { value.next_up() } else { value.next_down() };
+        }
+        set(&mut scene, value);
+        let mut json = serde_json::to_string(&scene).unwrap();
+        if let Some(w) = wild {
+            // Swap the moved value for a hostile one in the JSON itself.
+            json = json.replacen(&format!("{value}"), &w, 1);
+        }
+        let packed = miniz_oxide::deflate::compress_to_vec(json.as_bytes(), 6);
+        use base64::Engine;
+        let link = format!("2.{}", base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(packed));
+        let d = decode(&link);
+        prop_assert!(within_limits(&d.scene), "{what} = {value}: {:?}", d.scene);
+    }
+}

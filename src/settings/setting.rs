@@ -326,10 +326,11 @@ impl Setting {
     }
 }
 
-/// A number as people write it: `0.04`, `400`, `1e6`.
+/// A number as people write it: `0.04`, `400`, `1e6`, `8388608`.
 pub fn format_number(x: f64) -> String {
-    if x != 0.0 && (x.abs() >= 1e5 || x.abs() < 1e-3) {
-        format!("{x:e}")
+    let short = format!("{x:e}");
+    if x != 0.0 && (x.abs() >= 1e5 || x.abs() < 1e-3) && short.len() <= 5 {
+        short
     } else {
         format!("{}", x as f32)
     }

@@ -1,5 +1,7 @@
 //! Shared by the offscreen render tests: a colour target, reading a texture back, and
-//! writing an image under `artifacts/` for a person to look at.
+//! writing an image under `artifacts/` for a person to look at. Each test file uses a part.
+
+#![allow(dead_code)]
 
 use tidepool::gpu::GpuContext;
 use tidepool::gpu::{read_buffer, storage};
@@ -39,10 +41,14 @@ pub fn read_texture<T: bytemuck::Pod>(
     pollster::block_on(read_buffer(&ctx.device, &ctx.queue, &buffer, elems)).unwrap()
 }
 
-pub fn save_png(name: &str, (width, height): (u32, u32), pixels: &[[u8; 4]]) {
+pub fn save_png(name: &str, size: (u32, u32), pixels: &[[u8; 4]]) {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("artifacts");
     std::fs::create_dir_all(&dir).unwrap();
-    let file = std::fs::File::create(dir.join(name)).unwrap();
+    write_png(&dir.join(name), size, pixels);
+}
+
+pub fn write_png(path: &std::path::Path, (width, height): (u32, u32), pixels: &[[u8; 4]]) {
+    let file = std::fs::File::create(path).unwrap();
     let mut enc = png::Encoder::new(std::io::BufWriter::new(file), width, height);
     enc.set_color(png::ColorType::Rgba);
     enc.set_depth(png::BitDepth::Eight);

@@ -4,6 +4,7 @@ mod bench;
 mod engine;
 mod render_bench;
 mod simulate;
+mod switch_bench;
 
 use clap::{Parser, Subcommand};
 
@@ -29,13 +30,16 @@ impl Timing {
     /// Prints `report` as JSON if asked to; returns whether it did.
     pub fn json(&self, report: &impl serde::Serialize) -> Result<bool, String> {
         if self.json {
-            println!(
-                "{}",
-                serde_json::to_string_pretty(report).map_err(|e| e.to_string())?
-            );
+            print_json(report)?;
         }
         Ok(self.json)
     }
+}
+
+pub fn print_json(report: &impl serde::Serialize) -> Result<(), String> {
+    let text = serde_json::to_string_pretty(report).map_err(|e| e.to_string())?;
+    println!("{text}");
+    Ok(())
 }
 
 #[derive(Parser)]
@@ -57,6 +61,8 @@ enum Command {
     Bench(bench::Args),
     /// Time every render pass of every render method offscreen.
     RenderBench(render_bench::Args),
+    /// Time a scene switch: the first scene, a new simulation, a restart in place.
+    SwitchBench(switch_bench::Args),
 }
 
 fn main() {
@@ -66,6 +72,7 @@ fn main() {
         Command::Simulate(args) => simulate::run(args),
         Command::Bench(args) => bench::run(args),
         Command::RenderBench(args) => render_bench::run(args),
+        Command::SwitchBench(args) => switch_bench::run(args),
     };
     if let Err(message) = result {
         eprintln!("error: {message}");

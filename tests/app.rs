@@ -1,0 +1,226 @@
+//! The app in plain Rust on the native adapter: start-up from hostile links, settings and
+//! their effects, scene switches that build no pipelines, builder drags that never rebuild
+//! the simulation, and the substep budget.
+
+mod common;
+#[path = "common/offscreen.rs"]
+mod offscreen;
+
+use glam::Vec2;
+use tidepool::app::startup::{Device, Options};
+use tidepool::app::{max_particles, App, AppError, Edit};
+use tidepool::scene::edit::{Handle, List, NewItem};
+use tidepool::scene::preset;
+use tidepool::settings::Value;
+
+const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+const CSS: Vec2 = Vec2::new(320.0, 240.0);
+
+fn app(options: Options) -> App {
+    let ctx = common::gpu();
+    let device = Device {
+        adapter: ctx.adapter_name(),
+        software: true,
+        phone: false,
+        max_particles: max_particles(&ctx),
+    };
+    let mut app = App::new(ctx, FORMAT, device, &options, 1.0, CSS).unwrap();
+    app.resize(CSS, 1.0);
+    app
+}
+
+/// A share link to the pool with `json`'s fields in place of its own, hostile values intact.
+fn with_link(json: &str) -> Options {
+    let fields: serde_json::Value = serde_json::from_str(json).unwrap();
+    let mut base = serde_json::to_value(preset("pool").unwrap()).unwrap();
+    for (k, v) in fields.as_object().unwrap() {
+        base[k] = v.clone();
+    }
+    let packed = miniz_oxide::deflate::compress_to_vec(base.to_string().as_bytes(), 6);
+    use base64::Engine;
+    Options {
+        link: Some(format!(
+            "2.{}",
+            base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(packed)
+        )),
+        particles: Some(800.0),
+        ..Options::default()
+    }
+}
+
+/// Draws a frame offscreen at the app's drawing size and reads it back.
+fn draw(app: &mut App) -> Vec<[u8; 4]> {
+    let (w, h) = (CSS.x as u32, CSS.y as u32);
+    let (target, view) = offscreen::target(app.context(), (w, h), FORMAT);
+    app.draw(&view);
+    app.context().wait_idle();
+    offscreen::read_texture(app.context(), &target, 4)
+}
+
+#[test]
+fn links_with_values_at_or_past_a_range_end_open_with_a_notice() {
+    // (link fields, whether a value lies past a range end and is clamped with a notice)
+    for (json, clamped) in [
+        (r#"{"params":{"max_speed":0}}"#, true),
+        (r#"{"params":{"interaction_radius":0.004}}"#, true),
+        (r#"{"params":{"interaction_radius":0.005}}"#, false),
+        (
+            r#"{"params":{"max_speed":0.01,"cfl":0.05,"substeps":64}}"#,
+            false,
+        ),
+        (
+            r#"{"render":{"speed_range":0,"filter_radius":1e9,"absorption":-1}}"#,
+            true,
+        ),
+        (
+            r#"{"camera":{"target":[0,0,0],"yaw":0,"pitch":9,"distance":0}}"#,
+            true,
+        ),
+    ] {
+        let mut a = app(with_link(json));
+        a.settings().params.validate().unwrap();
+        for _ in 0..3 {
+            a.frame(16.0);
+        }
+        let pixels = draw(&mut a);
+        assert!(pixels.iter().any(|p| p[2] > 60), "{json}: nothing drawn");
+        assert_eq!(
+            !a.notices().is_empty(),
+            clamped,
+            "{json}: notices {:?}",
+            a.notices()
+        );
+    }
+}
+
+#[test]
+fn the_documented_range_ends_are_accepted_and_refusals_are_named() {
+    let mut a = app(Options::default());
+    a.set("max_speed", &Value::Number(0.01)).unwrap();
+    assert_eq!(a.settings().params.max_speed, 0.01);
+    a.set("interaction_radius", &Value::Number(0.005)).unwrap();
+    let e = a.set("max_speed", &Value::Number(0.0)).unwrap_err();
+    assert_eq!(e.js_name(), "SettingError");
+    assert!(e.to_string().contains("max_speed"), "{e}");
+    let e = a.set("nonsense", &Value::Number(1.0)).unwrap_err();
+    assert!(matches!(e, AppError::Setting(_)), "{e:?}");
+    assert_eq!(
+        a.settings().params.max_speed,
+        0.01,
+        "a refusal changes nothing"
+    );
+}
+
+#[test]
+fn a_scene_switch_builds_no_pipelines_and_reuses_buffers_that_fit() {
+    let mut a = app(Options {
+        scene: Some("dam-break".into()),
+        particles: Some(3000.0),
+        ..Options::default()
+    });
+    a.frame(0.0);
+    draw(&mut a);
+    // Both render methods, so every pipeline is built once.
+    a.set("render_mode", &Value::Text("particles".into()))
+        .unwrap();
+    draw(&mut a);
+    let built = a.context().built();
+    let allocations = a.simulation().allocations();
+    for scene in ["pool", "drop", "obstacle-course", "dam-break"] {
+        a.set("scene", &Value::Text(scene.into())).unwrap();
+        a.frame(16.0);
+        draw(&mut a);
+    }
+    assert_eq!(a.context().built(), built, "a scene switch built pipelines");
+    // Loading a scene that fits reuses the buffers.
+    let fits = a.simulation().allocations();
+    a.set("particles", &Value::Number(1000.0)).unwrap();
+    a.reset().unwrap();
+    assert_eq!(a.simulation().allocations(), fits);
+    assert!(fits - allocations <= 4);
+    assert_eq!(a.simulation().particle_count().div_ceil(100), 10);
+}
+
+#[test]
+fn dragging_builder_handles_moves_items_in_place_without_rebuilding() {
+    let mut a = app(Options {
+        scene: Some("pool".into()),
+        particles: Some(1500.0),
+        ..Options::default()
+    });
+    a.frame(0.0);
+    draw(&mut a);
+    let items = a.begin_edit().unwrap();
+    assert!(a.paused && a.editing());
+    assert_eq!(items.len(), 1);
+    a.edit(Edit::Add(NewItem::Rock)).unwrap();
+    a.edit(Edit::Add(NewItem::Nozzle)).unwrap();
+    draw(&mut a);
+    let built = a.context().built();
+    let allocations = a.simulation().allocations();
+    let count = a.simulation().particle_count();
+    for (list, handle) in [
+        (List::Obstacles, Handle::Move),
+        (List::Emitters, Handle::Lift),
+        (List::Fluid, Handle::Move),
+        (List::Fluid, Handle::Size),
+    ] {
+        for i in 1..=15 {
+            a.edit(Edit::Drag {
+                list,
+                index: 0,
+                handle,
+                delta: Vec2::new(2.0 * i as f32, -(i as f32)),
+            })
+            .unwrap();
+            draw(&mut a);
+        }
+        a.edit(Edit::EndDrag).unwrap();
+    }
+    assert_eq!(
+        a.simulation().allocations(),
+        allocations,
+        "a drag reallocated"
+    );
+    assert_eq!(a.context().built(), built, "a drag built pipelines");
+    let moved = a.scene();
+    assert_ne!(moved.obstacles, preset("pool").unwrap().obstacles);
+    // The simulation shows the edited scene: its obstacles and its refilled water.
+    assert_eq!(a.simulation().obstacles(), &moved.obstacles[..]);
+    // Refilled at the scene's budget: the lattice's rounding makes the count vary.
+    let n = a.simulation().particle_count();
+    assert!(
+        n > count / 3 && n <= a.simulation().capacity(),
+        "{count} → {n}"
+    );
+    // Four drags, four steps back.
+    for _ in 0..4 {
+        a.edit(Edit::Undo).unwrap();
+    }
+    assert_eq!(a.edit_state().unwrap().0.len(), 3);
+    a.end_edit(true);
+    assert!(!a.paused && !a.editing());
+    assert!(matches!(a.edit(Edit::Undo), Err(AppError::Refused(_))));
+}
+
+#[test]
+fn a_slow_device_runs_in_slow_motion_instead_of_falling_behind() {
+    let mut a = app(Options {
+        scene: Some("dam-break".into()),
+        particles: Some(2000.0),
+        ..Options::default()
+    });
+    let mut now = 0.0;
+    for _ in 0..10 {
+        now += 500.0;
+        a.frame(now);
+    }
+    let s = a.stats();
+    assert!(s.slowed && s.realtime < 0.2, "{s:?}");
+    assert!(
+        s.sim_time < 1.0,
+        "simulated {} s in 5 s of slow frames",
+        s.sim_time
+    );
+    assert_eq!(s.particles, a.simulation().particle_count());
+}

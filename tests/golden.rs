@@ -1,0 +1,189 @@
+//! Golden images: every render method draws fixed scenes offscreen on the native adapter
+//! (lavapipe on CI), and each image is compared with the reference committed under
+//! `tests/golden/`, so a change that alters the look fails here. The particles come from
+//! the CPU twin, which is deterministic, so only rendering can change the picture.
+//!
+//! Tolerance: a mean absolute error of at most [`MEAN_LEVELS`] (of 255, over every channel
+//! of every pixel), and at most [`OUTLIERS`] of the pixels off by more than [`MAX_LEVELS`]
+//! in any channel (rasterisation at a silhouette may flip single pixels between adapters).
+//! `TIDEPOOL_BLESS=1 cargo test --test golden` writes new references after a deliberate
+//! change; look at them before committing.
+
+mod common;
+#[path = "common/offscreen.rs"]
+mod offscreen;
+
+use glam::Vec4;
+use std::path::PathBuf;
+use tidepool::render::camera::OrbitCamera;
+use tidepool::render::method::RenderMode;
+use tidepool::render::{Frame, Renderer};
+use tidepool::scene::preset;
+use tidepool::sim::Simulation;
+
+const SIZE: (u32, u32) = (256, 192);
+const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+const MEAN_LEVELS: f64 = 0.5;
+const MAX_LEVELS: u8 = 16;
+const OUTLIERS: f64 = 0.001;
+
+/// A scene refilled with about `particles` particles, after `frames` frames of the CPU twin.
+struct Still {
+    scene: tidepool::scene::Scene,
+    spacing: f32,
+    /// Positions (id in w) and velocities as the renderer reads them.
+    pos: Vec<Vec4>,
+    vel: Vec<Vec4>,
+}
+
+fn still(name: &str, particles: u32, frames: u32) -> Still {
+    let mut scene = preset(name).unwrap();
+    scene.particles = Some(particles);
+    let setup = scene.setup().unwrap();
+    let mut sim = Simulation::cpu(&setup).unwrap();
+    for _ in 0..frames {
+        sim.step(1.0 / 60.0);
+    }
+    let state = common::read(&sim);
+    let pos = state
+        .particles
+        .iter()
+        .map(|p| p.position.extend(p.id as f32))
+        .collect();
+    let vel = state
+        .particles
+        .iter()
+        .map(|p| p.velocity.extend(0.0))
+        .collect();
+    Still {
+        scene,
+        spacing: setup.state.spacing,
+        pos,
+        vel,
+    }
+}
+
+fn buffer(ctx: &tidepool::gpu::GpuContext, data: &[Vec4]) -> wgpu::Buffer {
+    use wgpu::util::DeviceExt;
+    ctx.device
+        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("golden particles"),
+            contents: bytemuck::cast_slice(data),
+            usage: wgpu::BufferUsages::STORAGE,
+        })
+}
+
+fn golden(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/golden")
+        .join(format!("{name}.png"))
+}
+
+fn load_png(path: &PathBuf) -> Option<Vec<[u8; 4]>> {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).ok()?));
+    let mut reader = decoder.read_info().ok()?;
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).ok()?;
+    if (info.width, info.height) != SIZE || info.color_type != png::ColorType::Rgba {
+        return None;
+    }
+    Some(bytemuck::cast_slice(&buf[..info.buffer_size()]).to_vec())
+}
+
+/// (mean absolute error in levels, share of pixels off by more than MAX_LEVELS, worst)
+fn compare(a: &[[u8; 4]], b: &[[u8; 4]]) -> (f64, f64, u8) {
+    let (mut sum, mut outliers, mut worst) = (0u64, 0usize, 0u8);
+    for (p, q) in a.iter().zip(b) {
+        let d = (0..3).map(|c| p[c].abs_diff(q[c])).max().unwrap_or(0);
+        sum += (0..3).map(|c| u64::from(p[c].abs_diff(q[c]))).sum::<u64>();
+        outliers += usize::from(d > MAX_LEVELS);
+        worst = worst.max(d);
+    }
+    let n = a.len() as f64;
+    (sum as f64 / (3.0 * n), outliers as f64 / n, worst)
+}
+
+#[test]
+fn every_render_method_matches_its_golden_images() {
+    let ctx = common::gpu();
+    let bless = std::env::var_os("TIDEPOOL_BLESS").is_some();
+    // A splash mid-flight, and a starting layout with every kind of obstacle.
+    let stills = [
+        ("dam-break", still("dam-break", 3000, 20)),
+        ("obstacle-course", still("obstacle-course", 3000, 0)),
+    ];
+    let mut failures = Vec::new();
+    for (scene_name, s) in &stills {
+        let (scene, pos) = (&s.scene, &s.pos);
+        let (positions, velocities) = (buffer(&ctx, pos), buffer(&ctx, &s.vel));
+        let tank = scene.container.aabb();
+        let camera = OrbitCamera::framing(tank, SIZE.0 as f32 / SIZE.1 as f32);
+        for mode in RenderMode::all() {
+            let mut renderer = Renderer::new(&ctx, FORMAT);
+            renderer.style.mode = mode;
+            let image = offscreen::draw(
+                &ctx,
+                &mut renderer,
+                SIZE,
+                FORMAT,
+                &Frame {
+                    camera: &camera,
+                    container: tank,
+                    positions: &positions,
+                    velocities: &velocities,
+                    count: pos.len() as u32,
+                    particle_radius: 0.5 * s.spacing,
+                    obstacles: &scene.obstacles,
+                },
+            );
+            let name = format!("{scene_name}-{}", mode.name());
+            offscreen::save_png(&format!("golden-{name}.png"), SIZE, &image);
+            let path = golden(&name);
+            if bless {
+                std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+                offscreen::write_png(&path, SIZE, &image);
+                continue;
+            }
+            let Some(reference) = load_png(&path) else {
+                failures.push(format!(
+                    "{name}: no reference at {} (TIDEPOOL_BLESS=1 writes it)",
+                    path.display()
+                ));
+                continue;
+            };
+            let (mean, outliers, worst) = compare(&image, &reference);
+            println!(
+                "{name}: mean error {mean:.3} levels, {:.3}% of pixels over {MAX_LEVELS}, worst {worst}",
+                100.0 * outliers
+            );
+            if mean > MEAN_LEVELS || outliers > OUTLIERS {
+                failures.push(format!(
+                    "{name}: mean error {mean:.3} levels (at most {MEAN_LEVELS}), {:.3}% of \
+                     pixels over {MAX_LEVELS} levels (at most {:.1}%); the new image is \
+                     artifacts/golden-{name}.png",
+                    100.0 * outliers,
+                    100.0 * OUTLIERS
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn the_comparison_sees_a_changed_look() {
+    let a = vec![[40u8, 80, 160, 255]; 1000];
+    let mut b = a.clone();
+    assert_eq!(compare(&a, &b), (0.0, 0.0, 0));
+    // A slightly different water colour everywhere: over the mean tolerance.
+    for p in &mut b {
+        p[2] += 2;
+    }
+    assert!(compare(&a, &b).0 > MEAN_LEVELS);
+    // One changed pixel in a thousand is within it, two are not.
+    let mut c = a.clone();
+    c[0] = [255, 255, 255, 255];
+    assert!(compare(&a, &c).1 <= OUTLIERS);
+    c[1] = [255, 255, 255, 255];
+    assert!(compare(&a, &c).1 > OUTLIERS);
+}
