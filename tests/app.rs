@@ -29,6 +29,22 @@ fn app(options: Options) -> App {
     app
 }
 
+fn preset_options(scene: &str, particles: f64) -> Options {
+    Options {
+        scene: Some(scene.into()),
+        particles: Some(particles),
+        ..Options::default()
+    }
+}
+
+/// The app on a preset, one frame stepped and drawn.
+fn running(scene: &str, particles: f64) -> App {
+    let mut a = app(preset_options(scene, particles));
+    a.frame(0.0);
+    draw(&mut a);
+    a
+}
+
 /// A share link to the pool with `json`'s fields in place of its own, hostile values intact.
 fn with_link(json: &str) -> Options {
     let fields: serde_json::Value = serde_json::from_str(json).unwrap();
@@ -113,13 +129,7 @@ fn the_documented_range_ends_are_accepted_and_refusals_are_named() {
 
 #[test]
 fn a_scene_switch_builds_no_pipelines_and_reuses_buffers_that_fit() {
-    let mut a = app(Options {
-        scene: Some("dam-break".into()),
-        particles: Some(3000.0),
-        ..Options::default()
-    });
-    a.frame(0.0);
-    draw(&mut a);
+    let mut a = running("dam-break", 3000.0);
     // Both render methods, so every pipeline is built once.
     a.set("render_mode", &Value::Text("particles".into()))
         .unwrap();
@@ -143,13 +153,7 @@ fn a_scene_switch_builds_no_pipelines_and_reuses_buffers_that_fit() {
 
 #[test]
 fn dragging_builder_handles_moves_items_in_place_without_rebuilding() {
-    let mut a = app(Options {
-        scene: Some("pool".into()),
-        particles: Some(1500.0),
-        ..Options::default()
-    });
-    a.frame(0.0);
-    draw(&mut a);
+    let mut a = running("pool", 1500.0);
     let items = a.begin_edit().unwrap();
     assert!(a.paused && a.editing());
     assert_eq!(items.len(), 1);
@@ -198,6 +202,29 @@ fn dragging_builder_handles_moves_items_in_place_without_rebuilding() {
         a.edit(Edit::Undo).unwrap();
     }
     assert_eq!(a.edit_state().unwrap().0.len(), 3);
+    // The panel still works while the builder is open, and an edit keeps what it set.
+    a.set("viscosity", &Value::Number(7.0)).unwrap();
+    a.set("render_mode", &Value::Text("particles".into()))
+        .unwrap();
+    a.edit(Edit::Redo).unwrap();
+    assert_eq!(a.settings().params.viscosity, 7.0);
+    assert_eq!(a.simulation().params().viscosity, 7.0);
+    assert_eq!(a.settings().style.mode.name(), "particles");
+    // A scene loaded meanwhile is what the builder edits from then on.
+    a.load(tidepool::scene::share::check(&preset("drop").unwrap()))
+        .unwrap();
+    let names: Vec<_> = a
+        .edit_state()
+        .unwrap()
+        .0
+        .into_iter()
+        .map(|i| i.name)
+        .collect();
+    assert_eq!(names, ["Water box 1", "Water ball 1"]);
+    assert!(
+        !a.edit_state().unwrap().1,
+        "a fresh scene has nothing to undo"
+    );
     a.end_edit(true);
     assert!(!a.paused && !a.editing());
     assert!(matches!(a.edit(Edit::Undo), Err(AppError::Refused(_))));
@@ -205,11 +232,7 @@ fn dragging_builder_handles_moves_items_in_place_without_rebuilding() {
 
 #[test]
 fn a_slow_device_runs_in_slow_motion_instead_of_falling_behind() {
-    let mut a = app(Options {
-        scene: Some("dam-break".into()),
-        particles: Some(2000.0),
-        ..Options::default()
-    });
+    let mut a = app(preset_options("dam-break", 2000.0));
     let mut now = 0.0;
     for _ in 0..10 {
         now += 500.0;

@@ -15,7 +15,8 @@ pub use stats::Stats;
 
 use crate::gpu::GpuContext;
 use crate::render::camera::{from_ndc, to_ndc, OrbitCamera};
-use crate::render::{Frame, Renderer};
+use crate::render::settings::FluidStyle;
+use crate::render::{Frame, Renderer, Style};
 use crate::scene::edit::{drag_change, Builder, Handle, Item, List, NewItem};
 use crate::scene::{share, CameraSpec, Scene};
 use crate::settings::{Effect, Value};
@@ -384,6 +385,10 @@ impl App {
         self.tool = None;
         self.pick = None;
         self.timings = None;
+        // An open builder edits the scene now running; its history was of the one before.
+        if self.builder.is_some() {
+            self.builder = Some(Builder::new(self.scene()));
+        }
         Ok(())
     }
 
@@ -575,7 +580,13 @@ impl App {
                 Vec::new()
             }
         };
-        let scene = b.scene().clone();
+        // The builder owns the items; the tank, parameters and look follow the panel.
+        let edited = b.scene().clone();
+        let mut scene = self.scene();
+        scene.fluid = edited.fluid;
+        scene.fluid_spheres = edited.fluid_spheres;
+        scene.obstacles = edited.obstacles;
+        scene.emitters = edited.emitters;
         let keep = self.sim.capacity() as usize;
         self.show(scene, keep)?;
         Ok(changes)
@@ -600,6 +611,13 @@ impl App {
         self.settings = Settings {
             params: self.sim.params().clone(),
             tool: self.settings.tool,
+            style: Style {
+                fluid: FluidStyle {
+                    debug: self.settings.style.fluid.debug,
+                    ..settings.style.fluid
+                },
+                ..settings.style
+            },
             ..settings
         };
         self.limits.spacing = self.sim.spacing();

@@ -16,7 +16,7 @@ pub mod uniforms;
 use crate::gpu::{GpuContext, GpuTimer, PassTimings};
 use crate::sim::{Aabb, Obstacle};
 use camera::OrbitCamera;
-use method::{MethodFrame, RenderMethod, RenderMode, METHODS};
+use method::{MethodFrame, RenderMethod, METHODS};
 use scene_pass::{ScenePass, SceneTargets};
 use uniforms::ViewUniforms;
 
@@ -159,10 +159,5 @@ impl Renderer {
         {
             t.map();
         }
-    }
-
-    /// The render mode names, for choices.
-    pub fn modes() -> Vec<&'static str> {
-        RenderMode::names()
     }
 }

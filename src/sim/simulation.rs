@@ -232,10 +232,6 @@ impl Simulation {
         Ok(())
     }
 
-    pub fn moving_wall(&self) -> Option<MovingWall> {
-        self.world.wall.map(|(w, _)| w)
-    }
-
     /// Moves one tank wall back and forth from the current tank, or stops it (the tank
     /// returns to its rest shape).
     pub fn set_moving_wall(&mut self, wall: Option<MovingWall>) -> Result<(), SimError> {
@@ -244,13 +240,6 @@ impl Simulation {
             self.world.container = rest;
         }
         self.world.wall = wall.map(|w| (w, self.world.container));
-        Ok(())
-    }
-
-    /// Replaces the emitters; refused (nothing changed) if one is not valid.
-    pub fn set_emitters(&mut self, emitters: &[Emitter]) -> Result<(), SimError> {
-        check_emitters(emitters)?;
-        self.world.nozzles = Nozzles::new(emitters, self.world.spacing);
         Ok(())
     }
 
