@@ -29,16 +29,16 @@ fn app(options: Options) -> App {
     app
 }
 
-fn preset_options(scene: &str, particles: f64) -> Options {
+fn preset_options(scene: &str, particles: u32) -> Options {
     Options {
         scene: Some(scene.into()),
-        particles: Some(particles),
+        particles: Some(f64::from(particles)),
         ..Options::default()
     }
 }
 
 /// The app on a preset, one frame stepped and drawn.
-fn running(scene: &str, particles: f64) -> App {
+fn running(scene: &str, particles: u32) -> App {
     let mut a = app(preset_options(scene, particles));
     a.frame(0.0);
     draw(&mut a);
@@ -129,7 +129,7 @@ fn the_documented_range_ends_are_accepted_and_refusals_are_named() {
 
 #[test]
 fn a_scene_switch_builds_no_pipelines_and_reuses_buffers_that_fit() {
-    let mut a = running("dam-break", 3000.0);
+    let mut a = running("dam-break", 3000);
     // Both render methods, so every pipeline is built once.
     a.set("render_mode", &Value::Text("particles".into()))
         .unwrap();
@@ -142,18 +142,20 @@ fn a_scene_switch_builds_no_pipelines_and_reuses_buffers_that_fit() {
         draw(&mut a);
     }
     assert_eq!(a.context().built(), built, "a scene switch built pipelines");
-    // Loading a scene that fits reuses the buffers.
+    // A scene that fits reuses the buffers; one far smaller returns them.
     let fits = a.simulation().allocations();
-    a.set("particles", &Value::Number(1000.0)).unwrap();
-    a.reset().unwrap();
+    a.set("particles", &Value::Number(2000.0)).unwrap();
     assert_eq!(a.simulation().allocations(), fits);
+    a.set("particles", &Value::Number(500.0)).unwrap();
+    assert_eq!(a.simulation().allocations(), fits + 1);
+    assert!(a.simulation().capacity() < 1000);
     assert!(fits - allocations <= 4);
-    assert_eq!(a.simulation().particle_count().div_ceil(100), 10);
+    assert_eq!(a.context().built(), built);
 }
 
 #[test]
 fn dragging_builder_handles_moves_items_in_place_without_rebuilding() {
-    let mut a = running("pool", 1500.0);
+    let mut a = running("pool", 1500);
     let items = a.begin_edit().unwrap();
     assert!(a.paused && a.editing());
     assert_eq!(items.len(), 1);
@@ -210,6 +212,11 @@ fn dragging_builder_handles_moves_items_in_place_without_rebuilding() {
     assert_eq!(a.settings().params.viscosity, 7.0);
     assert_eq!(a.simulation().params().viscosity, 7.0);
     assert_eq!(a.settings().style.mode.name(), "particles");
+    // An edit the simulation refuses (no water left) leaves the builder as it was.
+    let before = a.edit_state().unwrap().0;
+    let e = a.edit(Edit::Delete(List::Fluid, 0)).unwrap_err();
+    assert!(e.to_string().contains("no fluid"), "{e}");
+    assert_eq!(a.edit_state().unwrap().0, before);
     // A scene loaded meanwhile is what the builder edits from then on.
     a.load(tidepool::scene::share::check(&preset("drop").unwrap()))
         .unwrap();
@@ -231,19 +238,38 @@ fn dragging_builder_handles_moves_items_in_place_without_rebuilding() {
 }
 
 #[test]
-fn a_slow_device_runs_in_slow_motion_instead_of_falling_behind() {
-    let mut a = app(preset_options("dam-break", 2000.0));
+fn a_slow_device_runs_in_slow_motion_and_a_fast_one_in_real_time() {
+    let mut a = app(preset_options("dam-break", 2000));
+    let max_dt = f64::from(a.simulation().params().max_dt());
+    let substeps = f64::from(a.simulation().params().substeps);
+    // Half-second frames: the budget falls to the fewest substeps, so a frame simulates
+    // only that many steps, far less than the 1/30 s a frame may catch up on at most.
     let mut now = 0.0;
-    for _ in 0..10 {
+    for _ in 0..20 {
         now += 500.0;
         a.frame(now);
     }
     let s = a.stats();
-    assert!(s.slowed && s.realtime < 0.2, "{s:?}");
+    assert!(s.slowed, "{s:?}");
     assert!(
-        s.sim_time < 1.0,
-        "simulated {} s in 5 s of slow frames",
-        s.sim_time
+        (s.realtime - substeps * max_dt / 0.5).abs() < 1e-3,
+        "realtime {} for {substeps} substeps of {max_dt} s per 0.5 s frame",
+        s.realtime
     );
+    // 60 Hz frames: the budget grows until a frame simulates all of its 1/60 s.
+    for _ in 0..60 {
+        now += 1000.0 / 60.0;
+        a.frame(now);
+    }
+    let s = a.stats();
+    assert!(!s.slowed && (s.realtime - 1.0).abs() < 1e-3, "{s:?}");
+    // At half speed, real time is half speed: not "slowed".
+    a.set("time_scale", &Value::Number(0.5)).unwrap();
+    for _ in 0..10 {
+        now += 1000.0 / 60.0;
+        a.frame(now);
+    }
+    let s = a.stats();
+    assert!(!s.slowed && (s.realtime - 0.5).abs() < 1e-3, "{s:?}");
     assert_eq!(s.particles, a.simulation().particle_count());
 }

@@ -4,8 +4,9 @@
 //! the CPU twin, which is deterministic, so only rendering can change the picture.
 //!
 //! Tolerance: a mean absolute error of at most [`MEAN_LEVELS`] (of 255, over every channel
-//! of every pixel), and at most [`OUTLIERS`] of the pixels off by more than [`MAX_LEVELS`]
-//! in any channel (rasterisation at a silhouette may flip single pixels between adapters).
+//! of every pixel); no pixel off by more than [`WORST_LEVELS`] in any channel; and at most
+//! [`OUTLIERS`] of the pixels off by more than [`MAX_LEVELS`] (rasterisation at a silhouette
+//! may flip single pixels between adapters).
 //! `TIDEPOOL_BLESS=1 cargo test --test golden` writes new references after a deliberate
 //! change; look at them before committing.
 
@@ -26,6 +27,7 @@ const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 const MEAN_LEVELS: f64 = 0.5;
 const MAX_LEVELS: u8 = 16;
 const OUTLIERS: f64 = 0.001;
+const WORST_LEVELS: u8 = 64;
 
 /// A scene refilled with about `particles` particles, after `frames` frames of the CPU twin.
 struct Still {
@@ -156,11 +158,11 @@ fn every_render_method_matches_its_golden_images() {
                 "{name}: mean error {mean:.3} levels, {:.3}% of pixels over {MAX_LEVELS}, worst {worst}",
                 100.0 * outliers
             );
-            if mean > MEAN_LEVELS || outliers > OUTLIERS {
+            if mean > MEAN_LEVELS || outliers > OUTLIERS || worst > WORST_LEVELS {
                 failures.push(format!(
                     "{name}: mean error {mean:.3} levels (at most {MEAN_LEVELS}), {:.3}% of \
-                     pixels over {MAX_LEVELS} levels (at most {:.1}%); the new image is \
-                     artifacts/golden-{name}.png",
+                     pixels over {MAX_LEVELS} levels (at most {:.1}%), worst {worst} (at most \
+                     {WORST_LEVELS}); the new image is artifacts/golden-{name}.png",
                     100.0 * outliers,
                     100.0 * OUTLIERS
                 ));
@@ -180,10 +182,14 @@ fn the_comparison_sees_a_changed_look() {
         p[2] += 2;
     }
     assert!(compare(&a, &b).0 > MEAN_LEVELS);
-    // One changed pixel in a thousand is within it, two are not.
+    // One pixel in a thousand a little off is within it, two are not; one far off is not.
     let mut c = a.clone();
-    c[0] = [255, 255, 255, 255];
-    assert!(compare(&a, &c).1 <= OUTLIERS);
-    c[1] = [255, 255, 255, 255];
+    c[0] = [80, 120, 200, 255];
+    let (_, outliers, worst) = compare(&a, &c);
+    assert!(outliers <= OUTLIERS && worst <= WORST_LEVELS);
+    c[1] = [80, 120, 200, 255];
     assert!(compare(&a, &c).1 > OUTLIERS);
+    let mut d = a.clone();
+    d[0] = [255, 255, 255, 255];
+    assert!(compare(&a, &d).2 > WORST_LEVELS);
 }

@@ -524,3 +524,24 @@ proptest! {
         prop_assert!(within_limits(&d.scene), "{what} = {value}: {:?}", d.scene);
     }
 }
+
+#[test]
+fn a_nozzle_direction_at_the_edge_of_zero_decodes_within_limits() {
+    for d in [1e-6f32, 1.1e-6, 0.9e-6, 0.0] {
+        let mut s = every_field();
+        s.emitters[0].direction = [d, 0.0, 0.0];
+        let back = decode(&encode(&s));
+        assert!(
+            within_limits(&back.scene),
+            "direction {d}: {:?}",
+            back.scene.emitters
+        );
+        let kept = back.scene.emitters[0].direction == [d, 0.0, 0.0];
+        assert_eq!(
+            kept,
+            back.changes.is_empty(),
+            "direction {d}: {:?}",
+            back.changes
+        );
+    }
+}

@@ -62,7 +62,8 @@ function message(text, isError) {
   el.classList.toggle('tp-error', Boolean(isError));
 }
 
-function buildPanel(sim) {
+// The panel, built from paramSpecs(); `changed` runs after every setting it applies.
+function buildPanel(sim, changed) {
   const form = $('tp-controls');
   form.replaceChildren();
   form.addEventListener('submit', (e) => e.preventDefault());
@@ -160,6 +161,7 @@ function buildPanel(sim) {
       message(e.message, true);
     }
     refresh();
+    changed();
   }
 
   refresh();
@@ -440,11 +442,6 @@ function wireBuilder(sim, refresh) {
   }
 
   function setEditing(on, play = false) {
-    toggle.setAttribute('aria-pressed', String(on));
-    toggle.textContent = on ? 'Leave the builder' : 'Edit scene';
-    panel.hidden = !on;
-    overlay.hidden = !on;
-    document.documentElement.dataset.editing = String(on);
     if (on) {
       try {
         state = sim.beginEdit();
@@ -452,12 +449,19 @@ function wireBuilder(sim, refresh) {
         message(e.message, true);
         return;
       }
-      editing = true;
+    } else {
+      sim.endEdit(play);
+    }
+    editing = on;
+    toggle.setAttribute('aria-pressed', String(on));
+    toggle.textContent = on ? 'Leave the builder' : 'Edit scene';
+    panel.hidden = !on;
+    overlay.hidden = !on;
+    document.documentElement.dataset.editing = String(on);
+    if (on) {
       render();
       frame = requestAnimationFrame(follow);
     } else {
-      editing = false;
-      sim.endEdit(play);
       cancelAnimationFrame(frame);
       overlay.replaceChildren();
     }
@@ -475,6 +479,13 @@ function wireBuilder(sim, refresh) {
     e.preventDefault();
     run(() => (e.shiftKey ? sim.redo() : sim.undo()));
   });
+  return {
+    sync() {
+      if (!editing) return;
+      state = sim.editState();
+      render();
+    },
+  };
 }
 
 // Embed mode: canvas only, a play/pause button and an "open full" link; the simulation
@@ -544,9 +555,11 @@ async function start(bindings) {
   if (embedded) {
     wireEmbed(sim);
   } else {
-    const refresh = buildPanel(sim);
-    wirePanel(sim, refresh);
-    wireBuilder(sim, refresh);
+    // A scene loaded or rebuilt while the builder is open is what it edits from then on.
+    let builder = null;
+    const refreshPanel = buildPanel(sim, () => builder.sync());
+    builder = wireBuilder(sim, refreshPanel);
+    wirePanel(sim, () => { refreshPanel(); builder.sync(); });
   }
   showNotices(sim.notices());
   document.documentElement.dataset.state = 'running';

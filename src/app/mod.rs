@@ -20,7 +20,7 @@ use crate::render::{Frame, Renderer, Style};
 use crate::scene::edit::{drag_change, Builder, Handle, Item, List, NewItem};
 use crate::scene::{share, CameraSpec, Scene};
 use crate::settings::{Effect, Value};
-use crate::sim::{Aabb, PendingPick, Pointer, Simulation, MAX_PARTICLES};
+use crate::sim::{Aabb, PendingPick, Pointer, Simulation};
 use budget::SubstepBudget;
 use glam::{Vec2, Vec3};
 use input::{Action, Gestures};
@@ -106,12 +106,9 @@ fn camera_from(c: CameraSpec, tank: Aabb, aspect: f32) -> OrbitCamera {
     }
 }
 
-/// Most particles one buffer binding of this device holds (the bitonic sort's pairs, up to
-/// 16 B each, are the largest).
+/// Most particles a simulation on this device holds.
 pub fn max_particles(ctx: &GpuContext) -> u32 {
-    (ctx.device.limits().max_storage_buffer_binding_size / 32)
-        .min(MAX_PARTICLES as u64)
-        .min(u64::from(u32::MAX)) as u32
+    crate::sim::gpu::max_particles(&ctx.device.limits()).min(u32::MAX as usize) as u32
 }
 
 impl App {
@@ -130,7 +127,7 @@ impl App {
         let start = startup::plan(options, &device);
         let mut notices = start.notices;
         let render_scale = settings::default_render_scale(pixel_ratio);
-        let camera_spec = start.scene.camera;
+        let mut camera_spec = start.scene.camera;
         let spacing = start.scene.spacing;
         let mut settings = Settings::from_scene(start.scene, start.particles, render_scale);
         let sim = match Self::build(&ctx, &settings, spacing) {
@@ -140,6 +137,7 @@ impl App {
                     "The scene could not be built ({e}); showing the dam break."
                 ));
                 settings = Settings::from_scene(share::fallback(), start.particles, render_scale);
+                camera_spec = None;
                 Self::build(&ctx, &settings, share::fallback().spacing)?
             }
         };
@@ -385,11 +383,15 @@ impl App {
         self.tool = None;
         self.pick = None;
         self.timings = None;
-        // An open builder edits the scene now running; its history was of the one before.
+        Ok(())
+    }
+
+    /// An open builder edits a newly loaded scene from then on; its history was of the one
+    /// before.
+    fn rebase_builder(&mut self) {
         if self.builder.is_some() {
             self.builder = Some(Builder::new(self.scene()));
         }
-        Ok(())
     }
 
     /// Starts the named preset afresh, with its own tank and parameters.
@@ -403,6 +405,7 @@ impl App {
         self.settings.params = fresh.params;
         self.settings.layout = fresh.layout;
         self.rebuild(spacing)?;
+        self.rebase_builder();
         self.reset_view();
         Ok(())
     }
@@ -483,7 +486,10 @@ impl App {
         let before = self.settings.clone();
         let mut camera = scene.camera;
         let spacing = scene.spacing;
-        self.settings = Settings::from_scene(scene, particles, self.settings.render_scale);
+        self.settings = Settings {
+            tool: before.tool,
+            ..Settings::from_scene(scene, particles, before.render_scale)
+        };
         if let Err(e) = self.rebuild(spacing) {
             changes.push(format!(
                 "The scene could not be built ({e}); showing the dam break."
@@ -491,12 +497,16 @@ impl App {
             let fallback = share::fallback();
             camera = None;
             let spacing = fallback.spacing;
-            self.settings = Settings::from_scene(fallback, particles, self.settings.render_scale);
+            self.settings = Settings {
+                tool: before.tool,
+                ..Settings::from_scene(fallback, particles, before.render_scale)
+            };
             if let Err(e) = self.rebuild(spacing) {
                 self.settings = before;
                 return Err(e);
             }
         }
+        self.rebase_builder();
         match camera {
             Some(c) => {
                 self.camera = camera_from(c, self.sim.container(), self.aspect());
@@ -511,9 +521,13 @@ impl App {
     /// items.
     pub fn begin_edit(&mut self) -> Result<Vec<Item>, AppError> {
         let builder = Builder::new(self.scene());
+        // The scene's budget bounds a refill; the count can sit below it and grow to it.
+        let most = self.sim.particle_count().max(self.settings.particles);
+        self.show(
+            builder.scene().clone(),
+            (f64::from(most) * EDIT_HEADROOM) as usize,
+        )?;
         self.paused = true;
-        let headroom = (f64::from(self.sim.particle_count()) * EDIT_HEADROOM) as usize;
-        self.show(builder.scene().clone(), headroom)?;
         let items = builder.items();
         self.builder = Some(builder);
         Ok(items)
@@ -535,10 +549,14 @@ impl App {
     pub fn edit(&mut self, edit: Edit) -> Result<Vec<String>, AppError> {
         let aspect_viewport = self.viewport;
         let camera = self.camera;
+        let now = self.scene();
         let b = self
             .builder
             .as_mut()
             .ok_or_else(|| AppError::Refused("the scene builder is not open".into()))?;
+        // New items go in the tank as the panel has it now.
+        b.follow(&now);
+        let before = b.clone();
         let refused = |e: crate::scene::edit::EditError| AppError::Refused(e.to_string());
         let changes = match edit {
             Edit::Add(kind) => b.add(kind),
@@ -580,15 +598,22 @@ impl App {
                 Vec::new()
             }
         };
+        if b.scene() == before.scene() {
+            return Ok(changes);
+        }
         // The builder owns the items; the tank, parameters and look follow the panel.
         let edited = b.scene().clone();
-        let mut scene = self.scene();
+        let mut scene = now;
         scene.fluid = edited.fluid;
         scene.fluid_spheres = edited.fluid_spheres;
         scene.obstacles = edited.obstacles;
         scene.emitters = edited.emitters;
         let keep = self.sim.capacity() as usize;
-        self.show(scene, keep)?;
+        if let Err(e) = self.show(scene, keep) {
+            // The simulation still shows the scene before: so must the builder.
+            self.builder = Some(before);
+            return Err(e);
+        }
         Ok(changes)
     }
 
@@ -650,7 +675,7 @@ impl App {
             sim_time: self.sim.time(),
             substeps: plan.substeps,
             dt: plan.dt,
-            slowed: plan.slowed || self.realtime < 0.95,
+            slowed: plan.slowed || self.realtime < 0.95 * f64::from(self.sim.params().time_scale),
             realtime: self.realtime,
             paused: self.paused,
             interacting: self.gestures.interacting(),

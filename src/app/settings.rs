@@ -3,12 +3,14 @@
 //! the scene's, tank's, view's and tool's here), listed in panel order; and [`Settings`],
 //! the app's values of all of them.
 
+use super::startup::PARTICLES_DESKTOP;
 use crate::render::Style;
+use crate::scene::limits::{EXTENT, MIN_BOX, PARTICLES};
 use crate::scene::{preset, RenderSpec, Scene, PRESETS};
 use crate::settings::{
     choice, named, number, shortest, Effect, Kind, Range, Setting, SettingError, Value,
 };
-use crate::sim::{Params, H_OVER_SPACING, MAX_PARTICLES};
+use crate::sim::{smoothing_range, Params};
 use glam::Vec3;
 use serde::Serialize;
 
@@ -21,15 +23,16 @@ named! {
 }
 
 /// Fewest particles a scene may be rebuilt with.
-pub const MIN_PARTICLES: u32 = 100;
+pub const MIN_PARTICLES: u32 = PARTICLES.min as u32;
 /// Device pixels per CSS pixel the default render scale allows: a DPR-3 phone renders at
 /// 1.5, a quarter of its native pixel count.
 pub const DEFAULT_MAX_PIXEL_RATIO: f64 = 1.5;
 
-/// One edge of the tank, m: the slider reaches `slider_max`.
+/// One edge of the tank, m, as long as a scene may make it; the slider reaches `slider_max`.
 const fn tank(name: &'static str, label: &'static str, default: f64, slider_max: f64) -> Setting {
-    number(name, label, "Scene", "m", default, (0.1, 5.0))
-        .slider(0.1, slider_max)
+    let longest = EXTENT.max - EXTENT.min;
+    number(name, label, "Scene", "m", default, (MIN_BOX, longest))
+        .slider(MIN_BOX, slider_max)
         .step(0.01)
         .effect(Effect::Container)
         .default_note("the scene's")
@@ -51,8 +54,8 @@ pub const APP_SETTINGS: [Setting; 7] = [
         "Particles",
         "Scene",
         "",
-        40_000.0,
-        (MIN_PARTICLES as f64, MAX_PARTICLES as f64),
+        PARTICLES_DESKTOP as f64,
+        (PARTICLES.min, PARTICLES.max),
     )
     .slider(500.0, 60_000.0)
     .step(100.0)
@@ -97,7 +100,7 @@ pub fn find(name: &str) -> Option<&'static Setting> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Limits {
     /// Particle spacing of the running scene, m: the smoothing radius must stay within
-    /// [`H_OVER_SPACING`] of it.
+    /// [`crate::sim::H_OVER_SPACING`] of it.
     pub spacing: f32,
     /// Most particles this device's buffers hold.
     pub max_particles: u32,
@@ -111,12 +114,8 @@ impl Limits {
         Some(match s.name {
             "particles" => Range::new(valid.min, valid.max.min(f64::from(self.max_particles))),
             "smoothing_radius" => {
-                let sp = f64::from(self.spacing);
-                let (lo, hi) = H_OVER_SPACING;
-                Range::new(
-                    (sp * f64::from(lo)).max(valid.min),
-                    (sp * f64::from(hi)).min(valid.max),
-                )
+                let (min, max) = smoothing_range(self.spacing);
+                Range::new(shortest(min).max(valid.min), shortest(max).min(valid.max))
             }
             _ => valid,
         })
@@ -503,7 +502,7 @@ mod tests {
                 Value::Number(1e9),
                 "outside the valid range 100..=100000",
             ),
-            ("container_x", Value::Number(1e30), "0.1..=5 m"),
+            ("container_x", Value::Number(1e30), "0.1..=200 m"),
             // 4.5× the spacing: beyond what the solver accepts.
             (
                 "smoothing_radius",
@@ -538,6 +537,23 @@ mod tests {
         assert!((params.smoothing_radius / state.spacing - 3.0).abs() < 1e-4);
         assert!((state.container.size().y - 1.0).abs() < 1e-6);
         assert!(Settings::for_preset("nowhere", 10, 1.0).is_none());
+    }
+
+    #[test]
+    fn notes_and_help_name_the_numbers_the_code_uses() {
+        use super::super::startup::{PARTICLES_PHONE, PARTICLES_SOFTWARE};
+        let note = find("particles").unwrap().default_note;
+        for n in [PARTICLES_DESKTOP, PARTICLES_PHONE, PARTICLES_SOFTWARE] {
+            let grouped = format!("{} {:03}", n / 1000, n % 1000);
+            assert!(note.contains(&grouped), "{note} lacks {grouped}");
+        }
+        assert!(find("render_scale")
+            .unwrap()
+            .default_note
+            .contains(&DEFAULT_MAX_PIXEL_RATIO.to_string()));
+        let (lo, hi) = crate::sim::H_OVER_SPACING;
+        let help = find("smoothing_radius").unwrap().help;
+        assert!(help.contains(&format!("{lo}–{hi}×")), "{help}");
     }
 
     #[test]

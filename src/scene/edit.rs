@@ -113,6 +113,16 @@ impl Builder {
         &self.scene
     }
 
+    /// Takes everything but the items (the tank, parameters, look, camera) from `scene`,
+    /// outside history: what the builder owns is its items.
+    pub fn follow(&mut self, scene: &Scene) {
+        let mine = std::mem::replace(&mut self.scene, scene.clone());
+        self.scene.fluid = mine.fluid;
+        self.scene.fluid_spheres = mine.fluid_spheres;
+        self.scene.obstacles = mine.obstacles;
+        self.scene.emitters = mine.emitters;
+    }
+
     pub fn can_undo(&self) -> bool {
         !self.undo.is_empty()
     }

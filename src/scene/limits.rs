@@ -10,9 +10,9 @@ pub const EXTENT: Range = Range::new(-100.0, 100.0);
 pub const SPACING: Range = Range::new(1e-3, 1.0);
 /// Radius of a fluid ball or a spherical obstacle, m.
 pub const RADIUS: Range = Range::new(0.005, 100.0);
-/// Particle counts and budgets a scene may ask for; the app lowers it to what the device
-/// holds.
-pub const PARTICLES: Range = Range::new(1.0, 2_000_000.0);
+/// Particle counts and budgets a scene or the panel may ask for; the app lowers it to what
+/// the device holds.
+pub const PARTICLES: Range = Range::new(100.0, 2_000_000.0);
 /// The camera's pitch, radians: short of straight up or down, where yaw loses its meaning.
 pub const CAMERA_PITCH: Range = Range::new(
     -crate::render::camera::MAX_PITCH as f64,
@@ -21,7 +21,7 @@ pub const CAMERA_PITCH: Range = Range::new(
 /// The camera's distance from its target, m.
 pub const CAMERA_DISTANCE: Range = Range::new(0.01, 1000.0);
 /// How much larger than its min corner a box's max corner is made when it is not, m.
-pub const MIN_BOX: f32 = 0.1;
+pub const MIN_BOX: f64 = 0.1;
 
 /// Most fluid boxes, and separately fluid balls, a scene may hold.
 pub const MAX_BODIES: usize = 32;

@@ -12,13 +12,15 @@ use super::limits::{
     CAMERA_DISTANCE, CAMERA_PITCH, EXTENT, MAX_BODIES, MAX_NAME_CHARS, MIN_BOX, PARTICLES, RADIUS,
     SPACING,
 };
-use super::spec::{BoxSpec, CameraSpec, RenderSpec, Scene, SphereSpec, SCENE_VERSION};
+use super::spec::{
+    BoxSpec, CameraSpec, RenderSpec, Scene, SphereSpec, DEFAULT_BUDGET, SCENE_VERSION,
+};
 use crate::render::settings::{parse_colour, ThicknessResolution};
 use crate::render::Style;
-use crate::settings::{shorten as shown, Range, Setting, Value as SettingValue};
+use crate::settings::{shorten as shown, Number, Range, Setting, Value as SettingValue};
 use crate::sim::constants::MAX_OBSTACLES;
 use crate::sim::emitter::{Emitter, MAX_EMITTERS};
-use crate::sim::{MovingWall, Obstacle, Params, H_OVER_SPACING};
+use crate::sim::{smoothing_range, MovingWall, Obstacle, Params, H_OVER_SPACING};
 use base64::Engine;
 use glam::Vec3;
 use serde_json::Value;
@@ -29,9 +31,6 @@ pub const MAX_LINK_CHARS: usize = 16 * 1024;
 pub const MAX_INFLATED: usize = 64 * 1024;
 /// Largest scene file the importer reads.
 pub const MAX_FILE_BYTES: usize = 4 * 1024 * 1024;
-/// The budget given to a scene whose lattice would need more particles than
-/// [`PARTICLES`] allows.
-pub const FALLBACK_PARTICLES: u32 = 20_000;
 
 const B64: base64::engine::GeneralPurpose = base64::engine::general_purpose::URL_SAFE_NO_PAD;
 
@@ -359,14 +358,15 @@ fn clamp_box(b: BoxSpec, what: &str, ch: &mut dyn FnMut(String)) -> BoxSpec {
     let top = EXTENT.max as f32;
     for a in 0..3 {
         if max[a] <= min[a] {
-            if min[a] + MIN_BOX <= top {
-                max[a] = min[a] + MIN_BOX;
+            let step = MIN_BOX as f32;
+            if min[a] + step <= top {
+                max[a] = min[a] + step;
             } else {
-                min[a] = top - MIN_BOX;
+                min[a] = top - step;
                 max[a] = top;
             }
             ch(format!(
-                "{}'s max corner did not exceed its min corner; made it 0.1 m larger.",
+                "{}'s max corner did not exceed its min corner; made it {MIN_BOX} m larger.",
                 capitalise(what)
             ));
         }
@@ -420,7 +420,7 @@ fn clamp_obstacle(o: Obstacle, ch: &mut dyn FnMut(String)) -> Option<Obstacle> {
 
 fn clamp_emitter(e: Emitter, ch: &mut dyn FnMut(String)) -> Option<Emitter> {
     let mut direction = e.direction;
-    if !direction.iter().all(|x| x.is_finite()) || Vec3::from(direction).length() < 1e-6 {
+    if !Emitter::points(direction) {
         ch("An emitter had no direction; it points up.".into());
         direction = [0.0, 1.0, 0.0];
     }
@@ -479,17 +479,17 @@ fn clamp_wall(w: MovingWall, ch: &mut dyn FnMut(String)) -> Option<MovingWall> {
 }
 
 /// `x` clamped to a number setting's valid range, as the setting stores it.
-fn clamp_setting(x: f64, s: &Setting, ch: &mut dyn FnMut(String)) -> SettingValue {
-    let n = s.numeric().expect("a number setting");
+fn clamp_setting(x: f64, s: &Setting, n: &Number, ch: &mut dyn FnMut(String)) -> SettingValue {
     let c = n.clamp(x, n.valid);
     if !(x.is_finite() && n.store(x) == c) {
+        let shown = crate::settings::shortest(c as f32);
         let u = if s.unit.is_empty() {
             String::new()
         } else {
             format!(" {}", s.unit)
         };
         ch(format!(
-            "The {} {x}{u} is outside {}..{}{u}; using {c}{u}.",
+            "The {} {x}{u} is outside {}..{}{u}; using {shown}{u}.",
             s.name, n.valid.min, n.valid.max
         ));
     }
@@ -513,18 +513,19 @@ fn params(v: Value, ch: &mut dyn FnMut(String)) -> Params {
             ("gravity", _) => match serde_json::from_value::<[f64; 3]>(v) {
                 Ok(g) => {
                     for (axis, x) in ["gravity_x", "gravity_y", "gravity_z"].into_iter().zip(g) {
-                        let s = setting(axis).expect("gravity has three settings");
-                        let value = clamp_setting(x, s, ch);
-                        put(&mut p, axis, value, ch);
+                        if let Some((s, n)) = setting(axis).and_then(|s| Some((s, s.numeric()?))) {
+                            let value = clamp_setting(x, s, n, ch);
+                            put(&mut p, axis, value, ch);
+                        }
                     }
                 }
                 Err(_) => ch("Ignored gravity: it is not three numbers.".into()),
             },
             (name, Some(s)) => match (&v, s.numeric()) {
                 (Value::String(t), None) => put(&mut p, name, SettingValue::Text(t.clone()), ch),
-                (v, Some(_)) => match v.as_f64() {
+                (v, Some(n)) => match v.as_f64() {
                     Some(x) => {
-                        let value = clamp_setting(x, s, ch);
+                        let value = clamp_setting(x, s, n, ch);
                         put(&mut p, name, value, ch)
                     }
                     None => ch(format!("Ignored {name}: it is not a number.")),
@@ -581,10 +582,10 @@ fn render(v: Value, ch: &mut dyn FnMut(String)) -> RenderSpec {
         return RenderSpec::default();
     };
     for (k, v) in map {
-        let Some(name) = RenderSpec::FIELDS
+        let Some((name, s)) = RenderSpec::FIELDS
             .iter()
             .find(|(field, _)| *field == k)
-            .map(|(_, name)| *name)
+            .and_then(|(_, name)| Some((*name, setting(name)?)))
         else {
             ch(format!(
                 "Ignored the render setting \"{}\": this version does not know it.",
@@ -592,15 +593,20 @@ fn render(v: Value, ch: &mut dyn FnMut(String)) -> RenderSpec {
             ));
             continue;
         };
-        let s = setting(name).expect("every render field is a setting");
         let value = match (name, &v, s.numeric()) {
             // Files store the thickness resolution as its scale.
             ("thickness_resolution", v, _) => match v.as_f64() {
                 Some(x) => {
                     let r = ThicknessResolution::nearest(x);
                     if f64::from(r.scale()) != x {
+                        let scales: Vec<String> = ThicknessResolution::ALL
+                            .iter()
+                            .map(|t| t.scale().to_string())
+                            .collect();
+                        let scales: Vec<&str> = scales.iter().map(String::as_str).collect();
                         ch(format!(
-                            "The thickness resolution {x} is not 0.25, 0.5 or 1; using {}.",
+                            "The thickness resolution {x} is not {}; using {}.",
+                            crate::settings::either(&scales),
                             r.scale()
                         ));
                     }
@@ -611,8 +617,8 @@ fn render(v: Value, ch: &mut dyn FnMut(String)) -> RenderSpec {
                     continue;
                 }
             },
-            (_, v, Some(_)) => match v.as_f64() {
-                Some(x) => clamp_setting(x, s, ch),
+            (_, v, Some(n)) => match v.as_f64() {
+                Some(x) => clamp_setting(x, s, n, ch),
                 None => {
                     ch(format!("Ignored {k}: it is not a number."));
                     continue;
@@ -637,14 +643,8 @@ fn fit_budget(scene: &mut Scene, changes: &mut Vec<String>) {
     let (lo, hi) = H_OVER_SPACING;
     let ratio = scene.params.smoothing_radius / scene.spacing;
     if !(lo..=hi).contains(&ratio) {
-        let mut fixed = ratio.clamp(lo, hi) * scene.spacing;
-        // The product may round a hair outside the ratio the solver checks.
-        while fixed / scene.spacing < lo {
-            fixed = fixed.next_up();
-        }
-        while fixed / scene.spacing > hi {
-            fixed = fixed.next_down();
-        }
+        let (min, max) = smoothing_range(scene.spacing);
+        let fixed = scene.params.smoothing_radius.clamp(min, max);
         changes.push(format!(
             "The smoothing radius {} m was {ratio:.2}× the particle spacing (allowed {lo}–{hi}×); using {fixed} m.",
             scene.params.smoothing_radius
@@ -655,9 +655,9 @@ fn fit_budget(scene: &mut Scene, changes: &mut Vec<String>) {
         let volume = lattice_estimate(scene);
         if volume > PARTICLES.max {
             changes.push(format!(
-                "The fluid would need about {volume:.0} particles at this spacing; using a budget of {FALLBACK_PARTICLES}."
+                "The fluid would need about {volume:.0} particles at this spacing; using a budget of {DEFAULT_BUDGET}."
             ));
-            scene.particles = Some(FALLBACK_PARTICLES);
+            scene.particles = Some(DEFAULT_BUDGET);
         }
     }
 }

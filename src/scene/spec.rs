@@ -348,7 +348,8 @@ impl Scene {
     }
 }
 
-/// Particle budget of a scene with emitters that names none.
+/// Particle budget of a scene with emitters that names none, and of a link whose lattice
+/// would need more than a scene may ask for.
 pub const DEFAULT_BUDGET: u32 = 20_000;
 
 /// Whether a point belongs to a fluid body.
@@ -365,4 +366,33 @@ fn jitter(i: usize) -> Vec3 {
         (x as f32 / u32::MAX as f32 - 0.5) * 0.02
     };
     Vec3::new(h(1), h(2), h(3))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_render_field_is_a_render_setting_and_round_trips() {
+        for (_, name) in RenderSpec::FIELDS {
+            assert!(
+                crate::render::settings::setting(name).is_some(),
+                "{name} is not a render setting"
+            );
+        }
+        let spec = RenderSpec::default();
+        assert_eq!(RenderSpec::from_style(&spec.style()), spec);
+        let json = serde_json::to_value(&spec).unwrap();
+        let fields: Vec<&str> = RenderSpec::FIELDS.iter().map(|(f, _)| *f).collect();
+        let mut keys: Vec<&str> = json
+            .as_object()
+            .unwrap()
+            .keys()
+            .map(String::as_str)
+            .collect();
+        keys.sort_unstable();
+        let mut sorted = fields.clone();
+        sorted.sort_unstable();
+        assert_eq!(keys, sorted);
+    }
 }

@@ -105,7 +105,4 @@ pub enum SettingError {
     },
     #[error("{name} must be #rrggbb, got \"{}\"", shorten(.got))]
     NotAColour { name: String, got: String },
-    /// A value that is valid on its own but not with the rest (the solver's checks).
-    #[error("{0}")]
-    Refused(String),
 }

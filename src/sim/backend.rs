@@ -28,7 +28,8 @@ pub trait Backend {
     /// Most particles it holds without new buffers.
     fn capacity(&self) -> u32;
     /// Replaces every particle with `state`, in room for `capacity`; what it holds is
-    /// reused when that is enough. The caller has checked the state.
+    /// reused when that is enough and not more than twice that. The caller has checked the
+    /// state.
     fn load(&mut self, state: &InitialState, capacity: usize) -> Result<(), SimError>;
     /// Adds particles after the live ones; the caller has checked that they are finite and
     /// fit.

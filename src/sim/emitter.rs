@@ -30,11 +30,14 @@ impl Emitter {
     /// Nozzle radii, m.
     pub const RADIUS: Range = Range::new(0.005, 5.0);
 
+    /// Whether `d` gives a nozzle a direction: finite and not (nearly) zero.
+    pub fn points(d: [f32; 3]) -> bool {
+        d.iter().all(|x| x.is_finite()) && Vec3::from(d).length() > 1e-6
+    }
+
     pub fn is_valid(&self) -> bool {
-        let finite = |v: &[f32; 3]| v.iter().all(|x| x.is_finite());
-        finite(&self.position)
-            && finite(&self.direction)
-            && Vec3::from(self.direction).length() > 1e-6
+        self.position.iter().all(|x| x.is_finite())
+            && Self::points(self.direction)
             && Self::RATE.holds(self.rate)
             && Self::SPEED.holds(self.speed)
             && Self::RADIUS.holds(self.radius)

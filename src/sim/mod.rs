@@ -22,6 +22,9 @@ pub use backend::{Backend, PendingState, Substeps};
 pub use error::SimError;
 pub use params::{Params, SortMethod, StepPlan};
 pub use pick::{PendingPick, Ray};
-pub use setup::{check_container, check_obstacles, H_OVER_SPACING, MAX_COORDINATE, MAX_PARTICLES};
+pub use setup::{
+    check_container, check_obstacles, smoothing_range, H_OVER_SPACING, MAX_COORDINATE,
+    MAX_PARTICLES,
+};
 pub use simulation::{Setup, Simulation};
 pub use state::{Aabb, InitialState, MovingWall, Obstacle, Particle, ParticleState, Pointer};

@@ -33,6 +33,20 @@ pub fn check_container(c: &Aabb) -> Result<(), SimError> {
     Ok(())
 }
 
+/// The smoothing radii the solver accepts at `spacing`: the ratio is checked in `f32`, so
+/// the bounds are the `f32`s nearest the ends that pass.
+pub fn smoothing_range(spacing: f32) -> (f32, f32) {
+    let (lo, hi) = H_OVER_SPACING;
+    let (mut min, mut max) = (lo * spacing, hi * spacing);
+    while min / spacing < lo {
+        min = min.next_up();
+    }
+    while max / spacing > hi {
+        max = max.next_down();
+    }
+    (min, max)
+}
+
 pub fn check_params(params: &Params, spacing: f32) -> Result<(), SimError> {
     params.validate()?;
     let ratio = params.smoothing_radius / spacing;
@@ -104,4 +118,30 @@ pub fn check_obstacles(obstacles: &[Obstacle]) -> Result<(), SimError> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_smoothing_range_ends_are_the_last_radii_the_check_accepts() {
+        for spacing in [0.001f32, 0.0123, 0.015, 0.02, 0.0337, 0.5, 1.0] {
+            let (min, max) = smoothing_range(spacing);
+            let params = |h: f32| Params {
+                smoothing_radius: h,
+                ..Params::default()
+            };
+            assert!(
+                check_params(&params(min), spacing).is_ok(),
+                "{spacing}: {min}"
+            );
+            assert!(
+                check_params(&params(max), spacing).is_ok(),
+                "{spacing}: {max}"
+            );
+            assert!(check_params(&params(min.next_down()), spacing).is_err());
+            assert!(check_params(&params(max.next_up()), spacing).is_err());
+        }
+    }
 }

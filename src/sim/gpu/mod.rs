@@ -115,9 +115,7 @@ impl GpuBackend {
     pub fn new(ctx: &GpuContext, state: &InitialState, capacity: usize) -> Result<Self, SimError> {
         let device = ctx.device.clone();
         let pipelines = ctx.shared((), Pipelines::new);
-        let max_particles = ((device.limits().max_storage_buffer_binding_size / (2 * VEC4_BYTES))
-            as usize)
-            .min(MAX_PARTICLES);
+        let max_particles = max_particles(&device.limits());
         let capacity = fit(capacity.max(state.len()), max_particles)?;
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("sim params"),
@@ -176,6 +174,12 @@ impl GpuBackend {
     }
 }
 
+/// Most particles one solver holds on a device with `limits`: the bitonic sort's pairs, up to
+/// 16 B a particle (two `vec4` sizes), are its largest binding.
+pub fn max_particles(limits: &wgpu::Limits) -> usize {
+    ((limits.max_storage_buffer_binding_size / (2 * VEC4_BYTES)) as usize).min(MAX_PARTICLES)
+}
+
 fn fit(capacity: usize, max: usize) -> Result<u32, SimError> {
     if capacity > max {
         return Err(SimError::TooManyParticles {
@@ -201,7 +205,10 @@ impl Backend for GpuBackend {
 
     fn load(&mut self, state: &InitialState, capacity: usize) -> Result<(), SimError> {
         let capacity = fit(capacity.max(state.len()), self.max_particles)?;
-        if capacity > self.particles.capacity {
+        // Buffers far larger than needed go too: the hash table, the sorts' work and the
+        // memory follow the capacity.
+        let held = self.particles.capacity;
+        if capacity > held || capacity.saturating_mul(2) < held {
             self.particles = Particles::new(
                 &self.device,
                 &self.pipelines,
