@@ -10,7 +10,7 @@ use tidepool::render::camera::{to_ndc, OrbitCamera};
 use tidepool::render::method::RenderMode;
 use tidepool::render::settings::{DebugView, Filter};
 use tidepool::render::{Frame, Renderer};
-use tidepool::sim::Aabb;
+use tidepool::sim::{Aabb, ParticleBuffers};
 
 const W: u32 = 256;
 const H: u32 = 256;
@@ -89,8 +89,7 @@ fn render(filter: Filter, iterations: u32, debug: DebugView) -> Image {
         &Frame {
             camera: &camera(),
             container: Aabb::new(Vec3::ZERO, Vec3::new(0.6, 0.5, 0.6)),
-            positions: &positions,
-            velocities: &positions,
+            particles: ParticleBuffers::one(&positions, &positions),
             count: particles.len() as u32,
             particle_radius: 0.5 * SPACING,
             obstacles: &[],

@@ -20,7 +20,7 @@ use tidepool::render::camera::OrbitCamera;
 use tidepool::render::method::RenderMode;
 use tidepool::render::{Frame, Renderer};
 use tidepool::scene::preset;
-use tidepool::sim::Simulation;
+use tidepool::sim::{ParticleBuffers, Simulation};
 
 const SIZE: (u32, u32) = (256, 192);
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -131,8 +131,7 @@ fn every_render_method_matches_its_golden_images() {
                 &Frame {
                     camera: &camera,
                     container: tank,
-                    positions: &positions,
-                    velocities: &velocities,
+                    particles: ParticleBuffers::one(&positions, &velocities),
                     count: pos.len() as u32,
                     particle_radius: 0.5 * s.spacing,
                     obstacles: &scene.obstacles,

@@ -38,7 +38,7 @@ fn render_scene(
     let camera = OrbitCamera::framing(state.container, W as f32 / H as f32);
     let mut renderer = Renderer::new(&ctx, format);
     renderer.style.mode = mode;
-    let (pos, vel) = solver.gpu_buffers().unwrap();
+    let particles = solver.gpu_buffers().unwrap();
     let mut pixels = offscreen::draw(
         &ctx,
         &mut renderer,
@@ -47,8 +47,7 @@ fn render_scene(
         &Frame {
             camera: &camera,
             container: state.container,
-            positions: pos,
-            velocities: vel,
+            particles,
             count: solver.particle_count(),
             particle_radius: 0.5 * state.spacing,
             obstacles: solver.obstacles(),

@@ -269,7 +269,7 @@ impl App {
 
     /// Draws the current state into `target`, the drawing buffer's size, and submits it.
     pub fn draw(&mut self, target: &wgpu::TextureView) {
-        let Some((positions, velocities)) = self.sim.gpu_buffers() else {
+        let Some(particles) = self.sim.gpu_buffers() else {
             return;
         };
         self.renderer.style = self.settings.style;
@@ -282,8 +282,7 @@ impl App {
             &Frame {
                 camera: &self.camera,
                 container: self.sim.container(),
-                positions,
-                velocities,
+                particles,
                 count: self.sim.particle_count(),
                 particle_radius: 0.5 * self.sim.spacing(),
                 obstacles: self.sim.obstacles(),

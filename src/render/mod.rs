@@ -14,7 +14,7 @@ pub mod shaders;
 pub mod uniforms;
 
 use crate::gpu::{GpuContext, GpuTimer, PassTimings};
-use crate::sim::{Aabb, Obstacle};
+use crate::sim::{Aabb, Obstacle, ParticleBuffers};
 use camera::OrbitCamera;
 use method::{MethodFrame, RenderMethod, METHODS};
 use scene_pass::{ScenePass, SceneTargets};
@@ -30,8 +30,7 @@ pub use settings::Style;
 pub struct Frame<'a> {
     pub camera: &'a OrbitCamera,
     pub container: Aabb,
-    pub positions: &'a wgpu::Buffer,
-    pub velocities: &'a wgpu::Buffer,
+    pub particles: ParticleBuffers<'a>,
     pub count: u32,
     /// Drawn radius of a particle, m.
     pub particle_radius: f32,

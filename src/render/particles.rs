@@ -2,10 +2,10 @@
 //! instanced straight from the solver's position and velocity buffers over the scene.
 
 use super::method::{Method, MethodFrame, RenderMethod};
-use super::pipeline::{begin, draw, Depth, DepthOps, Draw};
+use super::pipeline::{begin, draw, Cached, Depth, DepthOps, Draw};
 use super::uniforms::ViewUniforms;
 use super::{shaders, Style};
-use crate::gpu::{bind_group, uniform, GpuContext};
+use crate::gpu::{bind_group, buffers, uniform, GpuContext};
 use std::sync::Arc;
 use wgpu::BindingResource as R;
 
@@ -39,6 +39,10 @@ impl Pipelines {
 pub struct ParticleView {
     pipelines: Arc<Pipelines>,
     view: wgpu::Buffer,
+    /// Over the scene colour target, re-made when a resize replaces it.
+    composite: Cached<wgpu::TextureView, wgpu::BindGroup>,
+    /// Over each of the solver's two buffer sets, re-made when it allocates new ones.
+    spheres: Cached<wgpu::Buffer, [wgpu::BindGroup; 2]>,
 }
 
 impl ParticleView {
@@ -46,6 +50,8 @@ impl ParticleView {
         Self {
             pipelines: ctx.shared(format, |d| Pipelines::new(d, format)),
             view: uniform(&ctx.device, "particle view", &ViewUniforms::default()),
+            composite: Cached::default(),
+            spheres: Cached::default(),
         }
     }
 }
@@ -59,23 +65,19 @@ impl RenderMethod for ParticleView {
             .queue
             .write_buffer(&self.view, 0, bytemuck::bytes_of(&f.view));
         let p = &self.pipelines;
-        let view = self.view.as_entire_binding();
-        // The scene target is re-made on resize and the solver swaps buffers every substep,
-        // so the groups are made per frame (a handful of bytes, no particle data).
-        let composite = bind_group(
-            device,
-            &p.composite.get_bind_group_layout(0),
-            &[(0, view.clone()), (3, R::TextureView(&f.scene.colour_view))],
-        );
-        let spheres = bind_group(
-            device,
-            &p.spheres.get_bind_group_layout(0),
-            &[
-                (0, view),
-                (1, f.frame.positions.as_entire_binding()),
-                (2, f.frame.velocities.as_entire_binding()),
-            ],
-        );
+        let view = &self.view;
+        let scene = &f.scene.colour_view;
+        let composite = self.composite.get(scene, || {
+            let entries = [(0, view.as_entire_binding()), (3, R::TextureView(scene))];
+            bind_group(device, &p.composite.get_bind_group_layout(0), &entries)
+        });
+        let b = f.frame.particles;
+        let spheres = &self.spheres.get(b.positions[0], || {
+            [0, 1].map(|c| {
+                let entries = buffers(&[(0, view), (1, b.positions[c]), (2, b.velocities[c])]);
+                bind_group(device, &p.spheres.get_bind_group_layout(0), &entries)
+            })
+        })[b.current];
         let timestamps = f.stamps.writes(0, true, true);
         let mut pass = begin(
             f.encoder,
@@ -85,7 +87,7 @@ impl RenderMethod for ParticleView {
             Some(DepthOps::Load(&f.scene.depth_view)),
             timestamps,
         );
-        draw(&mut pass, &p.composite, &composite, 3, 1);
-        draw(&mut pass, &p.spheres, &spheres, 6, f.frame.count);
+        draw(&mut pass, &p.composite, composite, 3, 1);
+        draw(&mut pass, &p.spheres, spheres, 6, f.frame.count);
     }
 }

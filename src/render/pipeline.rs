@@ -157,6 +157,29 @@ pub fn begin<'e>(
     })
 }
 
+/// Something made for a key (a buffer, a target's view) and kept while the key stays the
+/// same, so a frame makes no bind groups unless the buffers or targets changed.
+pub struct Cached<K, T>(Option<(K, T)>);
+
+impl<K, T> Default for Cached<K, T> {
+    fn default() -> Self {
+        Self(None)
+    }
+}
+
+impl<K: PartialEq + Clone, T> Cached<K, T> {
+    pub fn get(&mut self, key: &K, make: impl FnOnce() -> T) -> &T {
+        if self.0.as_ref().is_none_or(|(k, _)| k != key) {
+            self.0 = Some((key.clone(), make()));
+        }
+        &self.0.as_ref().expect("made above").1
+    }
+
+    pub fn clear(&mut self) {
+        self.0 = None;
+    }
+}
+
 /// Sets `pipeline` and `group` and draws `vertices` × `instances`.
 pub fn draw(
     pass: &mut wgpu::RenderPass<'_>,

@@ -13,7 +13,6 @@ use glam::Vec3;
 /// What every substep of one frame needs, whoever runs it.
 #[derive(Clone, Copy, Debug)]
 pub struct Substeps<'a> {
-    pub count: u32,
     pub dt: f32,
     pub params: &'a Params,
     pub fluid: Fluid,
@@ -47,9 +46,8 @@ pub trait Backend {
     fn bytes_per_particle(&self) -> f64;
     /// How many times it has allocated particle storage: loads that fit reuse it.
     fn allocations(&self) -> u32;
-    /// The current positions and velocities (`vec4<f32>` each, id in `pos.w`), for a
-    /// renderer on the same device.
-    fn gpu_buffers(&self) -> Option<(&wgpu::Buffer, &wgpu::Buffer)> {
+    /// Its particle buffers, for a renderer on the same device.
+    fn gpu_buffers(&self) -> Option<ParticleBuffers<'_>> {
         None
     }
     fn has_timestamps(&self) -> bool {
@@ -63,6 +61,27 @@ pub trait Backend {
     }
     /// Blocks until submitted work is done (native GPU).
     fn wait_idle(&self) {}
+}
+
+/// The GPU solver's two ping-pong sets of positions (`vec4<f32>`, id in `w`) and velocities,
+/// and which set holds the current state: a renderer binds both once and picks one per
+/// frame.
+#[derive(Clone, Copy, Debug)]
+pub struct ParticleBuffers<'a> {
+    pub positions: [&'a wgpu::Buffer; 2],
+    pub velocities: [&'a wgpu::Buffer; 2],
+    pub current: usize,
+}
+
+impl<'a> ParticleBuffers<'a> {
+    /// One set only, for a caller with fixed particles.
+    pub fn one(positions: &'a wgpu::Buffer, velocities: &'a wgpu::Buffer) -> Self {
+        Self {
+            positions: [positions; 2],
+            velocities: [velocities; 2],
+            current: 0,
+        }
+    }
 }
 
 /// Particles on their way back from a backend.

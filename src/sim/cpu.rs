@@ -453,7 +453,6 @@ mod tests {
         let mut backend = CpuBackend::new(&state, 64);
         let params = Params::default();
         let frame = Substeps {
-            count: 64,
             dt: 1e-4,
             params: &params,
             fluid: crate::sim::state::Fluid::new(&params, 0.02),

@@ -18,7 +18,7 @@ mod simulation;
 pub mod state;
 pub mod timing;
 
-pub use backend::{Backend, PendingState, Substeps};
+pub use backend::{Backend, ParticleBuffers, PendingState, Substeps};
 pub use error::SimError;
 pub use params::{Params, SortMethod, StepPlan};
 pub use pick::{PendingPick, Ray};

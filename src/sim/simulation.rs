@@ -2,7 +2,7 @@
 //! emitters and tool live here and are checked here, once; the backend only runs substeps.
 //! The app, the CLI and the tests all drive this type.
 
-use super::backend::{Backend, PendingState, Substeps};
+use super::backend::{Backend, ParticleBuffers, PendingState, Substeps};
 use super::emitter::{Emitter, Nozzles};
 use super::error::SimError;
 use super::params::{Params, StepPlan};
@@ -298,7 +298,6 @@ impl Simulation {
 
     fn run(&mut self, substeps: u32, dt: f32) {
         let frame = Substeps {
-            count: self.backend.particle_count(),
             dt,
             params: &self.world.params,
             fluid: self.world.fluid,
@@ -326,8 +325,8 @@ impl Simulation {
         self.backend.pick(ray, radius)
     }
 
-    /// The current positions and velocities for a renderer, on the GPU backend.
-    pub fn gpu_buffers(&self) -> Option<(&wgpu::Buffer, &wgpu::Buffer)> {
+    /// The particle buffers for a renderer, on the GPU backend.
+    pub fn gpu_buffers(&self) -> Option<ParticleBuffers<'_>> {
         self.backend.gpu_buffers()
     }
 

@@ -85,7 +85,7 @@ pub fn run(args: Args) -> Result<(), String> {
         renderer.set_profiling(true);
         let mut sums: Vec<(&'static str, f64)> = Vec::new();
         for frame in 0..frames + 2 {
-            let (positions, velocities) = solver
+            let particles = solver
                 .gpu_buffers()
                 .ok_or("the GPU simulation has no buffers")?;
             let mut encoder = ctx.device.create_command_encoder(&Default::default());
@@ -97,8 +97,7 @@ pub fn run(args: Args) -> Result<(), String> {
                 &Frame {
                     camera: &camera,
                     container: solver.container(),
-                    positions,
-                    velocities,
+                    particles,
                     count: solver.particle_count(),
                     particle_radius: 0.5 * solver.spacing(),
                     obstacles: solver.obstacles(),

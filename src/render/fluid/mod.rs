@@ -13,11 +13,11 @@
 pub mod targets;
 
 use super::method::{Method, MethodFrame, RenderMethod};
-use super::pipeline::{begin, draw, Depth, DepthOps, Draw, ADD};
+use super::pipeline::{begin, draw, Cached, Depth, DepthOps, Draw, ADD};
 use super::settings::{DebugView, Style};
 use super::shaders;
 use super::uniforms::{FilterStep, FluidUniforms, ViewUniforms};
-use crate::gpu::{bind_group, uniform, GpuContext};
+use crate::gpu::{bind_group, buffers, uniform, GpuContext};
 use std::sync::Arc;
 use targets::Targets;
 use wgpu::BindingResource as R;
@@ -93,17 +93,25 @@ struct Groups {
 
 pub struct FluidSurface {
     pipelines: Arc<Pipelines>,
+    bind: Bindings,
+    targets: Option<Targets>,
+    /// Over the current targets and the scene's, re-made when either is replaced.
+    groups: Cached<wgpu::TextureView, Groups>,
+    /// The splats' (depth, thickness) groups over each of the solver's two position
+    /// buffers, re-made when it allocates new ones.
+    splats: Cached<wgpu::Buffer, [(wgpu::BindGroup, wgpu::BindGroup); 2]>,
+}
+
+/// The buffers and sampler every frame binds.
+struct Bindings {
     /// View uniforms of the linear offscreen passes (never sRGB-encoded), with the splat
     /// radius.
     linear_view: wgpu::Buffer,
     /// View uniforms of the shade pass, encoding for the output's format.
     out_view: wgpu::Buffer,
-    uniforms: wgpu::Buffer,
+    fluid: wgpu::Buffer,
     steps: [wgpu::Buffer; 2],
     sampler: wgpu::Sampler,
-    targets: Option<Targets>,
-    /// Groups for the current targets and the scene targets they were made with.
-    groups: Option<(Groups, wgpu::TextureView)>,
 }
 
 impl FluidSurface {
@@ -121,36 +129,47 @@ impl FluidSurface {
         };
         Self {
             pipelines: ctx.shared(format, |d| Pipelines::new(d, format)),
-            linear_view: uniform(device, "fluid view", &ViewUniforms::default()),
-            out_view: uniform(device, "shade view", &ViewUniforms::default()),
-            uniforms: uniform(device, "fluid", &FluidUniforms::default()),
-            steps: [step([1, 0]), step([0, 1])],
-            sampler: device.create_sampler(&wgpu::SamplerDescriptor {
-                label: Some("linear clamp"),
-                mag_filter: wgpu::FilterMode::Linear,
-                min_filter: wgpu::FilterMode::Linear,
-                ..Default::default()
-            }),
+            bind: Bindings {
+                linear_view: uniform(device, "fluid view", &ViewUniforms::default()),
+                out_view: uniform(device, "shade view", &ViewUniforms::default()),
+                fluid: uniform(device, "fluid", &FluidUniforms::default()),
+                steps: [step([1, 0]), step([0, 1])],
+                sampler: device.create_sampler(&wgpu::SamplerDescriptor {
+                    label: Some("linear clamp"),
+                    mag_filter: wgpu::FilterMode::Linear,
+                    min_filter: wgpu::FilterMode::Linear,
+                    ..Default::default()
+                }),
+            },
             targets: None,
-            groups: None,
+            groups: Cached::default(),
+            splats: Cached::default(),
         }
     }
+}
 
-    fn make_groups(
+fn group(
+    device: &wgpu::Device,
+    pipeline: &wgpu::RenderPipeline,
+    entries: &[(u32, R<'_>)],
+) -> wgpu::BindGroup {
+    bind_group(device, &pipeline.get_bind_group_layout(0), entries)
+}
+
+impl Bindings {
+    fn groups(
         &self,
         device: &wgpu::Device,
+        p: &Pipelines,
         t: &Targets,
         scene: &super::scene_pass::SceneTargets,
     ) -> Groups {
-        let p = &self.pipelines;
-        let group = |pl: &wgpu::RenderPipeline, entries: &[(u32, R<'_>)]| {
-            bind_group(device, &pl.get_bind_group_layout(0), entries)
-        };
         let linear = self.linear_view.as_entire_binding();
-        let fluid = self.uniforms.as_entire_binding();
+        let fluid = self.fluid.as_entire_binding();
         let [sx, sy] = &self.steps;
         let pass = |pl, step: &wgpu::Buffer, src: &wgpu::TextureView| {
             group(
+                device,
                 pl,
                 &[
                     (1, fluid.clone()),
@@ -168,6 +187,7 @@ impl FluidSurface {
         };
         let blur = |step: &wgpu::Buffer, src: &wgpu::TextureView| {
             group(
+                device,
                 &p.blur,
                 &[(2, step.as_entire_binding()), (3, R::TextureView(src))],
             )
@@ -179,6 +199,7 @@ impl FluidSurface {
                 blur(sy, &t.thickness_temp.view),
             ],
             normals: group(
+                device,
                 &p.normals,
                 &[
                     (0, linear),
@@ -187,6 +208,7 @@ impl FluidSurface {
                 ],
             ),
             shade: group(
+                device,
                 &p.shade,
                 &[
                     (0, self.out_view.as_entire_binding()),
@@ -203,41 +225,55 @@ impl FluidSurface {
         }
     }
 
-    fn uniforms(&self, f: &MethodFrame<'_>, t: &Targets, splat_radius: f32) -> FluidUniforms {
-        let style = &f.style.fluid;
-        let (w, h) = (t.size.0 as f32, t.size.1 as f32);
-        let (tw, th) = (t.thickness_size.0 as f32, t.thickness_size.1 as f32);
-        let complement = style
-            .water_colour
-            .map(|c| style.absorption * (1.0 - c).max(0.05));
-        let [r, g, b] = style.water_colour;
-        let projection = glam::Mat4::from_cols_array_2d(&f.view.proj);
-        FluidUniforms {
-            inv_view: glam::Mat4::from_cols_array_2d(&f.view.view)
-                .inverse()
-                .to_cols_array_2d(),
-            water_colour: [r, g, b, 1.0],
-            absorption: [complement[0], complement[1], complement[2], 0.0],
-            size: [w, h, 1.0 / w, 1.0 / h],
-            thickness_size: [tw, th, 1.0 / tw, 1.0 / th],
-            filter_radius: if style.filter_iterations > 0 {
-                style.filter_radius * splat_radius
-            } else {
-                0.0
-            },
-            depth_range: DEPTH_RANGE * splat_radius,
-            focal_px: projection.y_axis.y * h * 0.5,
-            max_filter_px: MAX_FILTER_PX,
-            debug_view: match style.debug {
-                DebugView::None => 0,
-                DebugView::Depth => 1,
-                DebugView::SmoothedDepth => 2,
-                DebugView::Normals => 3,
-                DebugView::Thickness => 4,
-            },
-            refraction: REFRACTION,
-            ..FluidUniforms::default()
-        }
+    /// The depth and thickness splats' groups over `positions`.
+    fn splats(
+        &self,
+        device: &wgpu::Device,
+        p: &Pipelines,
+        positions: &wgpu::Buffer,
+    ) -> (wgpu::BindGroup, wgpu::BindGroup) {
+        let entries = buffers(&[(0, &self.linear_view), (2, positions)]);
+        (
+            group(device, &p.depth, &entries),
+            group(device, &p.thickness, &entries),
+        )
+    }
+}
+
+fn fluid_uniforms(f: &MethodFrame<'_>, t: &Targets, splat_radius: f32) -> FluidUniforms {
+    let style = &f.style.fluid;
+    let (w, h) = (t.size.0 as f32, t.size.1 as f32);
+    let (tw, th) = (t.thickness_size.0 as f32, t.thickness_size.1 as f32);
+    let complement = style
+        .water_colour
+        .map(|c| style.absorption * (1.0 - c).max(0.05));
+    let [r, g, b] = style.water_colour;
+    let projection = glam::Mat4::from_cols_array_2d(&f.view.proj);
+    FluidUniforms {
+        inv_view: glam::Mat4::from_cols_array_2d(&f.view.view)
+            .inverse()
+            .to_cols_array_2d(),
+        water_colour: [r, g, b, 1.0],
+        absorption: [complement[0], complement[1], complement[2], 0.0],
+        size: [w, h, 1.0 / w, 1.0 / h],
+        thickness_size: [tw, th, 1.0 / tw, 1.0 / th],
+        filter_radius: if style.filter_iterations > 0 {
+            style.filter_radius * splat_radius
+        } else {
+            0.0
+        },
+        depth_range: DEPTH_RANGE * splat_radius,
+        focal_px: projection.y_axis.y * h * 0.5,
+        max_filter_px: MAX_FILTER_PX,
+        debug_view: match style.debug {
+            DebugView::None => 0,
+            DebugView::Depth => 1,
+            DebugView::SmoothedDepth => 2,
+            DebugView::Normals => 3,
+            DebugView::Thickness => 4,
+        },
+        refraction: REFRACTION,
+        ..FluidUniforms::default()
     }
 }
 
@@ -246,59 +282,39 @@ impl RenderMethod for FluidSurface {
         let scale = style.fluid.thickness.scale();
         if self.targets.as_ref().is_none_or(|t| !t.fit(size, scale)) {
             self.targets = Some(Targets::new(&ctx.device, size, scale));
-            self.groups = None;
+            self.groups.clear();
         }
     }
 
     fn encode(&mut self, f: &mut MethodFrame<'_>) {
-        let queue = &f.ctx.queue;
+        let (queue, device) = (&f.ctx.queue, &f.ctx.device);
         let Some(t) = self.targets.as_ref() else {
             return;
         };
-        if self
+        let (p, bind) = (&self.pipelines, &self.bind);
+        let scene = f.scene;
+        let g = self
             .groups
-            .as_ref()
-            .is_none_or(|(_, v)| *v != f.scene.colour_view)
-        {
-            self.groups = Some((
-                self.make_groups(&f.ctx.device, t, f.scene),
-                f.scene.colour_view.clone(),
-            ));
-        }
+            .get(&scene.colour_view, || bind.groups(device, p, t, scene));
+        let b = f.frame.particles;
+        let (depth_group, thickness_group) = &self.splats.get(b.positions[0], || {
+            [0, 1].map(|c| bind.splats(device, p, b.positions[c]))
+        })[b.current];
         let splat_radius = f.frame.particle_radius * SPLAT_SCALE;
         let linear = ViewUniforms {
             encode_srgb: 0,
             particle_radius: splat_radius,
             ..f.view
         };
-        queue.write_buffer(&self.linear_view, 0, bytemuck::bytes_of(&linear));
+        queue.write_buffer(&bind.linear_view, 0, bytemuck::bytes_of(&linear));
         let out = ViewUniforms {
             particle_radius: splat_radius,
             ..f.view
         };
-        queue.write_buffer(&self.out_view, 0, bytemuck::bytes_of(&out));
-        let u = self.uniforms(f, t, splat_radius);
-        queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
+        queue.write_buffer(&bind.out_view, 0, bytemuck::bytes_of(&out));
+        let u = fluid_uniforms(f, t, splat_radius);
+        queue.write_buffer(&bind.fluid, 0, bytemuck::bytes_of(&u));
 
-        let device = &f.ctx.device;
-        let p = &self.pipelines;
-        let g = &self.groups.as_ref().expect("made above").0;
-        // The solver swaps its buffers every substep: the splats' groups are made per frame.
-        let positions = f.frame.positions.as_entire_binding();
-        let splat_group = |pl: &wgpu::RenderPipeline, entries: &[(u32, R<'_>)]| {
-            bind_group(device, &pl.get_bind_group_layout(0), entries)
-        };
-        let depth_group = splat_group(
-            &p.depth,
-            &[
-                (0, self.linear_view.as_entire_binding()),
-                (2, positions.clone()),
-            ],
-        );
-        let thickness_group = splat_group(
-            &p.thickness,
-            &[(0, self.linear_view.as_entire_binding()), (2, positions)],
-        );
         let count = f.frame.count;
         let zero = wgpu::Color::TRANSPARENT;
         let [r, gr, b] = super::BACKGROUND.map(f64::from);
@@ -338,12 +354,12 @@ impl RenderMethod for FluidSurface {
                 Some(DepthOps::Clear(&t.splat_depth, false)),
             ),
             (0, true, true),
-            (&p.depth, &depth_group, 6, count),
+            (&p.depth, depth_group, 6, count),
         );
         pass(
             ("thickness", &t.thickness.view, zero, None),
             (1, true, false),
-            (&p.thickness, &thickness_group, 6, count),
+            (&p.thickness, thickness_group, 6, count),
         );
         pass(
             ("thickness blur x", &t.thickness_temp.view, zero, None),

@@ -18,7 +18,7 @@ mod passes;
 mod pick;
 pub mod sort;
 
-use super::backend::{Backend, PendingState, Substeps};
+use super::backend::{Backend, ParticleBuffers, PendingState, Substeps};
 use super::constants::{VEC4_BYTES, WORKGROUP_SIZE};
 use super::error::SimError;
 use super::layout::{Obstacles, SimParams};
@@ -323,9 +323,13 @@ impl Backend for GpuBackend {
         self.allocations
     }
 
-    fn gpu_buffers(&self) -> Option<(&wgpu::Buffer, &wgpu::Buffer)> {
+    fn gpu_buffers(&self) -> Option<ParticleBuffers<'_>> {
         let p = &self.particles;
-        Some((&p.pos[self.cur], &p.vel[self.cur]))
+        Some(ParticleBuffers {
+            positions: [&p.pos[0], &p.pos[1]],
+            velocities: [&p.vel[0], &p.vel[1]],
+            current: self.cur,
+        })
     }
 
     fn has_timestamps(&self) -> bool {
