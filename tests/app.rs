@@ -98,8 +98,13 @@ fn links_with_values_at_or_past_a_range_end_open_with_a_notice() {
         for _ in 0..3 {
             a.frame(16.0);
         }
-        let pixels = draw(&mut a);
-        assert!(pixels.iter().any(|p| p[2] > 60), "{json}: nothing drawn");
+        // Both methods draw over the same scene pass: where they differ, water was drawn.
+        let surface = draw(&mut a);
+        a.set("render_mode", &Value::Text("particles".into()))
+            .unwrap();
+        let spheres = draw(&mut a);
+        let water = surface.iter().zip(&spheres).filter(|(s, p)| s != p).count();
+        assert!(water > 500, "{json}: {water} pixels of water drawn");
         assert_eq!(
             !a.notices().is_empty(),
             clamped,
@@ -272,4 +277,38 @@ fn a_slow_device_runs_in_slow_motion_and_a_fast_one_in_real_time() {
     let s = a.stats();
     assert!(!s.slowed && (s.realtime - 0.5).abs() < 1e-3, "{s:?}");
     assert_eq!(s.particles, a.simulation().particle_count());
+}
+
+#[test]
+fn a_press_on_the_water_pulls_when_the_pull_tool_is_chosen_even_after_a_load() {
+    use tidepool::app::input::{PointerInput, PointerKind, Press};
+    let mut a = running("pool", 1500);
+    a.set("tool", &Value::Text("pull".into())).unwrap();
+    a.load(tidepool::scene::share::check(&preset("pool").unwrap()))
+        .unwrap();
+    assert_eq!(a.settings().get("tool"), Some(Value::Text("pull".into())));
+    let tank = a.simulation().container();
+    let surface = glam::Vec3::new(tank.center().x, 0.19, tank.center().z);
+    let at = a.project(surface).unwrap();
+    a.pointer(PointerInput::Down(Press {
+        id: 1,
+        at,
+        kind: PointerKind::Touch,
+        button: 0,
+        pull: false,
+        time: 0.0,
+    }));
+    let mut now = 0.0;
+    while a.simulation().pointer().is_none() && now < 2000.0 {
+        now += 16.0;
+        a.frame(now);
+        a.context().wait_idle();
+    }
+    let tool = a
+        .simulation()
+        .pointer()
+        .expect("the press landed on the water");
+    assert!(tool.pull, "the pull tool pushed");
+    a.pointer(PointerInput::Up { id: 1, time: now });
+    assert!(a.simulation().pointer().is_none());
 }

@@ -35,7 +35,8 @@ pub struct Press {
     /// DOM button: 0 left, 1 middle, 2 right.
     pub button: i16,
     /// Shift, Ctrl, Alt or Meta held: the tool pulls instead of pushing.
-    pub modifier: bool,
+    /// The press pulls rather than pushes: the pull tool is chosen, or a modifier is held.
+    pub pull: bool,
     /// Event time, ms.
     pub time: f64,
 }
@@ -103,8 +104,6 @@ const WHEEL_ZOOM: f32 = 0.0013;
 pub struct Gestures {
     down: Vec<(i32, Vec2)>,
     mode: Mode,
-    /// The tool pulls for every press (the panel's toggle), not only with a modifier.
-    pub pull_by_default: bool,
     press: Option<Press>,
     last_tap: Option<(f64, Vec2)>,
 }
@@ -114,11 +113,26 @@ impl Default for Gestures {
         Self {
             down: Vec::new(),
             mode: Mode::Idle,
-            pull_by_default: false,
             press: None,
             last_tap: None,
         }
     }
+}
+
+/// One pointer event, as the browser shell hands it over.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PointerInput {
+    Down(Press),
+    Move {
+        id: i32,
+        at: Vec2,
+    },
+    Up {
+        id: i32,
+        time: f64,
+    },
+    /// A wheel turn, CSS pixels.
+    Wheel(f32),
 }
 
 fn spread_and_mid(a: Vec2, b: Vec2) -> (f32, Vec2) {
@@ -144,7 +158,7 @@ impl Gestures {
                     self.mode = Mode::Pan(p.id);
                 } else {
                     let right = p.kind == PointerKind::Mouse && p.button == 2;
-                    let pull = self.pull_by_default || p.modifier || right;
+                    let pull = p.pull || right;
                     self.mode = Mode::Probing {
                         id: p.id,
                         pull,
@@ -278,7 +292,7 @@ mod tests {
             at: Vec2::new(x, y),
             kind,
             button,
-            modifier: false,
+            pull: false,
             time,
         }
     }
@@ -329,10 +343,10 @@ mod tests {
     }
 
     #[test]
-    fn pull_comes_from_the_toggle_a_modifier_or_the_right_button() {
+    fn pull_comes_from_the_press_or_the_right_button() {
         let mut g = Gestures::default();
         let mut p = press(1, 0.0, 0.0, PointerKind::Mouse, 0, 0.0);
-        p.modifier = true;
+        p.pull = true;
         assert!(matches!(g.down(p)[0], Action::Probe { pull: true, .. }));
         g.up(1, 1000.0);
         let right = press(2, 0.0, 0.0, PointerKind::Mouse, 2, 2000.0);
@@ -344,9 +358,12 @@ mod tests {
             vec![Action::Pan(Vec2::new(4.0, 0.0))]
         );
         g.up(2, 3000.0);
-        g.pull_by_default = true;
+        let pulling = Press {
+            pull: true,
+            ..touch(3, 0.0, 0.0, 4000.0)
+        };
         assert!(matches!(
-            g.down(touch(3, 0.0, 0.0, 4000.0))[0],
+            g.down(pulling)[0],
             Action::Probe { pull: true, .. }
         ));
     }

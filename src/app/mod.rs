@@ -15,15 +15,14 @@ pub use stats::Stats;
 
 use crate::gpu::GpuContext;
 use crate::render::camera::{from_ndc, to_ndc, OrbitCamera};
-use crate::render::settings::FluidStyle;
-use crate::render::{Frame, Renderer, Style};
+use crate::render::{Frame, Renderer};
 use crate::scene::edit::{drag_change, Builder, Handle, Item, List, NewItem};
 use crate::scene::{share, CameraSpec, Scene};
 use crate::settings::{Effect, Value};
 use crate::sim::{Aabb, PendingPick, Pointer, Simulation};
 use budget::SubstepBudget;
 use glam::{Vec2, Vec3};
-use input::{Action, Gestures};
+use input::{Action, Gestures, PointerInput, Press};
 use settings::{Limits, Settings, Tool, MIN_PARTICLES};
 use startup::{Device, Options};
 use stats::FrameClock;
@@ -36,7 +35,7 @@ pub struct App {
     /// The camera is still the automatic framing (the user has not moved it), so it is
     /// re-framed when the canvas changes shape.
     auto_framed: bool,
-    pub gestures: Gestures,
+    gestures: Gestures,
     pick: Option<PendingPick>,
     /// The tool's finger position (CSS px) and the point it holds at that depth.
     tool: Option<(Vec2, Vec3)>,
@@ -292,8 +291,24 @@ impl App {
         self.renderer.after_submit();
     }
 
+    /// A pointer event on the canvas: a gesture for the camera, the picker or the tool. A
+    /// press pulls when the pull tool is chosen.
+    pub fn pointer(&mut self, input: PointerInput) {
+        let g = &mut self.gestures;
+        let actions = match input {
+            PointerInput::Down(p) => g.down(Press {
+                pull: p.pull || self.settings.tool == Tool::Pull,
+                ..p
+            }),
+            PointerInput::Move { id, at } => g.moved(id, at),
+            PointerInput::Up { id, time } => g.up(id, time),
+            PointerInput::Wheel(dy) => g.wheel(dy),
+        };
+        self.apply(actions);
+    }
+
     /// Feeds gesture actions to the camera, the picker and the tool.
-    pub fn apply(&mut self, actions: Vec<Action>) {
+    fn apply(&mut self, actions: Vec<Action>) {
         let height = self.viewport.y;
         for a in actions {
             match a {
@@ -369,13 +384,15 @@ impl App {
 
     /// Starts the scene over from the current settings.
     pub fn reset(&mut self) -> Result<(), AppError> {
-        self.rebuild(self.sim.spacing())
+        self.rebuild(self.sim.spacing(), 0)
     }
 
-    /// The running simulation restarted from the current settings, in place; `spacing` is
-    /// what the smoothing radius in the settings is relative to.
-    fn rebuild(&mut self, spacing: f32) -> Result<(), AppError> {
-        let setup = self.settings.scene(spacing).setup()?;
+    /// The running simulation restarted from the current settings, in place, with room for
+    /// at least `capacity` particles; `spacing` is what the smoothing radius in the settings
+    /// is relative to.
+    fn rebuild(&mut self, spacing: f32, capacity: usize) -> Result<(), AppError> {
+        let mut setup = self.settings.scene(spacing).setup()?;
+        setup.capacity = setup.capacity.max(capacity);
         self.sim.restart(&setup)?;
         self.settings.params = self.sim.params().clone();
         self.limits.spacing = self.sim.spacing();
@@ -393,17 +410,25 @@ impl App {
         }
     }
 
+    /// The named preset's settings at the current particle count and render scale.
+    fn preset_settings(&self) -> Result<Settings, AppError> {
+        let name = &self.settings.scene;
+        Settings::for_preset(name, self.settings.particles, self.settings.render_scale)
+            .ok_or_else(|| AppError::Refused(format!("there is no scene called \"{name}\"")))
+    }
+
     /// Starts the named preset afresh, with its own tank and parameters.
     fn load_preset(&mut self) -> Result<(), AppError> {
-        let name = self.settings.scene.clone();
-        let fresh =
-            Settings::for_preset(&name, self.settings.particles, self.settings.render_scale)
-                .ok_or_else(|| AppError::Refused(format!("there is no scene called \"{name}\"")))?;
-        let spacing = fresh.layout.spacing;
+        let fresh = self.preset_settings()?;
         self.settings.container = fresh.container;
         self.settings.params = fresh.params;
         self.settings.layout = fresh.layout;
-        self.rebuild(spacing)?;
+        self.start_preset()
+    }
+
+    /// Runs the settings' layout from its start, framed afresh.
+    fn start_preset(&mut self) -> Result<(), AppError> {
+        self.rebuild(self.settings.layout.spacing, 0)?;
         self.rebase_builder();
         self.reset_view();
         Ok(())
@@ -431,11 +456,7 @@ impl App {
             }
             Effect::Preset => self.load_preset(),
             Effect::Rebuild => self.reset(),
-            Effect::Tool => {
-                self.gestures.pull_by_default = self.settings.tool == Tool::Pull;
-                Ok(())
-            }
-            Effect::Style => Ok(()),
+            Effect::Tool | Effect::Style => Ok(()),
         };
         if result.is_err() {
             self.settings = before;
@@ -443,14 +464,11 @@ impl App {
         result
     }
 
-    /// Returns every setting to the running scene's defaults, keeping the particle count.
+    /// Returns every setting to the running preset's defaults, keeping the particle count
+    /// and render scale.
     pub fn reset_defaults(&mut self) -> Result<(), AppError> {
-        let keep = (self.settings.particles, self.settings.render_scale);
-        let name = self.settings.scene.clone();
-        self.settings = Settings::for_preset(&name, keep.0, keep.1)
-            .ok_or_else(|| AppError::Refused(format!("there is no scene called \"{name}\"")))?;
-        self.gestures.pull_by_default = false;
-        self.load_preset()
+        self.settings = self.preset_settings()?;
+        self.start_preset()
     }
 
     /// The running scene as a description: what a share link or an export holds, camera
@@ -482,28 +500,13 @@ impl App {
                 "Using {particles} particles, the most this device runs well."
             ));
         }
-        let before = self.settings.clone();
         let mut camera = scene.camera;
-        let spacing = scene.spacing;
-        self.settings = Settings {
-            tool: before.tool,
-            ..Settings::from_scene(scene, particles, before.render_scale)
-        };
-        if let Err(e) = self.rebuild(spacing) {
+        if let Err(e) = self.adopt(scene, particles, 0) {
             changes.push(format!(
                 "The scene could not be built ({e}); showing the dam break."
             ));
-            let fallback = share::fallback();
             camera = None;
-            let spacing = fallback.spacing;
-            self.settings = Settings {
-                tool: before.tool,
-                ..Settings::from_scene(fallback, particles, before.render_scale)
-            };
-            if let Err(e) = self.rebuild(spacing) {
-                self.settings = before;
-                return Err(e);
-            }
+            self.adopt(share::fallback(), particles, 0)?;
         }
         self.rebase_builder();
         match camera {
@@ -597,16 +600,13 @@ impl App {
                 Vec::new()
             }
         };
+        // The builder owns the items; the tank, parameters and look follow the panel, also
+        // after an undo to a scene from before a panel change.
+        b.follow(&now);
         if b.scene() == before.scene() {
             return Ok(changes);
         }
-        // The builder owns the items; the tank, parameters and look follow the panel.
-        let edited = b.scene().clone();
-        let mut scene = now;
-        scene.fluid = edited.fluid;
-        scene.fluid_spheres = edited.fluid_spheres;
-        scene.obstacles = edited.obstacles;
-        scene.emitters = edited.emitters;
+        let scene = b.scene().clone();
         let keep = self.sim.capacity() as usize;
         if let Err(e) = self.show(scene, keep) {
             // The simulation still shows the scene before: so must the builder.
@@ -624,30 +624,30 @@ impl App {
         self.paused = !play;
     }
 
-    /// Shows `scene` from its start, in place, with room for at least `capacity` particles;
-    /// the camera stays where it is.
+    /// Shows an edited `scene` from its start, in place, with room for at least `capacity`
+    /// particles; the camera and the debug view stay as they are.
     fn show(&mut self, scene: Scene, capacity: usize) -> Result<(), AppError> {
         let particles = scene.particles.unwrap_or(self.settings.particles);
-        let settings = Settings::from_scene(scene, particles, self.settings.render_scale);
-        let mut setup = settings.scene(settings.layout.spacing).setup()?;
-        setup.capacity = setup.capacity.max(capacity);
-        self.sim.restart(&setup)?;
-        self.settings = Settings {
-            params: self.sim.params().clone(),
-            tool: self.settings.tool,
-            style: Style {
-                fluid: FluidStyle {
-                    debug: self.settings.style.fluid.debug,
-                    ..settings.style.fluid
-                },
-                ..settings.style
-            },
-            ..settings
-        };
-        self.limits.spacing = self.sim.spacing();
-        self.tool = None;
-        self.pick = None;
+        let before = self.settings.clone();
+        self.adopt(scene, particles, capacity)?;
+        self.settings.style.fluid.debug = before.style.fluid.debug;
         Ok(())
+    }
+
+    /// Runs `scene` at `particles` in place, with room for at least `capacity`, keeping what
+    /// a scene does not hold (the tool, the render scale); on refusal nothing changes.
+    fn adopt(&mut self, scene: Scene, particles: u32, capacity: usize) -> Result<(), AppError> {
+        let before = self.settings.clone();
+        let spacing = scene.spacing;
+        self.settings = Settings {
+            tool: before.tool,
+            ..Settings::from_scene(scene, particles, before.render_scale)
+        };
+        let result = self.rebuild(spacing, capacity);
+        if result.is_err() {
+            self.settings = before;
+        }
+        result
     }
 
     /// Where a world point shows on the canvas, CSS pixels from its top left.

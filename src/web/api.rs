@@ -3,7 +3,7 @@
 
 use super::dom;
 use super::shell::Shell;
-use crate::app::input::{PointerKind, Press};
+use crate::app::input::{PointerInput, PointerKind, Press};
 use crate::app::settings::specs;
 use crate::app::startup::Options;
 use crate::app::{AppError, Edit};
@@ -91,20 +91,19 @@ fn handle(inner: &Inner, event: &web_sys::Event) {
     let canvas = &inner.canvas;
     let mut shell = inner.shell.borrow_mut();
     let local = |e: &web_sys::MouseEvent| shell.local(e);
-    let actions = match event.type_().as_str() {
+    let input = match event.type_().as_str() {
         "pointerdown" => {
             let Some(e) = event.dyn_ref::<PointerEvent>() else {
                 return;
             };
             event.prevent_default();
             let _ = canvas.set_pointer_capture(e.pointer_id());
-            let at = local(e);
-            shell.app.gestures.down(Press {
+            PointerInput::Down(Press {
                 id: e.pointer_id(),
-                at,
+                at: local(e),
                 kind: PointerKind::from_dom(&e.pointer_type()),
                 button: e.button(),
-                modifier: e.shift_key() || e.ctrl_key() || e.alt_key() || e.meta_key(),
+                pull: e.shift_key() || e.ctrl_key() || e.alt_key() || e.meta_key(),
                 time: event.time_stamp(),
             })
         }
@@ -112,14 +111,19 @@ fn handle(inner: &Inner, event: &web_sys::Event) {
             let Some(e) = event.dyn_ref::<PointerEvent>() else {
                 return;
             };
-            let at = local(e);
-            shell.app.gestures.moved(e.pointer_id(), at)
+            PointerInput::Move {
+                id: e.pointer_id(),
+                at: local(e),
+            }
         }
         "pointerup" | "pointercancel" => {
             let Some(e) = event.dyn_ref::<PointerEvent>() else {
                 return;
             };
-            shell.app.gestures.up(e.pointer_id(), event.time_stamp())
+            PointerInput::Up {
+                id: e.pointer_id(),
+                time: event.time_stamp(),
+            }
         }
         "wheel" => {
             let Some(e) = event.dyn_ref::<WheelEvent>() else {
@@ -131,7 +135,7 @@ fn handle(inner: &Inner, event: &web_sys::Event) {
                 2 => f64::from(canvas.client_height()),
                 _ => 1.0,
             };
-            shell.app.gestures.wheel((e.delta_y() * scale) as f32)
+            PointerInput::Wheel((e.delta_y() * scale) as f32)
         }
         "contextmenu" => {
             event.prevent_default();
@@ -139,7 +143,7 @@ fn handle(inner: &Inner, event: &web_sys::Event) {
         }
         _ => return,
     };
-    shell.app.apply(actions);
+    shell.app.pointer(input);
 }
 
 const EVENTS: [&str; 6] = [
