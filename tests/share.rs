@@ -474,7 +474,12 @@ fn within_limits_is_as_strict_as_the_decoder_at_every_range_end() {
             let mut past = base.clone();
             set(&mut past, beyond(end, up));
             if past == base {
-                // The field cannot hold a value past this end (a count below zero).
+                // Only a count below zero cannot be held; any other value past an end must be.
+                assert!(
+                    beyond(end, up) < 0.0,
+                    "{what} = {} (past {end}) left the scene unchanged",
+                    beyond(end, up)
+                );
                 continue;
             }
             assert!(

@@ -193,12 +193,7 @@ impl Default for Style {
             },
         };
         for setting in &SETTINGS {
-            let default = match setting.kind {
-                crate::settings::Kind::Number(n) => Value::Number(n.default),
-                crate::settings::Kind::Choice { default, .. }
-                | crate::settings::Kind::Colour { default } => Value::Text(default.into()),
-            };
-            s.set(setting.name, &default)
+            s.set(setting.name, &setting.default_value())
                 .unwrap_or_else(|e| unreachable!("the default of {} is valid: {e}", setting.name));
         }
         s

@@ -17,7 +17,9 @@ use super::spec::{
 };
 use crate::render::settings::{parse_colour, ThicknessResolution};
 use crate::render::Style;
-use crate::settings::{shorten as shown, Number, Range, Setting, Value as SettingValue};
+use crate::settings::{
+    clamp_notice, shorten as shown, Number, Range, Setting, Value as SettingValue,
+};
 use crate::sim::constants::MAX_OBSTACLES;
 use crate::sim::emitter::{Emitter, MAX_EMITTERS};
 use crate::sim::{smoothing_range, MovingWall, Obstacle, Params, H_OVER_SPACING};
@@ -334,15 +336,7 @@ fn list<T: serde::de::DeserializeOwned>(
 fn clamp(x: f64, range: Range, what: &str, unit: &str, ch: &mut dyn FnMut(String)) -> f32 {
     let stored = range.clamp(x);
     if !(x.is_finite() && (x as f32) == stored) {
-        let u = if unit.is_empty() {
-            String::new()
-        } else {
-            format!(" {unit}")
-        };
-        ch(format!(
-            "The {what} {x}{u} is outside {}..{}{u}; using {stored}{u}.",
-            range.min, range.max
-        ));
+        ch(clamp_notice(what, x, range, stored, unit));
     }
     stored
 }
@@ -482,16 +476,7 @@ fn clamp_wall(w: MovingWall, ch: &mut dyn FnMut(String)) -> Option<MovingWall> {
 fn clamp_setting(x: f64, s: &Setting, n: &Number, ch: &mut dyn FnMut(String)) -> SettingValue {
     let c = n.clamp(x, n.valid);
     if !(x.is_finite() && n.store(x) == c) {
-        let shown = crate::settings::shortest(c as f32);
-        let u = if s.unit.is_empty() {
-            String::new()
-        } else {
-            format!(" {}", s.unit)
-        };
-        ch(format!(
-            "The {} {x}{u} is outside {}..{}{u}; using {shown}{u}.",
-            s.name, n.valid.min, n.valid.max
-        ));
+        ch(clamp_notice(s.name, x, n.valid, c as f32, s.unit));
     }
     SettingValue::Number(c)
 }

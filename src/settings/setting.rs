@@ -247,6 +247,14 @@ impl Setting {
         self
     }
 
+    /// The default, as a value this setting accepts.
+    pub fn default_value(&self) -> Value {
+        match self.kind {
+            Kind::Number(n) => Value::Number(n.default),
+            Kind::Choice { default, .. } | Kind::Colour { default } => Value::Text(default.into()),
+        }
+    }
+
     /// The number part, for number settings.
     pub fn numeric(&self) -> Option<&Number> {
         match &self.kind {

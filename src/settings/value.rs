@@ -1,5 +1,7 @@
 //! Values as a host hands them over, and why one was refused.
 
+use super::setting::Range;
+
 /// A value as JS (or a file) hands it over: a number, or a string for choices and colours.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Value {
@@ -73,6 +75,17 @@ fn with_unit(unit: &str) -> String {
     } else {
         format!(" {unit}")
     }
+}
+
+/// What a file or link is told when its `what` of `x` was brought into `range` as `stored`.
+pub fn clamp_notice(what: &str, x: f64, range: Range, stored: f32, unit: &str) -> String {
+    let u = with_unit(unit);
+    format!(
+        "The {what} {x}{u} is outside {}..{}{u}; using {}{u}.",
+        range.min,
+        range.max,
+        shortest(stored)
+    )
 }
 
 /// Why a setting was refused, in words; nothing changes when one is.

@@ -304,10 +304,8 @@ impl Default for Params {
             sort: SortMethod::DEFAULT,
         };
         for s in &SETTINGS {
-            if let Some(n) = s.numeric() {
-                p.set(s.name, &Value::Number(n.default))
-                    .unwrap_or_else(|e| unreachable!("the default of {} is valid: {e}", s.name));
-            }
+            p.set(s.name, &s.default_value())
+                .unwrap_or_else(|e| unreachable!("the default of {} is valid: {e}", s.name));
         }
         p
     }

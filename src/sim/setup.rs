@@ -1,10 +1,11 @@
-//! Checks shared by the GPU solver and the CPU twin before they accept a state, container or
-//! parameter set, so both refuse exactly the same inputs.
+//! Checks shared by the GPU solver and the CPU twin before they accept a state, container,
+//! parameter set, obstacles, moving wall or emitters, so both refuse exactly the same inputs.
 
 use super::constants::MAX_OBSTACLES;
+use super::emitter::Emitter;
 use super::error::SimError;
 use super::params::Params;
-use super::state::{Aabb, InitialState, Obstacle};
+use super::state::{Aabb, InitialState, MovingWall, Obstacle};
 
 /// Largest coordinate magnitude a container may reach, m. Far enough for any scene, near
 /// enough that f32 positions keep sub-millimetre precision and cell indices fit in i32.
@@ -118,6 +119,37 @@ pub fn check_obstacles(obstacles: &[Obstacle]) -> Result<(), SimError> {
         }
     }
     Ok(())
+}
+
+pub fn check_emitters(emitters: &[Emitter]) -> Result<(), SimError> {
+    match emitters.iter().position(|e| !e.is_valid()) {
+        Some(i) => Err(SimError::State(format!(
+            "emitter {} needs a finite position and direction, a rate within {}..{} per \
+             second, a speed within {}..{} m/s and a radius within {}..{} m",
+            i + 1,
+            Emitter::RATE.min,
+            Emitter::RATE.max,
+            Emitter::SPEED.min,
+            Emitter::SPEED.max,
+            Emitter::RADIUS.min,
+            Emitter::RADIUS.max,
+        ))),
+        None => Ok(()),
+    }
+}
+
+pub fn check_wall(wall: Option<MovingWall>) -> Result<(), SimError> {
+    match wall {
+        Some(w) if !w.is_valid() => Err(SimError::State(format!(
+            "a moving wall needs axis 0, 1 or 2, an amplitude within {}..{} m and a period \
+             within {}..{} s",
+            MovingWall::AMPLITUDE.min,
+            MovingWall::AMPLITUDE.max,
+            MovingWall::PERIOD.min,
+            MovingWall::PERIOD.max
+        ))),
+        _ => Ok(()),
+    }
 }
 
 #[cfg(test)]

@@ -7,7 +7,10 @@ use super::emitter::{Emitter, Nozzles};
 use super::error::SimError;
 use super::params::{Params, StepPlan};
 use super::pick::{PendingPick, Ray};
-use super::setup::{check_container, check_obstacles, check_params, check_state, MAX_PARTICLES};
+use super::setup::{
+    check_container, check_emitters, check_obstacles, check_params, check_state, check_wall,
+    MAX_PARTICLES,
+};
 use super::state::{Aabb, Fluid, InitialState, MovingWall, Obstacle, ParticleState, Pointer};
 use crate::gpu::{GpuContext, PassTimings};
 use glam::Vec3;
@@ -48,37 +51,6 @@ impl Setup {
         }
         check_wall(self.wall)?;
         check_emitters(&self.emitters)
-    }
-}
-
-fn check_emitters(emitters: &[Emitter]) -> Result<(), SimError> {
-    match emitters.iter().position(|e| !e.is_valid()) {
-        Some(i) => Err(SimError::State(format!(
-            "emitter {} needs a finite position and direction, a rate within {}..{} per \
-             second, a speed within {}..{} m/s and a radius within {}..{} m",
-            i + 1,
-            Emitter::RATE.min,
-            Emitter::RATE.max,
-            Emitter::SPEED.min,
-            Emitter::SPEED.max,
-            Emitter::RADIUS.min,
-            Emitter::RADIUS.max,
-        ))),
-        None => Ok(()),
-    }
-}
-
-fn check_wall(wall: Option<MovingWall>) -> Result<(), SimError> {
-    match wall {
-        Some(w) if !w.is_valid() => Err(SimError::State(format!(
-            "a moving wall needs axis 0, 1 or 2, an amplitude within {}..{} m and a period \
-             within {}..{} s",
-            MovingWall::AMPLITUDE.min,
-            MovingWall::AMPLITUDE.max,
-            MovingWall::PERIOD.min,
-            MovingWall::PERIOD.max
-        ))),
-        _ => Ok(()),
     }
 }
 
