@@ -245,6 +245,9 @@ fn dragging_builder_handles_moves_items_in_place_without_rebuilding() {
 #[test]
 fn a_slow_device_runs_in_slow_motion_and_a_fast_one_in_real_time() {
     let mut a = app(preset_options("dam-break", 2000));
+    // WCSPH's step follows the speed of sound, so its fewest substeps fall short of a
+    // half-second frame's catch-up budget.
+    a.set("solver", &Value::Text("wcsph".into())).unwrap();
     let max_dt = f64::from(a.simulation().params().max_dt());
     let substeps = f64::from(a.simulation().params().substeps);
     // Half-second frames: the budget falls to the fewest substeps, so a frame simulates

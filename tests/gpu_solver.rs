@@ -7,7 +7,7 @@ use glam::Vec3;
 use rand::{Rng, SeedableRng};
 use tidepool::scene::preset;
 use tidepool::sim::kernels::KernelCoefficients;
-use tidepool::sim::{Aabb, InitialState, Params, ParticleState, SortMethod};
+use tidepool::sim::{Aabb, InitialState, Params, Solver, SortMethod};
 
 fn random_cloud(n: usize, centre: Vec3, spacing: f32, seed: u64) -> InitialState {
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
@@ -21,13 +21,12 @@ fn random_cloud(n: usize, centre: Vec3, spacing: f32, seed: u64) -> InitialState
 }
 
 /// O(N²) density and near-density in f64 from the same f32 positions.
-fn brute_force_density(state: &ParticleState, mass: f32, h: f32) -> Vec<(f64, f64)> {
+fn brute_force_density(ps: &[Vec3], mass: f32, h: f32) -> Vec<(f64, f64)> {
     let k = KernelCoefficients::new(h);
-    let ps: Vec<Vec3> = state.particles.iter().map(|p| p.position).collect();
     ps.iter()
         .map(|&pi| {
             let (mut rho, mut near) = (0.0f64, 0.0f64);
-            for &pj in &ps {
+            for &pj in ps {
                 let r = f64::from((pj - pi).length());
                 if r < f64::from(h) {
                     let q = 1.0 - r / f64::from(h);
@@ -48,6 +47,7 @@ fn check_density_against_brute_force(centre: Vec3, seed: u64) {
     let params = Params {
         gravity: [0.0; 3],
         smoothing_radius: 2.0 * spacing,
+        solver: Solver::Wcsph,
         ..Params::default()
     };
     for sort in [SortMethod::Counting, SortMethod::Bitonic] {
@@ -61,7 +61,8 @@ fn check_density_against_brute_force(centre: Vec3, seed: u64) {
         );
         solver.substep(0.0);
         let got = read(&solver);
-        let want = brute_force_density(&got, solver.mass(), params.smoothing_radius);
+        let at: Vec<Vec3> = got.particles.iter().map(|p| p.position).collect();
+        let want = brute_force_density(&at, solver.mass(), params.smoothing_radius);
         let mut worst = 0.0f64;
         for (p, (rho, near)) in got.particles.iter().zip(want) {
             let e = ((f64::from(p.density) - rho) / rho).abs();
@@ -73,6 +74,32 @@ fn check_density_against_brute_force(centre: Vec3, seed: u64) {
             "{sort:?} at {centre}: worst relative density error {worst:e}"
         );
     }
+}
+
+/// PBF's λ pass measures density before it moves anything: after one iteration of a
+/// zero-length step, the density read back is that of the starting positions.
+#[test]
+fn pbf_density_matches_brute_force() {
+    let ctx = common::gpu();
+    let spacing = 0.02;
+    let state = random_cloud(8000, Vec3::new(0.3, 0.2, 0.1), spacing, 13);
+    let params = Params {
+        gravity: [0.0; 3],
+        smoothing_radius: 2.0 * spacing,
+        solver: Solver::Pbf,
+        iterations: 1,
+        ..Params::default()
+    };
+    let mut solver = on_gpu(&ctx, &state, &params);
+    solver.substep(0.0);
+    let want = brute_force_density(&state.positions, solver.mass(), params.smoothing_radius);
+    let got = read(&solver);
+    let mut worst = 0.0f64;
+    for p in &got.particles {
+        let rho = want[p.id as usize].0;
+        worst = worst.max(((f64::from(p.density) - rho) / rho).abs());
+    }
+    assert!(worst < 1e-4, "worst relative density error {worst:e}");
 }
 
 #[test]
@@ -96,17 +123,26 @@ fn gpu_substep_matches_cpu_twin() {
     for v in &mut state.velocities {
         *v = Vec3::new(rng.random(), rng.random(), rng.random()) - 0.5;
     }
-    let dt = params.max_dt();
-    for sort in [SortMethod::Counting, SortMethod::Bitonic] {
-        let params = Params {
-            sort,
-            ..params.clone()
-        };
-        let mut gpu = on_gpu(&ctx, &state, &params);
-        let mut cpu = on_cpu(&state, &params);
-        let (dx, dv) = twins_apart(&mut gpu, &mut cpu, 1, dt);
-        assert!(dx < 1e-4, "{sort:?}: positions differ by {dx:e}·h");
-        assert!(dv < 1e-3, "{sort:?}: velocities differ by {dv:e} relative");
+    for solver in [Solver::Wcsph, Solver::Pbf] {
+        for sort in [SortMethod::Counting, SortMethod::Bitonic] {
+            let params = Params {
+                sort,
+                solver,
+                ..params.clone()
+            };
+            let mut gpu = on_gpu(&ctx, &state, &params);
+            let mut cpu = on_cpu(&state, &params);
+            let (dx, dv) = twins_apart(&mut gpu, &mut cpu, 1, params.max_dt());
+            println!("{solver:?} {sort:?}: dx {dx:e}·h, dv {dv:e}");
+            assert!(
+                dx < 1e-4,
+                "{solver:?} {sort:?}: positions differ by {dx:e}·h"
+            );
+            assert!(
+                dv < 1e-3,
+                "{solver:?} {sort:?}: velocities differ by {dv:e} relative"
+            );
+        }
     }
 }
 
@@ -182,4 +218,49 @@ fn live_changes_container_params_sort_and_timings() {
         mean_vy > 0.1,
         "reversed gravity should lift the water, mean vy {mean_vy}"
     );
+}
+
+/// A non-finite value planted in the GPU's particle buffers (as a broken pass would leave
+/// it) is caught by each solver's guard: counted, reset, and never spread to neighbours.
+#[test]
+fn an_injected_nan_is_recovered_by_both_solvers() {
+    let ctx = common::gpu();
+    let mut scene = preset("pool").unwrap();
+    scene.particles = Some(2000);
+    let (state, params) = scene.build().unwrap();
+    for solver in [Solver::Pbf, Solver::Wcsph] {
+        let params = Params {
+            solver,
+            ..params.clone()
+        };
+        let mut sim = on_gpu(&ctx, &state, &params);
+        sim.step(1.0 / 60.0);
+        let b = sim.gpu_buffers().unwrap();
+        let nan = [f32::NAN, 0.0, 0.0, 0.0];
+        let inf = [f32::INFINITY, 1.0, 1.0, 0.0];
+        ctx.queue
+            .write_buffer(b.velocities[b.current], 5 * 16, bytemuck::cast_slice(&nan));
+        ctx.queue.write_buffer(
+            b.positions[b.current],
+            9 * 16,
+            bytemuck::cast_slice(&inf[..3]),
+        );
+        for _ in 0..10 {
+            sim.step(1.0 / 60.0);
+        }
+        let s = read(&sim);
+        assert!(s.recovered >= 2, "{solver:?}: recovered {}", s.recovered);
+        let container = sim.container();
+        for p in &s.particles {
+            assert!(
+                p.position.is_finite() && p.velocity.is_finite() && p.density.is_finite(),
+                "{solver:?}: particle {} is not finite: {p:?}",
+                p.id
+            );
+            assert!(
+                container.contains(p.position),
+                "{solver:?}: {p:?} left the tank"
+            );
+        }
+    }
 }

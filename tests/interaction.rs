@@ -7,7 +7,7 @@ use glam::Vec3;
 use rand::{Rng, SeedableRng};
 use tidepool::scene::preset;
 use tidepool::sim::pick::nearest_hit;
-use tidepool::sim::{Params, ParticleState, Pointer, Ray};
+use tidepool::sim::{Params, ParticleState, Pointer, Ray, Solver};
 
 fn pool(particles: u32) -> (tidepool::sim::InitialState, Params) {
     let mut scene = preset("pool").unwrap();
@@ -19,9 +19,15 @@ fn pool(particles: u32) -> (tidepool::sim::InitialState, Params) {
 fn gpu_substep_with_tool_matches_cpu_twin() {
     let ctx = common::gpu();
     let (state, params) = pool(2500);
-    let dt = params.max_dt();
     let centre = Vec3::new(0.3, 0.18, 0.15);
-    for pull in [false, true] {
+    for (solver, pull) in [Solver::Pbf, Solver::Wcsph]
+        .into_iter()
+        .flat_map(|s| [(s, false), (s, true)])
+    {
+        let params = Params {
+            solver,
+            ..params.clone()
+        };
         let tool = Some(Pointer {
             point: centre,
             pull,
@@ -30,8 +36,11 @@ fn gpu_substep_with_tool_matches_cpu_twin() {
         let mut cpu = on_cpu(&state, &params);
         gpu.set_pointer(tool);
         cpu.set_pointer(tool);
-        let (dx, _) = twins_apart(&mut gpu, &mut cpu, 3, dt);
-        assert!(dx < 1e-3, "pull={pull}: positions differ by {dx:e}·h");
+        let (dx, _) = twins_apart(&mut gpu, &mut cpu, 3, params.max_dt());
+        assert!(
+            dx < 1e-3,
+            "{solver:?}, pull={pull}: positions differ by {dx:e}·h"
+        );
     }
 }
 

@@ -6,7 +6,7 @@ mod common;
 use common::{on_cpu, on_gpu, read, twins_apart};
 use glam::Vec3;
 use tidepool::scene::preset;
-use tidepool::sim::{InitialState, Obstacle, Params, ParticleState};
+use tidepool::sim::{InitialState, Obstacle, Params, ParticleState, Solver};
 
 fn obstacles() -> Vec<Obstacle> {
     vec![
@@ -55,14 +55,20 @@ fn collision_response_matches_the_cpu_twin() {
             max: Vec3::new(0.1, 0.3, 0.1),
         },
     ];
-    let mut gpu = on_gpu(&ctx, &state, &params);
-    let mut cpu = on_cpu(&state, &params);
-    gpu.set_obstacles(&inside).unwrap();
-    cpu.set_obstacles(&inside).unwrap();
-    let (dx, _) = twins_apart(&mut gpu, &mut cpu, 3, params.max_dt());
-    assert!(dx < 1e-3, "positions differ by {dx:e}·h");
-    assert_outside(&read(&gpu), &inside, "GPU");
-    assert_outside(&read(&cpu), &inside, "CPU");
+    for solver in [Solver::Pbf, Solver::Wcsph] {
+        let params = Params {
+            solver,
+            ..params.clone()
+        };
+        let mut gpu = on_gpu(&ctx, &state, &params);
+        let mut cpu = on_cpu(&state, &params);
+        gpu.set_obstacles(&inside).unwrap();
+        cpu.set_obstacles(&inside).unwrap();
+        let (dx, _) = twins_apart(&mut gpu, &mut cpu, 3, params.max_dt());
+        assert!(dx < 1e-3, "{solver:?}: positions differ by {dx:e}·h");
+        assert_outside(&read(&gpu), &inside, "GPU");
+        assert_outside(&read(&cpu), &inside, "CPU");
+    }
 }
 
 #[test]

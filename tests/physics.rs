@@ -1,17 +1,22 @@
-//! Physical validation of the default parameters on the GPU solver (lavapipe on CI).
+//! Physical validation of both solvers' default parameters on the GPU (lavapipe on CI).
 
 mod common;
 
 use common::read;
 use tidepool::scene::{preset, Scene, DAM_COLUMN};
-use tidepool::sim::{InitialState, Params, Setup, Simulation};
+use tidepool::sim::{InitialState, Params, Setup, Simulation, Solver};
 
 const FRAME: f32 = 1.0 / 60.0;
 
 /// The scene refilled at `spacing` (smoothing radius 2× the spacing) on the test GPU.
-fn solver_for(mut scene: Scene, spacing: f32) -> (Simulation, InitialState, Params) {
+fn solver_for(
+    mut scene: Scene,
+    spacing: f32,
+    solver: Solver,
+) -> (Simulation, InitialState, Params) {
     scene.spacing = spacing;
     scene.params.smoothing_radius = 2.0 * spacing;
+    scene.params.solver = solver;
     let (state, params) = scene.build().unwrap();
     let sim = Simulation::gpu(&common::gpu(), &Setup::new(state.clone(), params.clone())).unwrap();
     (sim, state, params)
@@ -22,53 +27,124 @@ fn median(mut v: Vec<f32>) -> f32 {
     v[v.len() / 2]
 }
 
-/// Surge front of the collapsing column, in column lengths, against the laboratory data of
-/// Martin & Moyce (1952, square column, n² = 1) in their time scale T = t·√(2g/a): the front
-/// reaches Z ≈ 2.3 at T = 2 and Z ≈ 3.7 at T = 3. At 15 particles per column height the
-/// SPH front trails the experiment by about 10%, so the bands are ±20%.
-#[test]
-fn dam_break_front_follows_martin_moyce() {
-    let (mut solver, _, params) = solver_for(preset("dam-break").unwrap(), 0.02);
+/// Martin & Moyce (1952), square column (n² = 1, a = 2¼ in): surge front Z = x/a against
+/// T = t·√(2g/a), as tabulated in their paper.
+const MARTIN_MOYCE: [(f32, f32); 15] = [
+    (0.0, 1.0),
+    (0.41, 1.11),
+    (0.84, 1.22),
+    (1.19, 1.44),
+    (1.43, 1.67),
+    (1.63, 1.89),
+    (1.83, 2.11),
+    (1.98, 2.33),
+    (2.20, 2.56),
+    (2.32, 2.78),
+    (2.51, 3.00),
+    (2.65, 3.22),
+    (2.83, 3.44),
+    (2.98, 3.67),
+    (3.11, 3.89),
+];
+
+/// Linear interpolation in a table of `(t, z)` sorted by `t`.
+fn interpolate(table: &[(f32, f32)], t: f32) -> f32 {
+    let i = table.iter().position(|s| s.0 >= t).unwrap();
+    if i == 0 {
+        return table[0].1;
+    }
+    let ((t0, z0), (t1, z1)) = (table[i - 1], table[i]);
+    z0 + (z1 - z0) * (t - t0) / (t1 - t0)
+}
+
+/// The surge front of the dam-break column filled at `spacing`, in column lengths, at
+/// T = 1, 2, 3. The front is the furthest particle of the body (density above half ρ0, so
+/// spray is not the front) plus half a spacing: the water's edge lies half a spacing beyond
+/// the last particle's centre, as it does at the start.
+fn dam_break_front(which: Solver, spacing: f32) -> [f32; 3] {
+    let (mut solver, _, params) = solver_for(preset("dam-break").unwrap(), spacing, which);
     let rest = params.rest_density;
     let a = DAM_COLUMN;
     let t_scale = (2.0 * 9.81 / a).sqrt();
-    let mut samples = Vec::new();
-    while solver.time() as f32 * t_scale < 3.3 {
+    let mut samples = vec![(0.0, 1.0)];
+    while solver.time() as f32 * t_scale < 3.1 {
         solver.step(FRAME);
-        let s = read(&solver);
-        // Spray (isolated particles) is not the front.
-        let front = s
+        let front = read(&solver)
             .particles
             .iter()
             .filter(|p| p.density > 0.5 * rest)
             .map(|p| p.position.x)
-            .fold(0.0f32, f32::max);
+            .fold(0.0f32, f32::max)
+            + 0.5 * spacing;
         samples.push((solver.time() as f32 * t_scale, front / a));
     }
-    let at = |t: f32| {
-        let i = samples.iter().position(|s| s.0 >= t).unwrap();
-        let (t0, z0) = if i == 0 { (0.0, 1.0) } else { samples[i - 1] };
-        let (t1, z1) = samples[i];
-        z0 + (z1 - z0) * (t - t0) / (t1 - t0)
-    };
-    for (t, lab) in [(2.0, 2.33), (3.0, 3.67)] {
-        let z = at(t);
-        println!("T = {t}: front Z = {z:.2} (Martin & Moyce {lab})");
-        assert!(
-            (z - lab).abs() < 0.2 * lab,
-            "front at T = {t} is Z = {z:.2}, lab {lab}"
-        );
+    [1.0, 2.0, 3.0].map(|t| interpolate(&samples, t))
+}
+
+/// At 20 particles per column height the front is within ±10% of the experiment at T = 1, 2
+/// and 3; at 15 it trails further (the leading tongue is only a particle or two thick), and
+/// the worst error falls as the resolution rises.
+fn front_follows_martin_moyce(which: Solver) {
+    let mut worst = Vec::new();
+    for spacing in [0.02, 0.015] {
+        let z = dam_break_front(which, spacing);
+        let mut err = 0.0f32;
+        for (t, z) in [1.0, 2.0, 3.0].into_iter().zip(z) {
+            let lab = interpolate(&MARTIN_MOYCE, t);
+            let e = (z - lab) / lab;
+            println!(
+                "{which:?}, {:.0} particles per column: T = {t}: Z = {z:.2}, Martin & Moyce {lab:.2} ({:+.1}%)",
+                DAM_COLUMN / spacing,
+                100.0 * e
+            );
+            err = err.max(e.abs());
+        }
+        worst.push(err);
     }
+    println!(
+        "{which:?}: worst front error {:.1}% → {:.1}%",
+        100.0 * worst[0],
+        100.0 * worst[1]
+    );
+    assert!(
+        worst[1] < 0.10,
+        "{which:?}: front off by {:.1}%",
+        100.0 * worst[1]
+    );
+    assert!(
+        worst[1] < worst[0],
+        "{which:?}: the error did not fall with resolution: {worst:?}"
+    );
+}
+
+#[test]
+fn dam_break_front_follows_martin_moyce_pbf() {
+    front_follows_martin_moyce(Solver::Pbf);
+}
+
+#[test]
+fn dam_break_front_follows_martin_moyce_wcsph() {
+    front_follows_martin_moyce(Solver::Wcsph);
 }
 
 /// A dam break in a short tank runs to rest: particles conserved, finite and inside, kinetic
-/// energy decays, and the settled fluid sits at rest density (median within 3%: the
-/// free-surface layer and wall layer, which lack neighbours, are under-dense by construction).
+/// energy after 2.5 s under 2% of its peak, and the settled fluid at rest density (median
+/// within 1%; the free-surface and wall layers, which lack neighbours, are under-dense by
+/// construction and pull the mean down, not the median).
 #[test]
-fn dam_break_settles_at_rest_density() {
+fn dam_break_settles_at_rest_density_pbf() {
+    dam_break_settles(Solver::Pbf);
+}
+
+#[test]
+fn dam_break_settles_at_rest_density_wcsph() {
+    dam_break_settles(Solver::Wcsph);
+}
+
+fn dam_break_settles(which: Solver) {
     let mut scene = preset("dam-break").unwrap();
     scene.container.max[0] = 0.6;
-    let (mut solver, state, params) = solver_for(scene, 0.025);
+    let (mut solver, state, params) = solver_for(scene, 0.025, which);
     let n = state.len();
     let container = solver.container();
     let mut energy = Vec::new();
@@ -91,25 +167,34 @@ fn dam_break_settles_at_rest_density() {
     }
     let peak = energy.iter().cloned().fold(0.0, f64::max);
     let last = *energy.last().unwrap();
-    println!("kinetic energy: peak {peak:.3} J, after 2.5 s {last:.4} J; {energy:.3?}");
+    println!("{which:?} kinetic energy: peak {peak:.3} J, after 2.5 s {last:.4} J; {energy:.3?}");
     assert!(
-        last < 0.05 * peak,
-        "kinetic energy did not decay: {energy:?}"
+        last < 0.02 * peak,
+        "{which:?}: kinetic energy did not decay below 2% of its peak: {energy:?}"
     );
     let rho = median(s.particles.iter().map(|p| p.density).collect());
     let err = (rho - params.rest_density) / params.rest_density;
     println!(
-        "settled median density {rho:.1} kg/m³ ({:+.2}%)",
+        "{which:?} settled median density {rho:.1} kg/m³ ({:+.2}%)",
         100.0 * err
     );
-    assert!(err.abs() < 0.03, "settled median density {rho}");
+    assert!(err.abs() < 0.01, "{which:?}: settled median density {rho}");
 }
 
 /// A tank filled at rest stays at rest: no particle drifts off, and the water keeps its
 /// rest density (median within 1%) rather than slowly compressing or boiling.
 #[test]
-fn settled_pool_stays_at_rest_density() {
-    let (mut solver, _, params) = solver_for(preset("pool").unwrap(), 0.025);
+fn settled_pool_stays_at_rest_density_pbf() {
+    settled_pool(Solver::Pbf);
+}
+
+#[test]
+fn settled_pool_stays_at_rest_density_wcsph() {
+    settled_pool(Solver::Wcsph);
+}
+
+fn settled_pool(which: Solver) {
+    let (mut solver, _, params) = solver_for(preset("pool").unwrap(), 0.025, which);
     for _ in 0..60 {
         solver.step(FRAME);
     }
@@ -122,9 +207,12 @@ fn settled_pool_stays_at_rest_density() {
         .map(|p| p.velocity.length())
         .fold(0.0f32, f32::max);
     println!(
-        "pool after 1 s: median density {rho:.1} kg/m³ ({:+.2}%), max speed {speed:.3} m/s",
+        "{which:?} pool after 1 s: median density {rho:.1} kg/m³ ({:+.2}%), max speed {speed:.3} m/s",
         100.0 * err
     );
-    assert!(err.abs() < 0.01, "median density {rho}");
-    assert!(speed < 0.3, "a resting pool moves at {speed} m/s");
+    assert!(err.abs() < 0.01, "{which:?}: median density {rho}");
+    assert!(
+        speed < 0.3,
+        "{which:?}: a resting pool moves at {speed} m/s"
+    );
 }

@@ -8,7 +8,7 @@ use tidepool::render::settings::format_colour;
 use tidepool::scene::limits::EXTENT;
 use tidepool::scene::share::{decode, encode, within_limits};
 use tidepool::scene::{preset, BoxSpec, CameraSpec, Scene, SphereSpec, PRESETS, SCENE_VERSION};
-use tidepool::sim::{Obstacle, Params, SortMethod};
+use tidepool::sim::{Obstacle, Params, Solver, SortMethod};
 
 fn coord() -> impl Strategy<Value = f32> {
     -10.0f32..10.0
@@ -278,6 +278,54 @@ fn a_link_in_an_older_format_still_opens() {
     assert_eq!(d.scene.params.viscosity, 3.0);
     assert!(d.scene.obstacles.is_empty() && d.scene.emitters.is_empty());
     assert!(d.scene.build().is_ok());
+    assert_eq!(d.scene.params.solver, Solver::Wcsph, "format 1 ran WCSPH");
+}
+
+/// Links and files made before the solver choice ran WCSPH and still do; today's run PBF
+/// unless they say otherwise; a file without a version is today's.
+#[test]
+fn scenes_open_with_the_solver_they_were_made_with() {
+    let scene = preset("dam-break").unwrap();
+    assert_eq!(scene.params.solver, Solver::Pbf);
+    let link = encode(&scene);
+    assert!(link.starts_with(&format!("{SCENE_VERSION}.")));
+    assert_eq!(decode(&link).scene.params.solver, Solver::Pbf);
+    let (_, payload) = link.split_once('.').unwrap();
+    let old = decode(&format!("2.{payload}"));
+    assert!(old.changes.is_empty(), "{:?}", old.changes);
+    assert_eq!(old.scene.params.solver, Solver::Wcsph);
+    assert_eq!(
+        Scene {
+            params: Params {
+                solver: Solver::Wcsph,
+                ..scene.params.clone()
+            },
+            ..scene.clone()
+        },
+        old.scene
+    );
+    // An old link that chose a solver keeps it.
+    let mut chose = scene.clone();
+    chose.params.solver = Solver::Pbf;
+    chose.params.iterations = 7;
+    let mut json: serde_json::Value = serde_json::to_value(&chose).unwrap();
+    json["version"] = 2.into();
+    json["params"]["solver"] = "pbf".into();
+    let file = tidepool::scene::share::from_json(&json.to_string());
+    assert_eq!(file.scene.params.solver, Solver::Pbf);
+    assert_eq!(file.scene.params.iterations, 7);
+    json.as_object_mut().unwrap().remove("params");
+    let file = tidepool::scene::share::from_json(&json.to_string());
+    assert_eq!(file.scene.params.solver, Solver::Wcsph);
+    assert_eq!(
+        Scene::from_json(&json.to_string()).unwrap().params.solver,
+        Solver::Wcsph
+    );
+    json.as_object_mut().unwrap().remove("version");
+    assert_eq!(
+        Scene::from_json(&json.to_string()).unwrap().params.solver,
+        Solver::Pbf
+    );
 }
 
 type Setter = Box<dyn Fn(&mut Scene, f32)>;
@@ -376,10 +424,11 @@ fn limits() -> Vec<(String, tidepool::settings::Range, Setter)> {
             continue;
         }
         let name = setting.name;
+        let whole = setting.numeric().is_some_and(|n| n.integer);
         // Out of range on purpose, so through the JSON rather than the checked setter.
         let set: Setter = Box::new(move |s, x| {
             let mut json = serde_json::to_value(&s.params).unwrap();
-            let value = if name == "substeps" {
+            let value = if whole {
                 serde_json::json!(x as i64)
             } else {
                 serde_json::json!(x)

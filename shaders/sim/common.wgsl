@@ -1,5 +1,5 @@
-// Solver uniforms, the hashed grid and the NaN guard, shared by every solver pass.
-// The constants (WORKGROUP_SIZE, PRIME_*) come from the prelude that Rust generates.
+// Solver uniforms, the grid and the NaN guard, shared by every solver pass.
+// The constants (WORKGROUP_SIZE, ...) come from the prelude that Rust generates.
 
 struct SimParams {
     gravity: vec4<f32>,
@@ -25,23 +25,35 @@ struct SimParams {
     tension: f32,
     near_rest_density: f32,
     particle_count: u32,
-    table_size: u32,
     pointer_accel: f32,
+    inv_dt: f32,
+    inv_rest_density: f32,
+    pbf_epsilon: f32,
+    scorr_k: f32,
+    scorr_inv_q: f32,
+    vorticity: f32,
     _pad0: u32,
     _pad1: u32,
-    _pad2: u32,
+    // xyz: the grid's min corner, m; w: 1 / cell width.
+    grid_origin: vec4<f32>,
+    // xyz: cells per axis.
+    grid_dims: vec4<u32>,
 }
 
 @group(0) @binding(0) var<uniform> params: SimParams;
 
-// Multiplying by 1/h (not dividing) keeps cells bit-identical to the CPU twin's.
+// Clamped onto the grid, so a predicted position just outside the tank still has a cell.
+// Multiplying by 1/cell (not dividing) keeps cells bit-identical to the CPU twin's.
 fn cell_of(p: vec3<f32>) -> vec3<i32> {
-    return vec3<i32>(floor(p * params.inv_h));
+    let top = vec3<f32>(params.grid_dims.xyz - vec3<u32>(1u));
+    let c = floor((p - params.grid_origin.xyz) * params.grid_origin.w);
+    return vec3<i32>(clamp(c, vec3<f32>(0.0), top));
 }
 
+// Row-major, x fastest: the x-neighbours of a cell are the adjacent keys.
 fn cell_key(c: vec3<i32>) -> u32 {
-    let u = bitcast<vec3<u32>>(c);
-    return (u.x * PRIME_X + u.y * PRIME_Y + u.z * PRIME_Z) % params.table_size;
+    let u = vec3<u32>(c);
+    return u.x + params.grid_dims.x * (u.y + params.grid_dims.y * u.z);
 }
 
 // Checked on the bits: a compiler may fold `x != x` away under fast-math rules.

@@ -74,6 +74,20 @@ impl GpuTimer {
         }
     }
 
+    /// New labels for the same number of passes (the solver changed); timings taken under
+    /// the old labels are dropped.
+    pub fn rename(&mut self, names: Vec<&'static str>) {
+        assert_eq!(
+            names.len(),
+            self.names.len(),
+            "a timer keeps its pass count"
+        );
+        if names != self.names {
+            self.names = names;
+            self.latest = None;
+        }
+    }
+
     /// Whether this frame may record timestamps (no readback is in flight).
     pub fn can_record(&mut self) -> bool {
         self.collect();

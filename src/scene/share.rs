@@ -83,7 +83,10 @@ pub fn decode(text: &str) -> Decoded {
 /// The scene from what could be read, or the default preset when nothing could.
 fn finish(value: Option<Value>, mut changes: Vec<String>) -> Decoded {
     let scene = match value {
-        Some(v) => sanitize(v, &mut changes),
+        Some(mut v) => {
+            super::spec::upgrade(&mut v);
+            sanitize(v, &mut changes)
+        }
         None => fallback(),
     };
     Decoded { scene, changes }
@@ -163,19 +166,23 @@ fn read_payload(text: &str, changes: &mut Vec<String>) -> Option<Value> {
         );
         return None;
     };
-    match version.parse::<u32>() {
-        Ok(v) if v > SCENE_VERSION => changes.push(format!(
-            "The link comes from a newer Tidepool (format {v}; this one reads up to {SCENE_VERSION}); \
-             what this version understands was used."
-        )),
+    let version = match version.parse::<u32>() {
+        Ok(v) if v > SCENE_VERSION => {
+            changes.push(format!(
+                "The link comes from a newer Tidepool (format {v}; this one reads up to {SCENE_VERSION}); \
+                 what this version understands was used."
+            ));
+            SCENE_VERSION
+        }
         Ok(0) | Err(_) => {
             changes.push(format!(
                 "The link's version mark \"{}\" is not valid; reading it as format {SCENE_VERSION}.",
                 shown(version)
             ));
+            SCENE_VERSION
         }
-        Ok(_) => {}
-    }
+        Ok(v) => v,
+    };
     let cleaned: String = payload
         .chars()
         .filter(|c| !c.is_whitespace() && *c != '=')
@@ -201,7 +208,10 @@ fn read_payload(text: &str, changes: &mut Vec<String>) -> Option<Value> {
         }
     };
     match serde_json::from_slice::<Value>(&json) {
-        Ok(v @ Value::Object(_)) => Some(v),
+        Ok(Value::Object(mut map)) => {
+            map.insert("version".into(), version.into());
+            Some(Value::Object(map))
+        }
         _ => {
             changes.push(
                 "The link's scene data is not a scene description; showing the default scene."

@@ -13,14 +13,37 @@ use crate::render::Style;
 use crate::sim::emitter::Emitter;
 use crate::sim::{
     check_container, check_obstacles, Aabb, InitialState, MovingWall, Obstacle, Params, Setup,
-    SimError, MAX_COORDINATE, MAX_PARTICLES,
+    SimError, Solver, MAX_COORDINATE, MAX_PARTICLES,
 };
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
 /// Scene format version this build writes; it reads this and every older one. Version 2
-/// added fluid spheres, obstacles, emitters, a moving wall, the camera and render settings.
-pub const SCENE_VERSION: u32 = 2;
+/// added fluid spheres, obstacles, emitters, a moving wall, the camera and render settings;
+/// version 3 the choice of solver (PBF by default; older scenes ran WCSPH).
+pub const SCENE_VERSION: u32 = 3;
+
+/// Brings a scene's JSON from an older format to today's, so that it runs as it did when it
+/// was made: before version 3 every scene ran WCSPH. A scene without a version is today's.
+pub(crate) fn upgrade(value: &mut serde_json::Value) {
+    let version = value
+        .get("version")
+        .and_then(serde_json::Value::as_u64)
+        .unwrap_or(u64::from(SCENE_VERSION));
+    let Some(map) = value.as_object_mut() else {
+        return;
+    };
+    if version < 3 {
+        let params = map
+            .entry("params")
+            .or_insert_with(|| serde_json::Value::Object(Default::default()));
+        if let Some(params) = params.as_object_mut() {
+            params
+                .entry("solver")
+                .or_insert_with(|| Solver::Wcsph.name().into());
+        }
+    }
+}
 
 /// An axis-aligned box as written in scene files: `{"min": [x, y, z], "max": [x, y, z]}`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -185,7 +208,10 @@ impl Default for Scene {
 impl Scene {
     /// Parses a scene from JSON, with the reason in words when it is malformed.
     pub fn from_json(text: &str) -> Result<Self, SceneError> {
-        serde_json::from_str(text).map_err(|e| SceneError::Json(e.to_string()))
+        let failed = |e: serde_json::Error| SceneError::Json(e.to_string());
+        let mut value = serde_json::from_str(text).map_err(failed)?;
+        upgrade(&mut value);
+        serde_json::from_value(value).map_err(failed)
     }
 
     pub fn to_json(&self) -> String {

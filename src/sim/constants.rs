@@ -8,15 +8,20 @@ pub const WORKGROUP_SIZE: u32 = 256;
 pub const SCAN_THREADS: u32 = 256;
 /// Elements scanned by one workgroup (2 KiB of workgroup memory, far below the 16 KiB limit).
 pub const SCAN_BLOCK: u32 = 2 * SCAN_THREADS;
-/// Spatial hash primes (Teschner et al. 2003), multiplied with wrapping u32 arithmetic.
-pub const PRIME_X: u32 = 73_856_093;
-pub const PRIME_Y: u32 = 19_349_663;
-pub const PRIME_Z: u32 = 83_492_791;
+/// Fewest keys the grid table has: below it small scenes would get cells wider than `h`.
+pub const MIN_TABLE_SIZE: u32 = 1 << 15;
+/// Grid keys per particle of capacity: room for a tank about 16 times the water's volume
+/// (at `h` = 2 spacings) before the cells widen.
+pub const TABLE_PER_PARTICLE: u32 = 2;
 /// Key used to pad the bitonic sort's input to a power of two; larger than any real key.
 pub const PAD_KEY: u32 = u32::MAX;
 
 /// Rate at which the pull tool damps the velocity of fluid it holds, 1/s.
 pub const PULL_DAMPING: f32 = 6.0;
+
+/// Longest PBF position correction one iteration may apply, in smoothing radii: a
+/// constraint that explodes (a particle pressed into a crowd) moves at most this far.
+pub const MAX_CORRECTION: f32 = 0.25;
 
 /// Most static obstacles a scene may hold; the solver keeps them in one uniform block.
 pub const MAX_OBSTACLES: u32 = 16;
@@ -30,11 +35,16 @@ pub fn wgsl_prelude() -> String {
         "const WORKGROUP_SIZE: u32 = {WORKGROUP_SIZE}u;\n\
          const SCAN_THREADS: u32 = {SCAN_THREADS}u;\n\
          const SCAN_BLOCK: u32 = {SCAN_BLOCK}u;\n\
-         const PRIME_X: u32 = {PRIME_X}u;\n\
-         const PRIME_Y: u32 = {PRIME_Y}u;\n\
-         const PRIME_Z: u32 = {PRIME_Z}u;\n\
          const PAD_KEY: u32 = {PAD_KEY}u;\n\
          const PULL_DAMPING: f32 = {PULL_DAMPING:?};\n\
+         const MAX_CORRECTION: f32 = {MAX_CORRECTION:?};\n\
          const MAX_OBSTACLES: u32 = {MAX_OBSTACLES}u;\n"
     )
+}
+
+/// Grid keys for buffers that hold `capacity` particles.
+pub fn table_size(capacity: u32) -> u32 {
+    capacity
+        .saturating_mul(TABLE_PER_PARTICLE)
+        .max(MIN_TABLE_SIZE)
 }

@@ -81,6 +81,20 @@ pub fn lattice_near_sum(spacing: f32, h: f32) -> f32 {
     lattice_sum(spacing, h, |r| k.near_kernel(r))
 }
 
+/// `Σ_j (dW/dr)²` over the same lattice, the site itself left out: with the particle
+/// volume it gives PBF's `Σ|∇C|²` at rest, the scale of its relaxation.
+pub fn lattice_gradient_sum(spacing: f32, h: f32) -> f32 {
+    let k = KernelCoefficients::new(h);
+    lattice_sum(spacing, h, |r| {
+        let q = 1.0 - r * k.inv_h;
+        if r == 0.0 || q <= 0.0 {
+            0.0
+        } else {
+            (k.density_grad * q).powi(2)
+        }
+    })
+}
+
 fn lattice_sum(spacing: f32, h: f32, w: impl Fn(f32) -> f32) -> f32 {
     let reach = (h / spacing).ceil() as i32;
     let mut sum = 0.0f64;

@@ -1,6 +1,7 @@
 //! The solver's uniform structs shared with WGSL (see [`crate::gpu::layout`]).
 
 use super::constants::MAX_OBSTACLES;
+use super::grid::Grid;
 use super::kernels::KernelCoefficients;
 use super::params::Params;
 use super::state::{Aabb, Fluid, Obstacle, Pointer};
@@ -37,12 +38,25 @@ gpu_struct! {
         pub tension: f32,
         pub near_rest_density: f32,
         pub particle_count: u32,
-        pub table_size: u32,
         /// The tool's peak acceleration, m/s²: positive pushes, negative pulls, 0 is off.
         pub pointer_accel: f32,
+        /// 1/dt, or 0 for a zero-length step.
+        pub inv_dt: f32,
+        pub inv_rest_density: f32,
+        /// PBF: ε in λ = −C/(Σ|∇C|² + ε), 1/m².
+        pub pbf_epsilon: f32,
+        /// PBF: s_corr at Δq, k·h², m².
+        pub scorr_k: f32,
+        /// PBF: 1/(1 − Δq/h), so (W(r)/W(Δq))⁴ = ((1 − r/h)·scorr_inv_q)⁸.
+        pub scorr_inv_q: f32,
+        /// PBF: vorticity confinement ε, m/s.
+        pub vorticity: f32,
         pub _pad0: u32,
         pub _pad1: u32,
-        pub _pad2: u32,
+        /// xyz: the grid's min corner, m; w: 1 / cell width.
+        pub grid_origin: [f32; 4],
+        /// xyz: cells per axis.
+        pub grid_dims: [u32; 4],
     }
 }
 
@@ -136,7 +150,8 @@ gpu_struct! {
 }
 
 impl SimParams {
-    /// Uniforms for one substep of `dt` seconds.
+    /// Uniforms for one substep of `dt` seconds, with the grid over `container` that fits
+    /// `table_size` keys.
     pub fn new(
         params: &Params,
         fluid: &Fluid,
@@ -147,6 +162,7 @@ impl SimParams {
         pointer: Option<Pointer>,
     ) -> Self {
         let k = KernelCoefficients::new(params.smoothing_radius);
+        let grid = Grid::new(container, k.h, table_size);
         let g = params.gravity;
         Self {
             gravity: [g[0], g[1], g[2], 0.0],
@@ -175,7 +191,14 @@ impl SimParams {
             tension: params.tension,
             near_rest_density: fluid.near_rest_density,
             particle_count,
-            table_size,
+            inv_dt: if dt > 0.0 { 1.0 / dt } else { 0.0 },
+            inv_rest_density: 1.0 / params.rest_density,
+            pbf_epsilon: params.relaxation * fluid.rest_constraint_gradient,
+            scorr_k: params.scorr * k.h2,
+            scorr_inv_q: 1.0 / (1.0 - params.scorr_radius),
+            vorticity: params.vorticity,
+            grid_origin: grid.origin.extend(grid.inv_cell).to_array(),
+            grid_dims: grid.dims.extend(0).to_array(),
             pointer_accel: pointer.map_or(0.0, |p| {
                 if p.pull {
                     -params.interaction_strength
@@ -184,6 +207,26 @@ impl SimParams {
                 }
             }),
             ..Self::default()
+        }
+    }
+}
+
+impl SimParams {
+    /// The container's corners.
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        (
+            Vec3::from_slice(&self.box_min[..3]),
+            Vec3::from_slice(&self.box_max[..3]),
+        )
+    }
+
+    /// The grid these uniforms carry.
+    pub fn grid(&self) -> Grid {
+        let o = self.grid_origin;
+        Grid {
+            origin: Vec3::new(o[0], o[1], o[2]),
+            inv_cell: o[3],
+            dims: glam::UVec3::from_slice(&self.grid_dims[..3]),
         }
     }
 }

@@ -20,7 +20,7 @@ pub mod timing;
 
 pub use backend::{Backend, ParticleBuffers, PendingState, Substeps};
 pub use error::SimError;
-pub use params::{Params, SortMethod, StepPlan};
+pub use params::{Params, Solver, SortMethod, StepPlan};
 pub use pick::{PendingPick, Ray};
 pub use setup::{
     check_container, check_obstacles, smoothing_range, H_OVER_SPACING, MAX_COORDINATE,

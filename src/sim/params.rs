@@ -15,6 +15,18 @@ named! {
     }
 }
 
+named! {
+    /// Which model keeps the water incompressible.
+    pub enum Solver("solver", default Pbf) {
+        /// Position Based Fluids (Macklin & Müller 2013): a density constraint solved by
+        /// Jacobi iterations; the step follows the flow, not the speed of sound.
+        Pbf => "pbf",
+        /// Weakly compressible SPH with an equation of state (the seed's model): the step
+        /// follows the speed of sound √k.
+        Wcsph => "wcsph",
+    }
+}
+
 /// Most substeps one frame may run; past it simulated time runs slower than wall time.
 pub const MAX_SUBSTEPS: u32 = 64;
 /// Longest frame the solver integrates at once, s: a stalled tab must not make one huge step.
@@ -28,7 +40,7 @@ const fn gravity(name: &'static str, label: &'static str, default: f64) -> Setti
 }
 
 /// Every solver parameter, the push/pull tool's two included, in panel order.
-pub const SETTINGS: [Setting; 17] = [
+pub const SETTINGS: [Setting; 24] = [
     gravity("gravity_x", "Gravity x", 0.0).help("gravitational acceleration, x"),
     gravity("gravity_y", "Gravity y", -9.81).help("gravitational acceleration, y (up)"),
     gravity("gravity_z", "Gravity z", 0.0).help("gravitational acceleration, z"),
@@ -75,17 +87,62 @@ pub const SETTINGS: [Setting; 17] = [
     )
     .slider(0.0, 100.0)
     .step(0.5)
-    .help("near-pressure above the rest lattice's near-density; keeps close neighbours apart"),
+    .help(
+        "WCSPH: near-pressure above the rest lattice's near-density; keeps close neighbours apart",
+    ),
     number("tension", "Tension", "Fluid", "", 0.05, (0.0, 1.0))
         .step(0.01)
-        .help("fraction of k acting below ρ0 (1 = fully symmetric, strong cohesion)"),
+        .help("WCSPH: fraction of k acting below ρ0 (1 = fully symmetric, strong cohesion)"),
     number("viscosity", "Viscosity", "Fluid", "1/s", 2.0, (0.0, 1e3))
         .slider(0.0, 50.0)
         .step(0.1)
         .help("XSPH smoothing rate; each substep blends rate·dt"),
     number("damping", "Wall damping", "Fluid", "", 0.3, (0.0, 1.0))
         .step(0.01)
-        .help("share of normal velocity kept (reversed) at a wall"),
+        .help("WCSPH: share of normal velocity kept (reversed) at a wall (PBF stops at walls)"),
+    number("vorticity", "Vorticity", "Fluid", "m/s", 0.01, (0.0, 10.0))
+        .slider(0.0, 0.2)
+        .step(0.005)
+        .help("PBF: vorticity confinement ε, restores swirl the iterations damp"),
+    choice(
+        "solver",
+        "Solver",
+        "Solver",
+        Solver::DEFAULT.name(),
+        Solver::names,
+    )
+    .effect(crate::settings::Effect::Params)
+    .help(
+        "pbf: incompressible, a few substeps a frame; wcsph: the seed's weakly compressible model",
+    ),
+    number("iterations", "Iterations", "Solver", "", 4.0, (1.0, 20.0))
+        .step(1.0)
+        .integer()
+        .help("PBF: Jacobi iterations of the density constraint per substep"),
+    number("relaxation", "Relaxation", "Solver", "", 0.1, (1e-4, 10.0))
+        .slider(0.001, 1.0)
+        .step(0.001)
+        .help("PBF: constraint relaxation ε as a share of the rest lattice's Σ|∇C|²"),
+    number(
+        "scorr",
+        "Artificial pressure",
+        "Solver",
+        "",
+        0.05,
+        (0.0, 1.0),
+    )
+    .step(0.005)
+    .help("PBF: s_corr strength k (× h²) against particle clumping at the surface"),
+    number(
+        "scorr_radius",
+        "Artificial pressure Δq",
+        "Solver",
+        "h",
+        0.2,
+        (0.05, 0.9),
+    )
+    .step(0.01)
+    .help("PBF: Δq, the distance where s_corr is k, as a share of h"),
     choice(
         "sort",
         "Neighbour sort",
@@ -100,7 +157,7 @@ pub const SETTINGS: [Setting; 17] = [
         "Min substeps",
         "Solver",
         "",
-        4.0,
+        2.0,
         (1.0, MAX_SUBSTEPS as f64),
     )
     .slider(1.0, 16.0)
@@ -117,7 +174,10 @@ pub const SETTINGS: [Setting; 17] = [
         .help("speed clamp, also the flow-speed bound of the CFL limit"),
     number("cfl", "CFL number", "Solver", "", 0.4, (0.05, 1.0))
         .step(0.01)
-        .help("dt ≤ cfl·h/(√k + max_speed)"),
+        .help("WCSPH: dt ≤ cfl·h/(√k + max_speed)"),
+    number("flow_cfl", "Flow CFL", "Solver", "", 1.5, (0.05, 4.0))
+        .step(0.05)
+        .help("PBF: dt ≤ flow_cfl·h/max_speed"),
     number(
         "interaction_radius",
         "Tool radius",
@@ -180,6 +240,19 @@ pub struct Params {
     pub interaction_radius: f32,
     pub interaction_strength: f32,
     pub sort: SortMethod,
+    pub solver: Solver,
+    /// PBF: Jacobi iterations per substep.
+    pub iterations: u32,
+    /// PBF: ε in λ = −C / (Σ|∇C|² + ε), as a share of the rest lattice's Σ|∇C|².
+    pub relaxation: f32,
+    /// PBF: `k` in s_corr = −k·h²·(W(r)/W(Δq))⁴.
+    pub scorr: f32,
+    /// PBF: Δq / h.
+    pub scorr_radius: f32,
+    /// PBF: vorticity confinement ε, m/s.
+    pub vorticity: f32,
+    /// PBF: Courant number for `dt ≤ flow_cfl · h / max_speed`.
+    pub flow_cfl: f32,
 }
 
 /// A parameter's storage.
@@ -187,6 +260,7 @@ enum Field<'a> {
     Real(&'a mut f32),
     Whole(&'a mut u32),
     Sort(&'a mut SortMethod),
+    Solver(&'a mut Solver),
 }
 
 impl Params {
@@ -210,6 +284,13 @@ impl Params {
             "interaction_radius" => Real(&mut self.interaction_radius),
             "interaction_strength" => Real(&mut self.interaction_strength),
             "sort" => Sort(&mut self.sort),
+            "solver" => Solver(&mut self.solver),
+            "iterations" => Whole(&mut self.iterations),
+            "relaxation" => Real(&mut self.relaxation),
+            "scorr" => Real(&mut self.scorr),
+            "scorr_radius" => Real(&mut self.scorr_radius),
+            "vorticity" => Real(&mut self.vorticity),
+            "flow_cfl" => Real(&mut self.flow_cfl),
             _ => return None,
         })
     }
@@ -220,6 +301,7 @@ impl Params {
             Field::Real(x) => Value::Number(shortest(*x)),
             Field::Whole(x) => Value::Number(f64::from(*x)),
             Field::Sort(s) => Value::Text(s.name().into()),
+            Field::Solver(s) => Value::Text(s.name().into()),
         })
     }
 
@@ -234,6 +316,7 @@ impl Params {
             Field::Real(x) => *x = s.check_number(value, None)? as f32,
             Field::Whole(x) => *x = s.check_number(value, None)? as u32,
             Field::Sort(x) => *x = SortMethod::parse(value.text(name)?)?,
+            Field::Solver(x) => *x = Solver::parse(value.text(name)?)?,
         }
         Ok(())
     }
@@ -248,10 +331,15 @@ impl Params {
         Ok(())
     }
 
-    /// Largest stable substep: acoustic CFL with the speed clamp as the flow-speed bound, and
-    /// the force criterion `0.25·√(h/a)` for the larger of gravity and the push/pull tool.
+    /// Largest stable substep. PBF: a flow CFL on the speed clamp (the constraint projection
+    /// is unconditionally stable, so neither sound nor forces bound it). WCSPH: acoustic CFL
+    /// with the speed clamp as the flow-speed bound, and the force criterion `0.25·√(h/a)`
+    /// for the larger of gravity and the push/pull tool.
     pub fn max_dt(&self) -> f32 {
         let h = self.smoothing_radius;
+        if self.solver == Solver::Pbf {
+            return self.flow_cfl * h / self.max_speed;
+        }
         let acoustic = self.cfl * h / (self.stiffness.sqrt() + self.max_speed);
         let g = glam::Vec3::from(self.gravity)
             .length()
@@ -302,6 +390,13 @@ impl Default for Params {
             interaction_radius: 0.0,
             interaction_strength: 0.0,
             sort: SortMethod::DEFAULT,
+            solver: Solver::DEFAULT,
+            iterations: 0,
+            relaxation: 0.0,
+            scorr: 0.0,
+            scorr_radius: 0.0,
+            vorticity: 0.0,
+            flow_cfl: 0.0,
         };
         for s in &SETTINGS {
             p.set(s.name, &s.default_value())
@@ -330,7 +425,7 @@ mod tests {
         let p = Params::default();
         p.validate().unwrap();
         assert_eq!(p.gravity, [0.0, -9.81, 0.0]);
-        assert_eq!(p.substeps, 4);
+        assert_eq!(p.substeps, 2);
         // The serialised fields are the settings (gravity's three as one array).
         let json = serde_json::to_value(&p).unwrap();
         let mut keys: Vec<&str> = json
@@ -391,6 +486,7 @@ mod tests {
         assert!(!plan.slowed);
         let stiff = Params {
             stiffness: 1e6,
+            solver: Solver::Wcsph,
             ..Params::default()
         };
         let plan = stiff.plan(1.0 / 60.0);

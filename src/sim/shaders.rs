@@ -6,6 +6,8 @@ use crate::gpu::shader::{wgsl, Files, ShaderModuleSource};
 const COMMON: (&str, &str) = wgsl!("sim/common.wgsl");
 const NEIGHBOURS: (&str, &str) = wgsl!("sim/neighbours.wgsl");
 pub(crate) const OBSTACLES: (&str, &str) = wgsl!("sim/obstacles.wgsl");
+const COLLIDE: (&str, &str) = wgsl!("sim/collide.wgsl");
+const CONSTRAINT: (&str, &str) = wgsl!("sim/pbf/constraint.wgsl");
 
 const fn module(label: &'static str, files: Files) -> ShaderModuleSource {
     let prelude = wgsl_prelude;
@@ -24,15 +26,53 @@ pub const SCAN: ShaderModuleSource = module("scan", &[wgsl!("sim/scan.wgsl")]);
 pub const BITONIC_SORT: ShaderModuleSource =
     module("bitonic sort", &[wgsl!("sim/bitonic_sort.wgsl")]);
 pub const REORDER: ShaderModuleSource = module("reorder", &[COMMON, wgsl!("sim/reorder.wgsl")]);
-pub const DENSITY: ShaderModuleSource =
-    module("density", &[COMMON, NEIGHBOURS, wgsl!("sim/density.wgsl")]);
+pub const DENSITY: ShaderModuleSource = module(
+    "density",
+    &[COMMON, NEIGHBOURS, wgsl!("sim/wcsph/density.wgsl")],
+);
 pub const PRESSURE: ShaderModuleSource = module(
     "pressure",
-    &[COMMON, NEIGHBOURS, wgsl!("sim/pressure.wgsl")],
+    &[COMMON, NEIGHBOURS, wgsl!("sim/wcsph/pressure.wgsl")],
 );
 pub const INTEGRATE: ShaderModuleSource = module(
     "integrate",
-    &[COMMON, NEIGHBOURS, OBSTACLES, wgsl!("sim/integrate.wgsl")],
+    &[
+        COMMON,
+        NEIGHBOURS,
+        OBSTACLES,
+        COLLIDE,
+        wgsl!("sim/wcsph/integrate.wgsl"),
+    ],
+);
+pub const LAMBDA: ShaderModuleSource = module(
+    "pbf lambda",
+    &[COMMON, NEIGHBOURS, CONSTRAINT, wgsl!("sim/pbf/lambda.wgsl")],
+);
+pub const CORRECT: ShaderModuleSource = module(
+    "pbf correct",
+    &[
+        COMMON,
+        NEIGHBOURS,
+        OBSTACLES,
+        COLLIDE,
+        CONSTRAINT,
+        wgsl!("sim/pbf/correct.wgsl"),
+    ],
+);
+pub const VELOCITY: ShaderModuleSource =
+    module("pbf velocity", &[COMMON, wgsl!("sim/pbf/velocity.wgsl")]);
+pub const CURL: ShaderModuleSource = module(
+    "pbf curl",
+    &[COMMON, NEIGHBOURS, CONSTRAINT, wgsl!("sim/pbf/curl.wgsl")],
+);
+pub const VISCOSITY: ShaderModuleSource = module(
+    "pbf viscosity",
+    &[
+        COMMON,
+        NEIGHBOURS,
+        CONSTRAINT,
+        wgsl!("sim/pbf/viscosity.wgsl"),
+    ],
 );
 pub const PICK: ShaderModuleSource = module("pick", &[wgsl!("sim/pick.wgsl")]);
 
@@ -46,5 +86,10 @@ pub const ALL: &[ShaderModuleSource] = &[
     DENSITY,
     PRESSURE,
     INTEGRATE,
+    LAMBDA,
+    CORRECT,
+    VELOCITY,
+    CURL,
+    VISCOSITY,
     PICK,
 ];

@@ -1,6 +1,6 @@
 //! What a simulation starts from and what reading it back returns.
 
-use super::kernels::{lattice_density_sum, lattice_near_sum};
+use super::kernels::{lattice_density_sum, lattice_gradient_sum, lattice_near_sum};
 use super::params::Params;
 use crate::settings::Range;
 use glam::Vec3;
@@ -146,15 +146,20 @@ pub struct Fluid {
     /// Near-density of that lattice, kg/m³; near-pressure acts only above it, so it keeps
     /// close neighbours apart without shifting the rest density.
     pub near_rest_density: f32,
+    /// PBF's `Σ_k |∇_k C|²` for a particle of that lattice, 1/m².
+    pub rest_constraint_gradient: f32,
 }
 
 impl Fluid {
     pub fn new(params: &Params, spacing: f32) -> Self {
         let h = params.smoothing_radius;
-        let mass = params.rest_density / lattice_density_sum(spacing, h);
+        let sum = lattice_density_sum(spacing, h);
+        let mass = params.rest_density / sum;
         Self {
             mass,
             near_rest_density: mass * lattice_near_sum(spacing, h),
+            // ∇_j C_i = (m/ρ0)∇W_ij, and m/ρ0 = 1/sum.
+            rest_constraint_gradient: lattice_gradient_sum(spacing, h) / (sum * sum),
         }
     }
 }

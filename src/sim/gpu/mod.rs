@@ -19,17 +19,17 @@ mod pick;
 pub mod sort;
 
 use super::backend::{Backend, ParticleBuffers, PendingState, Substeps};
-use super::constants::{VEC4_BYTES, WORKGROUP_SIZE};
+use super::constants::{table_size, VEC4_BYTES, WORKGROUP_SIZE};
 use super::error::SimError;
 use super::layout::{Obstacles, SimParams};
-use super::params::{Params, SortMethod, MAX_SUBSTEPS};
+use super::params::{Params, Solver, SortMethod, MAX_SUBSTEPS};
 use super::pick::{PendingPick, Ray};
 use super::setup::MAX_PARTICLES;
 use super::state::{InitialState, Obstacle, Particle, ParticleState};
-use super::timing::Stage;
+use super::timing::{stage_names, STAGES};
 use crate::gpu::{dispatch, groups, storage, GpuContext, GpuTimer, PassTimings, Readback};
 use glam::{Vec3, Vec4};
-use passes::{Groups, Pipelines};
+use passes::{target, Groups, Pipelines, Slot};
 use pick::GpuPicker;
 use sort::GpuSort;
 use std::sync::Arc;
@@ -59,6 +59,8 @@ struct Particles {
     capacity: u32,
     pos: [wgpu::Buffer; 2],
     vel: [wgpu::Buffer; 2],
+    /// PBF's third position buffer, then its vorticity; only the bind groups use it.
+    _scratch: wgpu::Buffer,
     density: wgpu::Buffer,
     recovered: wgpu::Buffer,
     sort: GpuSort,
@@ -80,10 +82,15 @@ impl Particles {
         let bytes = u64::from(capacity) * VEC4_BYTES;
         let pos = ["pos 0", "pos 1"].map(|l| storage(device, l, bytes));
         let vel = ["vel 0", "vel 1"].map(|l| storage(device, l, bytes));
+        let scratch = storage(device, "scratch", bytes);
         let density = storage(device, "density", u64::from(capacity) * 8);
         let recovered = storage(device, "recovered", 4);
-        // The hash table has as many slots as the buffers hold particles.
-        let sort = GpuSort::with_pipelines(device, pipelines.sort.clone(), capacity, capacity);
+        let sort = GpuSort::with_pipelines(
+            device,
+            pipelines.sort.clone(),
+            capacity,
+            table_size(capacity),
+        );
         let groups = [0, 1].map(|c| {
             pipelines.bind(
                 device,
@@ -93,6 +100,7 @@ impl Particles {
                     obstacles,
                     pos: &pos,
                     vel: &vel,
+                    scratch: &scratch,
                     density: &density,
                     recovered: &recovered,
                     sort: &sort,
@@ -103,6 +111,7 @@ impl Particles {
             capacity,
             pos,
             vel,
+            _scratch: scratch,
             density,
             recovered,
             sort,
@@ -142,9 +151,10 @@ impl GpuBackend {
             count: 0,
             cur: 0,
             sort_method: SortMethod::DEFAULT,
-            timer: ctx
-                .timestamps
-                .then(|| GpuTimer::new(&device, &ctx.queue, Stage::NAMES.to_vec(), MAX_SUBSTEPS)),
+            timer: ctx.timestamps.then(|| {
+                let names = stage_names(Solver::DEFAULT).to_vec();
+                GpuTimer::new(&device, &ctx.queue, names, MAX_SUBSTEPS)
+            }),
             profiling: false,
             allocations: 1,
             device,
@@ -253,6 +263,9 @@ impl Backend for GpuBackend {
     fn configure(&mut self, params: &Params) {
         self.particles.sort.prepare(&self.device, params.sort);
         self.sort_method = params.sort;
+        if let Some(t) = self.timer.as_mut() {
+            t.rename(stage_names(params.solver).to_vec());
+        }
     }
 
     fn run(&mut self, frame: &Substeps<'_>, substeps: u32) {
@@ -261,7 +274,7 @@ impl Backend for GpuBackend {
             &frame.fluid,
             &frame.container,
             self.count,
-            self.particles.capacity,
+            self.particles.sort.table_size,
             frame.dt,
             frame.pointer,
         );
@@ -274,7 +287,7 @@ impl Backend for GpuBackend {
                 label: Some("solver frame"),
             });
         for s in 0..substeps {
-            self.encode_substep(&mut encoder, timed.then_some(s));
+            self.encode_substep(&mut encoder, frame.params, timed.then_some(s));
             self.cur = 1 - self.cur;
         }
         if timed {
@@ -314,9 +327,9 @@ impl Backend for GpuBackend {
             .pick(&self.device, &self.queue, self.cur, self.count, ray, radius)
     }
 
-    /// Positions and velocities (4·16 B), density (8 B) and the sort's share.
+    /// Positions, velocities and scratch (5·16 B), density (8 B) and the sort's share.
     fn bytes_per_particle(&self) -> f64 {
-        4.0 * VEC4_BYTES as f64 + 8.0 + self.particles.sort.bytes_per_item()
+        5.0 * VEC4_BYTES as f64 + 8.0 + self.particles.sort.bytes_per_item()
     }
 
     fn allocations(&self) -> u32 {
@@ -351,26 +364,48 @@ impl Backend for GpuBackend {
 }
 
 impl GpuBackend {
-    fn encode_substep(&self, encoder: &mut wgpu::CommandEncoder, timed: Option<u32>) {
+    fn encode_substep(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        params: &Params,
+        timed: Option<u32>,
+    ) {
         let n = groups(self.count, WORKGROUP_SIZE);
         let p = &self.pipelines;
         let g = &self.particles.groups[self.cur];
-        for (s, stage) in Stage::ALL.iter().enumerate() {
+        for (s, name) in stage_names(params.solver).into_iter().enumerate() {
             let timestamp_writes = match (timed, &self.timer) {
                 (Some(sub), Some(t)) => Some(t.writes(sub, s)),
                 _ => None,
             };
             let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some(stage.name()),
+                label: Some(name),
                 timestamp_writes,
             });
-            match stage {
-                Stage::Predict => dispatch(&mut pass, &p.predict, &g.predict, n),
-                Stage::Sort => self.particles.sort.encode(&mut pass, self.sort_method),
-                Stage::Reorder => dispatch(&mut pass, &p.reorder, &g.reorder, n),
-                Stage::Density => dispatch(&mut pass, &p.density, &g.density, n),
-                Stage::Pressure => dispatch(&mut pass, &p.pressure, &g.pressure, n),
-                Stage::Integrate => dispatch(&mut pass, &p.integrate, &g.integrate, n),
+            match (s, params.solver) {
+                (0, _) => dispatch(&mut pass, &p.predict, &g.predict, n),
+                (1, _) => self.particles.sort.encode(&mut pass, self.sort_method),
+                (2, _) => dispatch(&mut pass, &p.reorder, &g.reorder, n),
+                (3, Solver::Wcsph) => dispatch(&mut pass, &p.density, &g.density, n),
+                (4, Solver::Wcsph) => dispatch(&mut pass, &p.pressure, &g.pressure, n),
+                (5, Solver::Wcsph) => dispatch(&mut pass, &p.integrate, &g.integrate, n),
+                (3, Solver::Pbf) => {
+                    let mut from = Slot::Sorted;
+                    for k in 1..=params.iterations {
+                        let to = target(k, params.iterations);
+                        dispatch(&mut pass, &p.lambda, g.pbf.lambda(from), n);
+                        dispatch(&mut pass, &p.correct, g.pbf.correct(from, to), n);
+                        from = to;
+                    }
+                }
+                (4, Solver::Pbf) => {
+                    dispatch(&mut pass, &p.velocity, &g.pbf.velocity, n);
+                    if params.vorticity > 0.0 {
+                        dispatch(&mut pass, &p.curl, &g.pbf.curl, n);
+                    }
+                }
+                (5, Solver::Pbf) => dispatch(&mut pass, &p.viscosity, &g.pbf.viscosity, n),
+                _ => unreachable!("a substep has {STAGES} stages"),
             }
         }
     }

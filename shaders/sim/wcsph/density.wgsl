@@ -1,4 +1,4 @@
-// Density ρ = m Σ W(r) and near-density ρ_near = m Σ W_near(r) over the 27 cells around
+// Density ρ = m Σ W(r) and near-density ρ_near = m Σ W_near(r) over the 9 rows of cells around
 // each particle, the particle itself included.
 
 @group(0) @binding(3) var<storage, read_write> density: array<vec2<f32>>;
@@ -13,11 +13,10 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let ci = cell_of(pi);
     var sum = 0.0;
     var near_sum = 0.0;
-    for (var n = 0; n < 27; n++) {
-        let c = neighbour_cell(ci, n);
-        let range = key_range(c);
+    for (var r = 0; r < ROWS; r++) {
+        let range = row_range(ci, r);
         for (var j = range.x; j < range.y; j++) {
-            let r2 = near(j, c, pi);
+            let r2 = near(j, pi);
             if (r2 >= 0.0) {
                 let q = 1.0 - sqrt(r2) * params.inv_h;
                 let q2 = q * q;

@@ -32,26 +32,20 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let p_i = pressure_of(rho_i.x);
     let pn_i = near_pressure_of(rho_i.y);
     var acc = vec3<f32>(0.0);
-    for (var n = 0; n < 27; n++) {
-        let c = neighbour_cell(ci, n);
-        let range = key_range(c);
+    for (var r = 0; r < ROWS; r++) {
+        let range = row_range(ci, r);
         for (var j = range.x; j < range.y; j++) {
             if (j == i) {
                 continue;
             }
-            let r2 = near(j, c, pi);
+            let r2 = near(j, pi);
             if (r2 < 0.0) {
                 continue;
             }
             let xj = pred[j];
             let d = pi - xj.xyz;
             let r = sqrt(r2);
-            // Coincident particles get an arbitrary but antisymmetric direction (ordered by
-            // id) so the pair still separates.
-            var dir = vec3<f32>(0.0, select(-1.0, 1.0, xi.w > xj.w), 0.0);
-            if (r > 1e-6 * params.h) {
-                dir = d / r;
-            }
+            let dir = pair_dir(d, r, xi.w, xj.w);
             let q = 1.0 - r * params.inv_h;
             let rho_j = density[j];
             let p_j = pressure_of(rho_j.x);

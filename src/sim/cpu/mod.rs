@@ -4,15 +4,17 @@
 //! without threads, rayon runs them on the calling thread).
 
 use super::backend::{Backend, PendingState, Substeps};
-use super::constants::PULL_DAMPING;
+use super::constants::{table_size, PULL_DAMPING};
 use super::error::SimError;
-use super::grid::{cell_key, cell_of};
+use super::grid::Grid;
 use super::layout::SimParams;
-use super::params::Params;
+use super::params::{Params, Solver};
 use super::pick::{nearest_hit, PendingPick, Ray};
 use super::state::{InitialState, Obstacle, Particle, ParticleState};
-use glam::{IVec3, Vec3};
-use rayon::prelude::*;
+use glam::Vec3;
+
+mod pbf;
+mod wcsph;
 
 pub struct CpuBackend {
     ids: Vec<u32>,
@@ -26,9 +28,10 @@ pub struct CpuBackend {
 }
 
 /// The neighbour structure one substep builds: `offsets[k]..offsets[k + 1]` are the sorted
-/// slots of key `k`.
+/// slots of key `k` of `grid`.
 pub struct Neighbours<'a> {
     pub u: &'a SimParams,
+    pub grid: Grid,
     pub obstacles: &'a [Obstacle],
     pub offsets: &'a [u32],
     pub pred: &'a [Vec3],
@@ -37,25 +40,48 @@ pub struct Neighbours<'a> {
 impl Neighbours<'_> {
     /// Calls `f(j, x_j − x_i, r²)` for every particle within `h` of `x_i`, itself included,
     /// in the GPU's loop order.
-    pub fn for_each(&self, pi: Vec3, mut f: impl FnMut(usize, Vec3, f32)) {
-        let ci = cell_of(pi, self.u.inv_h);
-        for dz in -1..=1 {
-            for dy in -1..=1 {
-                for dx in -1..=1 {
-                    let c = ci.wrapping_add(IVec3::new(dx, dy, dz));
-                    let k = cell_key(c, self.u.table_size) as usize;
-                    for j in self.offsets[k] as usize..self.offsets[k + 1] as usize {
-                        let pj = self.pred[j];
-                        let d = pj - pi;
-                        let r2 = d.dot(d);
-                        if r2 >= self.u.h2 || cell_of(pj, self.u.inv_h) != c {
-                            continue;
-                        }
-                        f(j, d, r2);
-                    }
+    pub fn for_each(&self, pi: Vec3, f: impl FnMut(usize, Vec3, f32)) {
+        self.around(self.grid.cell_of(pi), pi, self.pred, f);
+    }
+
+    /// The same walk from the rows around cell `ci`, with distances measured between `pi`
+    /// and `at` (positions that may have moved since the sort, as in the PBF iterations).
+    pub fn around(
+        &self,
+        ci: glam::IVec3,
+        pi: Vec3,
+        at: &[Vec3],
+        mut f: impl FnMut(usize, Vec3, f32),
+    ) {
+        for (first, last) in self.grid.rows(ci) {
+            let range = self.offsets[first as usize]..self.offsets[last as usize + 1];
+            for j in range {
+                let d = at[j as usize] - pi;
+                let r2 = d.dot(d);
+                if r2 < self.u.h2 {
+                    f(j as usize, d, r2);
                 }
             }
         }
+    }
+}
+
+/// What a solver's passes after the sort leave, in sorted order.
+struct Stepped {
+    density: Vec<[f32; 2]>,
+    pos: Vec<Vec3>,
+    vel: Vec<Vec3>,
+    /// Particles recovered from a non-finite state this substep.
+    recovered: u32,
+}
+
+/// Unit vector from j to i at distance `r` (`d` = x_i − x_j), as `pair_dir` in
+/// `neighbours.wgsl`: coincident particles get an antisymmetric direction ordered by id.
+fn pair_dir(u: &SimParams, d: Vec3, r: f32, id_i: u32, id_j: u32) -> Vec3 {
+    if r > 1e-6 * u.h {
+        d / r
+    } else {
+        Vec3::new(0.0, if id_i > id_j { 1.0 } else { -1.0 }, 0.0)
     }
 }
 
@@ -117,11 +143,12 @@ impl CpuBackend {
             &frame.fluid,
             &frame.container,
             n as u32,
-            n as u32,
+            table_size(self.capacity as u32),
             frame.dt,
             frame.pointer,
         );
         let dt = frame.dt;
+        let grid = u.grid();
 
         // predict
         let mut keys = Vec::with_capacity(n);
@@ -131,33 +158,30 @@ impl CpuBackend {
             self.vel[i] = v;
             let p = self.pos[i] + v * dt;
             pred.push(p);
-            keys.push(cell_key(cell_of(p, u.inv_h), u.table_size));
+            keys.push(grid.key(grid.cell_of(p)));
         }
 
         // sort and reorder
-        let (order, offsets) = counting_sort(&keys, u.table_size);
+        let (order, offsets) = counting_sort(&keys, grid.cell_count());
         let pred: Vec<Vec3> = order.iter().map(|&s| pred[s as usize]).collect();
         let vpred: Vec<Vec3> = order.iter().map(|&s| self.vel[s as usize]).collect();
         self.ids = order.iter().map(|&s| self.ids[s as usize]).collect();
         let nb = Neighbours {
             u: &u,
+            grid,
             obstacles: &self.obstacles,
             offsets: &offsets,
             pred: &pred,
         };
 
-        self.density = (0..n).into_par_iter().map(|i| density_at(&nb, i)).collect();
-        let vpressure: Vec<Vec3> = (0..n)
-            .into_par_iter()
-            .map(|i| pressure_at(&nb, &self.density, &self.ids, &vpred, i))
-            .collect();
-        let moved: Vec<(Vec3, Vec3, bool)> = (0..n)
-            .into_par_iter()
-            .map(|i| integrate_at(&nb, &self.density, &vpressure, &vpred, i))
-            .collect();
-        self.recovered += moved.iter().filter(|m| m.2).count() as u32;
-        self.pos = moved.iter().map(|m| m.0).collect();
-        self.vel = moved.iter().map(|m| m.1).collect();
+        let out = match frame.params.solver {
+            Solver::Wcsph => wcsph::step(&nb, &self.ids, &vpred),
+            Solver::Pbf => pbf::step(&nb, &self.ids, &vpred, frame.params.iterations),
+        };
+        self.density = out.density;
+        self.pos = out.pos;
+        self.vel = out.vel;
+        self.recovered += out.recovered;
     }
 
     fn state(&self) -> ParticleState {
@@ -252,105 +276,8 @@ fn external_accel(u: &SimParams, x: Vec3, v: Vec3) -> Vec3 {
     g * (1.0 - falloff) + falloff * (-a * dir - PULL_DAMPING * v)
 }
 
-fn density_at(nb: &Neighbours, i: usize) -> [f32; 2] {
-    let (mut sum, mut near) = (0.0f32, 0.0f32);
-    nb.for_each(nb.pred[i], |_, _, r2| {
-        let q = 1.0 - r2.sqrt() * nb.u.inv_h;
-        let q2 = q * q;
-        sum += q2;
-        near += q2 * q;
-    });
-    [
-        nb.u.mass * nb.u.density_coeff * sum,
-        nb.u.mass * nb.u.near_coeff * near,
-    ]
-}
-
-fn pressure_of(u: &SimParams, rho: f32) -> f32 {
-    let p = u.stiffness * (rho - u.rest_density);
-    if p < 0.0 {
-        p * u.tension
-    } else {
-        p
-    }
-}
-
-fn near_pressure_of(u: &SimParams, rho_near: f32) -> f32 {
-    u.near_stiffness * (rho_near - u.near_rest_density).max(0.0)
-}
-
-fn pressure_at(nb: &Neighbours, density: &[[f32; 2]], ids: &[u32], vel: &[Vec3], i: usize) -> Vec3 {
-    let u = nb.u;
-    let rho_i = density[i];
-    let p_i = pressure_of(u, rho_i[0]);
-    let pn_i = near_pressure_of(u, rho_i[1]);
-    let mut acc = Vec3::ZERO;
-    nb.for_each(nb.pred[i], |j, d, r2| {
-        if j == i {
-            return;
-        }
-        let d = -d;
-        let r = r2.sqrt();
-        let dir = if r > 1e-6 * u.h {
-            d / r
-        } else {
-            Vec3::new(0.0, if ids[i] > ids[j] { 1.0 } else { -1.0 }, 0.0)
-        };
-        let q = 1.0 - r * u.inv_h;
-        let rho_j = density[j];
-        let p_j = pressure_of(u, rho_j[0]);
-        let pn_j = near_pressure_of(u, rho_j[1]);
-        let slope = u.density_grad_coeff * q;
-        let near_slope = u.near_grad_coeff * q * q;
-        let shared = 0.5 * (p_i + p_j) * slope + 0.5 * (pn_i + pn_j) * near_slope;
-        acc -= (u.mass / rho_j[0]) * shared * dir;
-    });
-    acc /= rho_i[0];
-    vel[i] + acc * u.dt
-}
-
-/// New position, new velocity, and whether the particle had to be recovered from a
-/// non-finite state.
-fn integrate_at(
-    nb: &Neighbours,
-    density: &[[f32; 2]],
-    vpressure: &[Vec3],
-    vpred: &[Vec3],
-    i: usize,
-) -> (Vec3, Vec3, bool) {
-    let u = nb.u;
-    let pi = nb.pred[i];
-    let ui = vpressure[i];
-    let mut blend = Vec3::ZERO;
-    nb.for_each(pi, |j, _, r2| {
-        let w = u.h2 - r2;
-        blend += (u.mass / density[j][0]) * (vpressure[j] - ui) * (w * w * w);
-    });
-    let mut v = ui + u.xsph * u.poly6_coeff * blend;
-    let speed = v.length();
-    if speed > u.max_speed {
-        v *= u.max_speed / speed;
-    }
-    let mut x = pi + (v - vpred[i]) * u.dt;
-    let lo = Vec3::from_slice(&u.box_min[..3]);
-    let hi = Vec3::from_slice(&u.box_max[..3]);
-    let mut recovered = false;
-    if !v.is_finite() || !x.is_finite() {
-        recovered = true;
-        v = Vec3::ZERO;
-        x = if pi.is_finite() { pi } else { 0.5 * (lo + hi) };
-    }
-    for a in 0..3 {
-        if (x[a] < lo[a] && v[a] < 0.0) || (x[a] > hi[a] && v[a] > 0.0) {
-            v[a] *= -u.damping;
-        }
-    }
-    let (x, v) = collide(nb.obstacles, u.damping, (lo, hi), x, v);
-    (x.clamp(lo, hi), v, recovered)
-}
-
 /// Obstacle collision, as `collide` in `integrate.wgsl`.
-fn collide(
+pub(super) fn collide(
     obstacles: &[Obstacle],
     damping: f32,
     (lo, hi): (Vec3, Vec3),
@@ -450,25 +377,30 @@ mod tests {
         let mut state = InitialState::at_rest(positions, container, 0.02);
         state.velocities[5] = Vec3::new(f32::NAN, 0.0, 0.0);
         state.positions[9] = Vec3::splat(f32::INFINITY);
-        let mut backend = CpuBackend::new(&state, 64);
-        let params = Params::default();
-        let frame = Substeps {
-            dt: 1e-4,
-            params: &params,
-            fluid: crate::sim::state::Fluid::new(&params, 0.02),
-            container,
-            pointer: None,
-        };
-        backend.run(&frame, 1);
-        let s = backend.state();
-        assert!(s.recovered >= 2, "recovered {}", s.recovered);
-        backend.run(&frame, 20);
-        let s = backend.state();
-        assert!(s
-            .particles
-            .iter()
-            .all(|p| p.position.is_finite() && p.velocity.is_finite()));
-        assert!(s.particles.iter().all(|p| container.contains(p.position)));
+        for solver in [Solver::Pbf, Solver::Wcsph] {
+            let mut backend = CpuBackend::new(&state, 64);
+            let params = Params {
+                solver,
+                ..Params::default()
+            };
+            let frame = Substeps {
+                dt: 1e-4,
+                params: &params,
+                fluid: crate::sim::state::Fluid::new(&params, 0.02),
+                container,
+                pointer: None,
+            };
+            backend.run(&frame, 1);
+            let s = backend.state();
+            assert!(s.recovered >= 2, "{solver:?}: recovered {}", s.recovered);
+            backend.run(&frame, 20);
+            let s = backend.state();
+            assert!(s
+                .particles
+                .iter()
+                .all(|p| p.position.is_finite() && p.velocity.is_finite()));
+            assert!(s.particles.iter().all(|p| container.contains(p.position)));
+        }
     }
 
     #[test]
