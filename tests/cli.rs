@@ -84,6 +84,7 @@ fn bad_arguments_and_scene_files_are_refused() {
         "particle count",
     );
     refuses(&["bench", "--sort", "quick"], "unknown sort method");
+    refuses(&["bench", "--solver", "sph"], "unknown solver");
     refuses(&["bench", "--particles", "0"], "positive counts");
 }
 
@@ -136,11 +137,13 @@ fn simulate_writes_csv_and_sidecar() {
 }
 
 #[test]
-fn bench_reports_every_pass_for_both_sorts() {
+fn bench_reports_every_pass_for_both_solvers_and_sorts() {
     let report = json_report(&[
         "bench",
         "--particles",
         "2000",
+        "--solver",
+        "both",
         "--sort",
         "both",
         "--frames",
@@ -148,15 +151,38 @@ fn bench_reports_every_pass_for_both_sorts() {
         "--json",
     ]);
     let rows = report["rows"].as_array().unwrap();
-    assert_eq!(rows.len(), 2);
-    for (row, sort) in rows.iter().zip(["counting", "bitonic"]) {
-        assert_eq!(row["sort"], sort);
-        assert!(row["ms_per_substep"].as_f64().unwrap() > 0.0);
-        assert!(row["ns_per_particle_substep"].as_f64().unwrap() > 0.0);
+    assert_eq!(rows.len(), 4);
+    let cases = [
+        ("pbf", "counting"),
+        ("pbf", "bitonic"),
+        ("wcsph", "counting"),
+        ("wcsph", "bitonic"),
+    ];
+    for (row, (solver, sort)) in rows.iter().zip(cases) {
+        assert_eq!(
+            (row["solver"].as_str(), row["sort"].as_str()),
+            (Some(solver), Some(sort))
+        );
+        for field in [
+            "ms_per_substep",
+            "ns_per_particle_substep",
+            "substeps_per_sim_second",
+            "wall_ms_per_sim_second",
+            "realtime",
+            "bytes_per_particle",
+        ] {
+            assert!(row[field].as_f64().unwrap() > 0.0, "{field}: {row}");
+        }
+        for field in ["median_density_error", "max_density_error"] {
+            let e = row[field].as_f64().unwrap();
+            assert!(e.is_finite() && e.abs() < 1.0, "{field}: {row}");
+        }
         if row["clock"] == "timestamp" {
             assert_eq!(row["passes"].as_array().unwrap().len(), 6);
         }
     }
+    // PBF's step follows the flow, WCSPH's the speed of sound.
+    assert!(rows[0]["substeps"].as_u64() < rows[2]["substeps"].as_u64());
 }
 
 #[test]

@@ -291,6 +291,19 @@ impl Simulation {
         self.start_read().finish().await
     }
 
+    /// The SPH density at each particle of `state` (read back from this simulation),
+    /// measured on the CPU at the positions as they are: PBF's own density is the one its
+    /// last iteration corrected from, so this is the measure both solvers share.
+    pub fn measure_density(&self, state: &ParticleState) -> Vec<f32> {
+        let positions: Vec<Vec3> = state.particles.iter().map(|p| p.position).collect();
+        super::cpu::densities(
+            &positions,
+            &self.world.params,
+            &self.world.fluid,
+            &self.world.container,
+        )
+    }
+
     /// Starts a pick: where `ray` first enters a particle sphere of `radius` (the particles
     /// as they stand after the last step).
     pub fn pick(&self, ray: Ray, radius: f32) -> PendingPick {

@@ -10,8 +10,9 @@ use super::grid::Grid;
 use super::layout::SimParams;
 use super::params::{Params, Solver};
 use super::pick::{nearest_hit, PendingPick, Ray};
-use super::state::{InitialState, Obstacle, Particle, ParticleState};
+use super::state::{Aabb, Fluid, InitialState, Obstacle, Particle, ParticleState};
 use glam::Vec3;
+use rayon::prelude::*;
 
 mod pbf;
 mod wcsph;
@@ -83,6 +84,45 @@ fn pair_dir(u: &SimParams, d: Vec3, r: f32, id_i: u32, id_j: u32) -> Vec3 {
     } else {
         Vec3::new(0.0, if id_i > id_j { 1.0 } else { -1.0 }, 0.0)
     }
+}
+
+/// SPH density `ρ = m Σ W` at each of `positions`, in their order: the density pass of the
+/// twin, run on positions read back from either solver, so both are measured alike at the
+/// positions they end a step with.
+pub fn densities(positions: &[Vec3], params: &Params, fluid: &Fluid, container: &Aabb) -> Vec<f32> {
+    let n = positions.len();
+    let u = SimParams::new(
+        params,
+        fluid,
+        container,
+        n as u32,
+        table_size(n as u32),
+        0.0,
+        None,
+    );
+    let grid = u.grid();
+    let keys: Vec<u32> = positions
+        .iter()
+        .map(|p| grid.key(grid.cell_of(*p)))
+        .collect();
+    let (order, offsets) = counting_sort(&keys, grid.cell_count());
+    let pred: Vec<Vec3> = order.iter().map(|&s| positions[s as usize]).collect();
+    let nb = Neighbours {
+        u: &u,
+        grid,
+        obstacles: &[],
+        offsets: &offsets,
+        pred: &pred,
+    };
+    let sorted: Vec<f32> = (0..n)
+        .into_par_iter()
+        .map(|i| wcsph::density_at(&nb, i)[0])
+        .collect();
+    let mut out = vec![0.0; n];
+    for (slot, &i) in order.iter().enumerate() {
+        out[i as usize] = sorted[slot];
+    }
+    out
 }
 
 /// Stable counting sort of keys `< table_size`: returns `(order, offsets)`.

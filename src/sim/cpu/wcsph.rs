@@ -25,7 +25,7 @@ pub(super) fn step(nb: &Neighbours, ids: &[u32], vpred: &[Vec3]) -> Stepped {
     }
 }
 
-fn density_at(nb: &Neighbours, i: usize) -> [f32; 2] {
+pub(super) fn density_at(nb: &Neighbours, i: usize) -> [f32; 2] {
     let (mut sum, mut near) = (0.0f32, 0.0f32);
     nb.for_each(nb.pred[i], |_, _, r2| {
         let q = 1.0 - r2.sqrt() * nb.u.inv_h;
