@@ -146,6 +146,32 @@ fn gpu_substep_matches_cpu_twin() {
     }
 }
 
+/// At 3.5 spacings a particle has about 180 neighbours, far more than its list holds: the
+/// GPU walks the grid for it instead and must still agree with the twin.
+#[test]
+fn crowded_particles_match_the_cpu_twin() {
+    let ctx = common::gpu();
+    let mut scene = preset("dam-break").unwrap();
+    scene.particles = Some(3000);
+    let (state, params) = scene.build().unwrap();
+    let spacing = state.spacing;
+    for solver in [Solver::Wcsph, Solver::Pbf] {
+        let params = Params {
+            solver,
+            smoothing_radius: 3.5 * spacing,
+            ..params.clone()
+        };
+        let mut gpu = on_gpu(&ctx, &state, &params);
+        let mut cpu = on_cpu(&state, &params);
+        let (dx, dv) = twins_apart(&mut gpu, &mut cpu, 2, params.max_dt());
+        assert!(dx < 1e-4, "{solver:?}: positions differ by {dx:e}·h");
+        assert!(
+            dv < 1e-3,
+            "{solver:?}: velocities differ by {dv:e} relative"
+        );
+    }
+}
+
 #[test]
 fn live_changes_container_params_sort_and_timings() {
     let ctx = common::gpu();

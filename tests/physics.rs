@@ -69,11 +69,13 @@ fn dam_break_front(which: Solver, spacing: f32) -> [f32; 3] {
     let mut samples = vec![(0.0, 1.0)];
     while solver.time() as f32 * t_scale < 3.1 {
         solver.step(FRAME);
-        let front = read(&solver)
+        let s = read(&solver);
+        let front = s
             .particles
             .iter()
-            .filter(|p| p.density > 0.5 * rest)
-            .map(|p| p.position.x)
+            .zip(solver.measure_density(&s))
+            .filter(|(_, rho)| *rho > 0.5 * rest)
+            .map(|(p, _)| p.position.x)
             .fold(0.0f32, f32::max)
             + 0.5 * spacing;
         samples.push((solver.time() as f32 * t_scale, front / a));
@@ -172,7 +174,7 @@ fn dam_break_settles(which: Solver) {
         last < 0.02 * peak,
         "{which:?}: kinetic energy did not decay below 2% of its peak: {energy:?}"
     );
-    let rho = median(s.particles.iter().map(|p| p.density).collect());
+    let rho = median(solver.measure_density(&s));
     let err = (rho - params.rest_density) / params.rest_density;
     println!(
         "{which:?} settled median density {rho:.1} kg/m³ ({:+.2}%)",
@@ -199,7 +201,7 @@ fn settled_pool(which: Solver) {
         solver.step(FRAME);
     }
     let s = read(&solver);
-    let rho = median(s.particles.iter().map(|p| p.density).collect());
+    let rho = median(solver.measure_density(&s));
     let err = (rho - params.rest_density) / params.rest_density;
     let speed = s
         .particles

@@ -32,8 +32,8 @@ struct SimParams {
     scorr_k: f32,
     scorr_inv_q: f32,
     vorticity: f32,
+    list_stride: u32,
     _pad0: u32,
-    _pad1: u32,
     // xyz: the grid's min corner, m; w: 1 / cell width.
     grid_origin: vec4<f32>,
     // xyz: cells per axis.

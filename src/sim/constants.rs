@@ -23,6 +23,10 @@ pub const PULL_DAMPING: f32 = 6.0;
 /// constraint that explodes (a particle pressed into a crowd) moves at most this far.
 pub const MAX_CORRECTION: f32 = 0.25;
 
+/// Neighbours a particle's list holds; a particle with more walks the grid instead. Twice
+/// the ~33 neighbours at `h` = 2 spacings, with room for compression.
+pub const MAX_NEIGHBOURS: u32 = 48;
+
 /// Most static obstacles a scene may hold; the solver keeps them in one uniform block.
 pub const MAX_OBSTACLES: u32 = 16;
 
@@ -38,6 +42,7 @@ pub fn wgsl_prelude() -> String {
          const PAD_KEY: u32 = {PAD_KEY}u;\n\
          const PULL_DAMPING: f32 = {PULL_DAMPING:?};\n\
          const MAX_CORRECTION: f32 = {MAX_CORRECTION:?};\n\
+         const MAX_NEIGHBOURS: u32 = {MAX_NEIGHBOURS}u;\n\
          const MAX_OBSTACLES: u32 = {MAX_OBSTACLES}u;\n"
     )
 }

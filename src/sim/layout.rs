@@ -1,6 +1,6 @@
 //! The solver's uniform structs shared with WGSL (see [`crate::gpu::layout`]).
 
-use super::constants::MAX_OBSTACLES;
+use super::constants::{table_size, MAX_OBSTACLES};
 use super::grid::Grid;
 use super::kernels::KernelCoefficients;
 use super::params::Params;
@@ -51,8 +51,9 @@ gpu_struct! {
         pub scorr_inv_q: f32,
         /// PBF: vorticity confinement ε, m/s.
         pub vorticity: f32,
+        /// Distance between a particle's neighbour-list entries: the buffers' capacity.
+        pub list_stride: u32,
         pub _pad0: u32,
-        pub _pad1: u32,
         /// xyz: the grid's min corner, m; w: 1 / cell width.
         pub grid_origin: [f32; 4],
         /// xyz: cells per axis.
@@ -150,19 +151,19 @@ gpu_struct! {
 }
 
 impl SimParams {
-    /// Uniforms for one substep of `dt` seconds, with the grid over `container` that fits
-    /// `table_size` keys.
+    /// Uniforms for one substep of `dt` seconds on buffers that hold `capacity` particles,
+    /// with the grid over `container` that fits their table.
     pub fn new(
         params: &Params,
         fluid: &Fluid,
         container: &Aabb,
         particle_count: u32,
-        table_size: u32,
+        capacity: u32,
         dt: f32,
         pointer: Option<Pointer>,
     ) -> Self {
         let k = KernelCoefficients::new(params.smoothing_radius);
-        let grid = Grid::new(container, k.h, table_size);
+        let grid = Grid::new(container, k.h, table_size(capacity));
         let g = params.gravity;
         Self {
             gravity: [g[0], g[1], g[2], 0.0],
@@ -197,6 +198,7 @@ impl SimParams {
             scorr_k: params.scorr * k.h2,
             scorr_inv_q: 1.0 / (1.0 - params.scorr_radius),
             vorticity: params.vorticity,
+            list_stride: capacity,
             grid_origin: grid.origin.extend(grid.inv_cell).to_array(),
             grid_dims: grid.dims.extend(0).to_array(),
             pointer_accel: pointer.map_or(0.0, |p| {

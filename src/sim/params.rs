@@ -115,7 +115,7 @@ pub const SETTINGS: [Setting; 24] = [
     .help(
         "pbf: incompressible, a few substeps a frame; wcsph: the seed's weakly compressible model",
     ),
-    number("iterations", "Iterations", "Solver", "", 4.0, (1.0, 20.0))
+    number("iterations", "Iterations", "Solver", "", 6.0, (1.0, 20.0))
         .step(1.0)
         .integer()
         .help("PBF: Jacobi iterations of the density constraint per substep"),
@@ -128,10 +128,10 @@ pub const SETTINGS: [Setting; 24] = [
         "Artificial pressure",
         "Solver",
         "",
-        0.05,
+        0.01,
         (0.0, 1.0),
     )
-    .step(0.005)
+    .step(0.001)
     .help("PBF: s_corr strength k (× h²) against particle clumping at the surface"),
     number(
         "scorr_radius",
@@ -175,7 +175,7 @@ pub const SETTINGS: [Setting; 24] = [
     number("cfl", "CFL number", "Solver", "", 0.4, (0.05, 1.0))
         .step(0.01)
         .help("WCSPH: dt ≤ cfl·h/(√k + max_speed)"),
-    number("flow_cfl", "Flow CFL", "Solver", "", 1.5, (0.05, 4.0))
+    number("flow_cfl", "Flow CFL", "Solver", "", 2.0, (0.05, 4.0))
         .step(0.05)
         .help("PBF: dt ≤ flow_cfl·h/max_speed"),
     number(

@@ -7,7 +7,9 @@ const COMMON: (&str, &str) = wgsl!("sim/common.wgsl");
 const NEIGHBOURS: (&str, &str) = wgsl!("sim/neighbours.wgsl");
 pub(crate) const OBSTACLES: (&str, &str) = wgsl!("sim/obstacles.wgsl");
 const COLLIDE: (&str, &str) = wgsl!("sim/collide.wgsl");
+const NEIGHBOUR_LIST: (&str, &str) = wgsl!("sim/neighbour_list.wgsl");
 const CONSTRAINT: (&str, &str) = wgsl!("sim/pbf/constraint.wgsl");
+const WCSPH_HOME: (&str, &str) = wgsl!("sim/wcsph/home.wgsl");
 
 const fn module(label: &'static str, files: Files) -> ShaderModuleSource {
     let prelude = wgsl_prelude;
@@ -26,19 +28,37 @@ pub const SCAN: ShaderModuleSource = module("scan", &[wgsl!("sim/scan.wgsl")]);
 pub const BITONIC_SORT: ShaderModuleSource =
     module("bitonic sort", &[wgsl!("sim/bitonic_sort.wgsl")]);
 pub const REORDER: ShaderModuleSource = module("reorder", &[COMMON, wgsl!("sim/reorder.wgsl")]);
+pub const LIST: ShaderModuleSource = module(
+    "neighbour list",
+    &[COMMON, NEIGHBOURS, wgsl!("sim/list.wgsl")],
+);
 pub const DENSITY: ShaderModuleSource = module(
     "density",
-    &[COMMON, NEIGHBOURS, wgsl!("sim/wcsph/density.wgsl")],
+    &[
+        COMMON,
+        NEIGHBOURS,
+        NEIGHBOUR_LIST,
+        WCSPH_HOME,
+        wgsl!("sim/wcsph/density.wgsl"),
+    ],
 );
 pub const PRESSURE: ShaderModuleSource = module(
     "pressure",
-    &[COMMON, NEIGHBOURS, wgsl!("sim/wcsph/pressure.wgsl")],
+    &[
+        COMMON,
+        NEIGHBOURS,
+        NEIGHBOUR_LIST,
+        WCSPH_HOME,
+        wgsl!("sim/wcsph/pressure.wgsl"),
+    ],
 );
 pub const INTEGRATE: ShaderModuleSource = module(
     "integrate",
     &[
         COMMON,
         NEIGHBOURS,
+        NEIGHBOUR_LIST,
+        WCSPH_HOME,
         OBSTACLES,
         COLLIDE,
         wgsl!("sim/wcsph/integrate.wgsl"),
@@ -46,13 +66,20 @@ pub const INTEGRATE: ShaderModuleSource = module(
 );
 pub const LAMBDA: ShaderModuleSource = module(
     "pbf lambda",
-    &[COMMON, NEIGHBOURS, CONSTRAINT, wgsl!("sim/pbf/lambda.wgsl")],
+    &[
+        COMMON,
+        NEIGHBOURS,
+        NEIGHBOUR_LIST,
+        CONSTRAINT,
+        wgsl!("sim/pbf/lambda.wgsl"),
+    ],
 );
 pub const CORRECT: ShaderModuleSource = module(
     "pbf correct",
     &[
         COMMON,
         NEIGHBOURS,
+        NEIGHBOUR_LIST,
         OBSTACLES,
         COLLIDE,
         CONSTRAINT,
@@ -63,13 +90,20 @@ pub const VELOCITY: ShaderModuleSource =
     module("pbf velocity", &[COMMON, wgsl!("sim/pbf/velocity.wgsl")]);
 pub const CURL: ShaderModuleSource = module(
     "pbf curl",
-    &[COMMON, NEIGHBOURS, CONSTRAINT, wgsl!("sim/pbf/curl.wgsl")],
+    &[
+        COMMON,
+        NEIGHBOURS,
+        NEIGHBOUR_LIST,
+        CONSTRAINT,
+        wgsl!("sim/pbf/curl.wgsl"),
+    ],
 );
 pub const VISCOSITY: ShaderModuleSource = module(
     "pbf viscosity",
     &[
         COMMON,
         NEIGHBOURS,
+        NEIGHBOUR_LIST,
         CONSTRAINT,
         wgsl!("sim/pbf/viscosity.wgsl"),
     ],
@@ -83,6 +117,7 @@ pub const ALL: &[ShaderModuleSource] = &[
     SCAN,
     BITONIC_SORT,
     REORDER,
+    LIST,
     DENSITY,
     PRESSURE,
     INTEGRATE,

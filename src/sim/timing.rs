@@ -1,5 +1,6 @@
-//! The solver's timed stages: one compute pass each per substep. The first three (predict,
-//! sort, reorder) are shared; the last three are each solver's own.
+//! The solver's timed stages: one compute pass each per substep. The first three are shared
+//! (predict; sort; neighbours: the reorder into key order and the neighbour lists); the last
+//! three are each solver's own.
 
 use super::params::Solver;
 
@@ -12,7 +13,7 @@ pub const fn stage_names(solver: Solver) -> [&'static str; STAGES] {
         Solver::Wcsph => [
             "predict",
             "sort",
-            "reorder",
+            "neighbours",
             "density",
             "pressure",
             "integrate",
@@ -23,7 +24,7 @@ pub const fn stage_names(solver: Solver) -> [&'static str; STAGES] {
         Solver::Pbf => [
             "predict",
             "sort",
-            "reorder",
+            "neighbours",
             "constraint",
             "velocity",
             "viscosity",

@@ -6,37 +6,33 @@
 @group(0) @binding(3) var<storage, read> density: array<vec2<f32>>;
 @group(0) @binding(5) var<storage, read_write> pos_out: array<vec4<f32>>;
 
+var<private> lambda_i: f32;
+var<private> dp: vec3<f32>;
+
+fn visit(j: u32) {
+    if (j == self_index) {
+        return;
+    }
+    let p = pair(j);
+    if (!p.near) {
+        return;
+    }
+    let t2 = p.q * params.scorr_inv_q * p.q * params.scorr_inv_q;
+    let t4 = t2 * t2;
+    let s_corr = -params.scorr_k * t4 * t4;
+    dp += (lambda_i + density[j].y + s_corr) * constraint_gradient(p.q) * p.dir;
+}
+
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
     if (i >= params.particle_count) {
         return;
     }
-    let xi = pred[i];
-    let pi = xi.xyz;
-    let ci = home_cell(i);
-    let lambda_i = density[i].y;
-    var dp = vec3<f32>(0.0);
-    for (var r = 0; r < ROWS; r++) {
-        let range = row_range(ci, r);
-        for (var j = range.x; j < range.y; j++) {
-            if (j == i) {
-                continue;
-            }
-            let r2 = near(j, pi);
-            if (r2 < 0.0) {
-                continue;
-            }
-            let xj = pred[j];
-            let dist = sqrt(r2);
-            let q = 1.0 - dist * params.inv_h;
-            let t2 = q * params.scorr_inv_q * q * params.scorr_inv_q;
-            let t4 = t2 * t2;
-            let s_corr = -params.scorr_k * t4 * t4;
-            let g = constraint_gradient(q);
-            dp += (lambda_i + density[j].y + s_corr) * g * pair_dir(pi - xj.xyz, dist, xi.w, xj.w);
-        }
-    }
+    self_index = i;
+    x_i = pred[i];
+    lambda_i = density[i].y;
+    for_each_neighbour(i);
     let limit = MAX_CORRECTION * params.h;
     let len = length(dp);
     if (!is_finite3(dp)) {
@@ -44,6 +40,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     } else if (len > limit) {
         dp *= limit / len;
     }
-    let moved = collide(pi + dp, vec3<f32>(0.0), params.box_min.xyz, params.box_max.xyz);
-    pos_out[i] = vec4<f32>(clamp(moved.x, params.box_min.xyz, params.box_max.xyz), xi.w);
+    let lo = params.box_min.xyz;
+    let hi = params.box_max.xyz;
+    let moved = collide(x_i.xyz + dp, vec3<f32>(0.0), lo, hi);
+    pos_out[i] = vec4<f32>(clamp(moved.x, lo, hi), x_i.w);
 }

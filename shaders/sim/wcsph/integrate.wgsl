@@ -10,6 +10,20 @@
 @group(0) @binding(6) var<storage, read_write> pos_out: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read_write> recovered: atomic<u32>;
 
+var<private> p_i: vec3<f32>;
+var<private> u_i: vec3<f32>;
+var<private> blend: vec3<f32>;
+
+fn visit(j: u32) {
+    let r2 = near(j, p_i);
+    if (r2 < 0.0) {
+        return;
+    }
+    // A particle's own term is zero (u_i − u_i), so it needs no skipping.
+    let w = params.h2 - r2;
+    blend += (params.mass / density[j].x) * (vel_in[j].xyz - u_i) * (w * w * w);
+}
+
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
@@ -18,21 +32,10 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let xi = pred[i];
     let pi = xi.xyz;
-    let ci = cell_of(pi);
     let ui = vel_in[i].xyz;
-    var blend = vec3<f32>(0.0);
-    for (var r = 0; r < ROWS; r++) {
-        let range = row_range(ci, r);
-        for (var j = range.x; j < range.y; j++) {
-            let r2 = near(j, pi);
-            if (r2 < 0.0) {
-                continue;
-            }
-            // A particle's own term is zero (u_i − u_i), so it needs no skipping.
-            let w = params.h2 - r2;
-            blend += (params.mass / density[j].x) * (vel_in[j].xyz - ui) * (w * w * w);
-        }
-    }
+    p_i = pi;
+    u_i = ui;
+    for_each_neighbour(i);
     var u = ui + params.xsph * params.poly6_coeff * blend;
     let speed = length(u);
     if (speed > params.max_speed) {

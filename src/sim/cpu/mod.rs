@@ -4,7 +4,7 @@
 //! without threads, rayon runs them on the calling thread).
 
 use super::backend::{Backend, PendingState, Substeps};
-use super::constants::{table_size, PULL_DAMPING};
+use super::constants::PULL_DAMPING;
 use super::error::SimError;
 use super::grid::Grid;
 use super::layout::SimParams;
@@ -28,40 +28,65 @@ pub struct CpuBackend {
     allocations: u32,
 }
 
-/// The neighbour structure one substep builds: `offsets[k]..offsets[k + 1]` are the sorted
-/// slots of key `k` of `grid`.
+/// The neighbour lists one substep builds, as `list.wgsl` does: for each sorted particle,
+/// the particles within `h` of it at the sorted positions, itself included, in the GPU's walk
+/// order (the GPU walks the grid again for a particle whose list overflows; the order and
+/// the set are the same).
 pub struct Neighbours<'a> {
     pub u: &'a SimParams,
-    pub grid: Grid,
     pub obstacles: &'a [Obstacle],
-    pub offsets: &'a [u32],
     pub pred: &'a [Vec3],
+    lists: Vec<Vec<u32>>,
 }
 
-impl Neighbours<'_> {
-    /// Calls `f(j, x_j − x_i, r²)` for every particle within `h` of `x_i`, itself included,
-    /// in the GPU's loop order.
-    pub fn for_each(&self, pi: Vec3, f: impl FnMut(usize, Vec3, f32)) {
-        self.around(self.grid.cell_of(pi), pi, self.pred, f);
+impl<'a> Neighbours<'a> {
+    /// Lists for `pred`, sorted by key of `grid` with `offsets` from [`counting_sort`].
+    pub fn new(
+        u: &'a SimParams,
+        grid: Grid,
+        obstacles: &'a [Obstacle],
+        offsets: &[u32],
+        pred: &'a [Vec3],
+    ) -> Self {
+        let lists = (0..pred.len())
+            .into_par_iter()
+            .map(|i| {
+                let pi = pred[i];
+                let mut list = Vec::new();
+                for (first, last) in grid.rows(grid.cell_of(pi)) {
+                    for j in offsets[first as usize]..offsets[last as usize + 1] {
+                        let d = pred[j as usize] - pi;
+                        if d.dot(d) < u.h2 {
+                            list.push(j);
+                        }
+                    }
+                }
+                list
+            })
+            .collect();
+        Self {
+            u,
+            obstacles,
+            pred,
+            lists,
+        }
     }
 
-    /// The same walk from the rows around cell `ci`, with distances measured between `pi`
-    /// and `at` (positions that may have moved since the sort, as in the PBF iterations).
-    pub fn around(
-        &self,
-        ci: glam::IVec3,
-        pi: Vec3,
-        at: &[Vec3],
-        mut f: impl FnMut(usize, Vec3, f32),
-    ) {
-        for (first, last) in self.grid.rows(ci) {
-            let range = self.offsets[first as usize]..self.offsets[last as usize + 1];
-            for j in range {
-                let d = at[j as usize] - pi;
-                let r2 = d.dot(d);
-                if r2 < self.u.h2 {
-                    f(j as usize, d, r2);
-                }
+    /// Calls `f(j, x_j − x_i, r²)` for every listed neighbour of `i`, itself included, in the
+    /// GPU's order.
+    pub fn for_each(&self, i: usize, f: impl FnMut(usize, Vec3, f32)) {
+        self.each(i, self.pred, f);
+    }
+
+    /// The same with distances between the positions `at` (which the PBF iterations move):
+    /// a listed neighbour that has left `h` is skipped.
+    pub fn each(&self, i: usize, at: &[Vec3], mut f: impl FnMut(usize, Vec3, f32)) {
+        let pi = at[i];
+        for &j in &self.lists[i] {
+            let d = at[j as usize] - pi;
+            let r2 = d.dot(d);
+            if r2 < self.u.h2 {
+                f(j as usize, d, r2);
             }
         }
     }
@@ -91,15 +116,7 @@ fn pair_dir(u: &SimParams, d: Vec3, r: f32, id_i: u32, id_j: u32) -> Vec3 {
 /// positions they end a step with.
 pub fn densities(positions: &[Vec3], params: &Params, fluid: &Fluid, container: &Aabb) -> Vec<f32> {
     let n = positions.len();
-    let u = SimParams::new(
-        params,
-        fluid,
-        container,
-        n as u32,
-        table_size(n as u32),
-        0.0,
-        None,
-    );
+    let u = SimParams::new(params, fluid, container, n as u32, n as u32, 0.0, None);
     let grid = u.grid();
     let keys: Vec<u32> = positions
         .iter()
@@ -107,13 +124,7 @@ pub fn densities(positions: &[Vec3], params: &Params, fluid: &Fluid, container: 
         .collect();
     let (order, offsets) = counting_sort(&keys, grid.cell_count());
     let pred: Vec<Vec3> = order.iter().map(|&s| positions[s as usize]).collect();
-    let nb = Neighbours {
-        u: &u,
-        grid,
-        obstacles: &[],
-        offsets: &offsets,
-        pred: &pred,
-    };
+    let nb = Neighbours::new(&u, grid, &[], &offsets, &pred);
     let sorted: Vec<f32> = (0..n)
         .into_par_iter()
         .map(|i| wcsph::density_at(&nb, i)[0])
@@ -183,7 +194,7 @@ impl CpuBackend {
             &frame.fluid,
             &frame.container,
             n as u32,
-            table_size(self.capacity as u32),
+            self.capacity as u32,
             frame.dt,
             frame.pointer,
         );
@@ -206,13 +217,7 @@ impl CpuBackend {
         let pred: Vec<Vec3> = order.iter().map(|&s| pred[s as usize]).collect();
         let vpred: Vec<Vec3> = order.iter().map(|&s| self.vel[s as usize]).collect();
         self.ids = order.iter().map(|&s| self.ids[s as usize]).collect();
-        let nb = Neighbours {
-            u: &u,
-            grid,
-            obstacles: &self.obstacles,
-            offsets: &offsets,
-            pred: &pred,
-        };
+        let nb = Neighbours::new(&u, grid, &self.obstacles, &offsets, &pred);
 
         let out = match frame.params.solver {
             Solver::Wcsph => wcsph::step(&nb, &self.ids, &vpred),

@@ -5,7 +5,7 @@
 use super::{collide, pair_dir, Neighbours, Stepped};
 use crate::sim::constants::MAX_CORRECTION;
 use crate::sim::layout::SimParams;
-use glam::{IVec3, Vec3};
+use glam::Vec3;
 use rayon::prelude::*;
 
 /// The passes after the sort: `vstar` are the sorted predicted velocities and `nb.pred` the
@@ -13,11 +13,7 @@ use rayon::prelude::*;
 pub(super) fn step(nb: &Neighbours, ids: &[u32], vstar: &[Vec3], iterations: u32) -> Stepped {
     let u = nb.u;
     let n = nb.pred.len();
-    let w = Walk {
-        nb,
-        ids,
-        cells: nb.pred.iter().map(|p| nb.grid.cell_of(*p)).collect(),
-    };
+    let w = Walk { nb, ids };
     let mut x = nb.pred.to_vec();
     let mut density = vec![[0.0f32; 2]; n];
     for _ in 0..iterations {
@@ -52,11 +48,10 @@ pub(super) fn step(nb: &Neighbours, ids: &[u32], vstar: &[Vec3], iterations: u32
     }
 }
 
-/// One substep's walks: every particle's candidates are those around its sort-time cell.
+/// One substep's visits: every particle's neighbours are those listed at the sort.
 struct Walk<'a> {
     nb: &'a Neighbours<'a>,
     ids: &'a [u32],
-    cells: Vec<IVec3>,
 }
 
 impl Walk<'_> {
@@ -64,7 +59,7 @@ impl Walk<'_> {
     /// within `h` of `x[i]`.
     fn others(&self, x: &[Vec3], i: usize, mut f: impl FnMut(usize, Vec3, f32, f32)) {
         let u = self.nb.u;
-        self.nb.around(self.cells[i], x[i], x, |j, d, r2| {
+        self.nb.each(i, x, |j, d, r2| {
             if j == i {
                 return;
             }
@@ -78,7 +73,7 @@ impl Walk<'_> {
     fn lambda(&self, x: &[Vec3], i: usize) -> [f32; 2] {
         let u = self.nb.u;
         let (mut sum, mut grad_i, mut grad_sq) = (0.0f32, Vec3::ZERO, 0.0f32);
-        self.nb.around(self.cells[i], x[i], x, |j, d, r2| {
+        self.nb.each(i, x, |j, d, r2| {
             let r = r2.sqrt();
             let q = 1.0 - r * u.inv_h;
             sum += q * q;
@@ -148,7 +143,7 @@ impl Walk<'_> {
         let w_i = omega[i];
         let mag_i = w_i.length();
         let (mut blend, mut eta) = (Vec3::ZERO, Vec3::ZERO);
-        self.nb.around(self.cells[i], x[i], x, |j, d, r2| {
+        self.nb.each(i, x, |j, d, r2| {
             let vol = u.mass / density[j][0];
             let w = u.h2 - r2;
             blend += vol * (v[j] - v[i]) * (w * w * w);

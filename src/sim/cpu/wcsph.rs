@@ -27,7 +27,7 @@ pub(super) fn step(nb: &Neighbours, ids: &[u32], vpred: &[Vec3]) -> Stepped {
 
 pub(super) fn density_at(nb: &Neighbours, i: usize) -> [f32; 2] {
     let (mut sum, mut near) = (0.0f32, 0.0f32);
-    nb.for_each(nb.pred[i], |_, _, r2| {
+    nb.for_each(i, |_, _, r2| {
         let q = 1.0 - r2.sqrt() * nb.u.inv_h;
         let q2 = q * q;
         sum += q2;
@@ -58,7 +58,7 @@ fn pressure_at(nb: &Neighbours, density: &[[f32; 2]], ids: &[u32], vel: &[Vec3],
     let p_i = pressure_of(u, rho_i[0]);
     let pn_i = near_pressure_of(u, rho_i[1]);
     let mut acc = Vec3::ZERO;
-    nb.for_each(nb.pred[i], |j, d, r2| {
+    nb.for_each(i, |j, d, r2| {
         if j == i {
             return;
         }
@@ -90,7 +90,7 @@ fn integrate_at(
     let pi = nb.pred[i];
     let ui = vpressure[i];
     let mut blend = Vec3::ZERO;
-    nb.for_each(pi, |j, _, r2| {
+    nb.for_each(i, |j, _, r2| {
         let w = u.h2 - r2;
         blend += (u.mass / density[j][0]) * (vpressure[j] - ui) * (w * w * w);
     });

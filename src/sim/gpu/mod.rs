@@ -19,7 +19,7 @@ mod pick;
 pub mod sort;
 
 use super::backend::{Backend, ParticleBuffers, PendingState, Substeps};
-use super::constants::{table_size, VEC4_BYTES, WORKGROUP_SIZE};
+use super::constants::{table_size, MAX_NEIGHBOURS, VEC4_BYTES, WORKGROUP_SIZE};
 use super::error::SimError;
 use super::layout::{Obstacles, SimParams};
 use super::params::{Params, Solver, SortMethod, MAX_SUBSTEPS};
@@ -61,6 +61,7 @@ struct Particles {
     vel: [wgpu::Buffer; 2],
     /// PBF's third position buffer, then its vorticity; only the bind groups use it.
     _scratch: wgpu::Buffer,
+    _list: wgpu::Buffer,
     density: wgpu::Buffer,
     recovered: wgpu::Buffer,
     sort: GpuSort,
@@ -84,6 +85,7 @@ impl Particles {
         let vel = ["vel 0", "vel 1"].map(|l| storage(device, l, bytes));
         let scratch = storage(device, "scratch", bytes);
         let density = storage(device, "density", u64::from(capacity) * 8);
+        let list = storage(device, "neighbour list", list_bytes(capacity));
         let recovered = storage(device, "recovered", 4);
         let sort = GpuSort::with_pipelines(
             device,
@@ -102,6 +104,7 @@ impl Particles {
                     vel: &vel,
                     scratch: &scratch,
                     density: &density,
+                    list: &list,
                     recovered: &recovered,
                     sort: &sort,
                 },
@@ -112,6 +115,7 @@ impl Particles {
             pos,
             vel,
             _scratch: scratch,
+            _list: list,
             density,
             recovered,
             sort,
@@ -184,10 +188,15 @@ impl GpuBackend {
     }
 }
 
-/// Most particles one solver holds on a device with `limits`: the bitonic sort's pairs, up to
-/// 16 B a particle (two `vec4` sizes), are its largest binding.
+/// Bytes of the neighbour list for `capacity` particles: a count and MAX_NEIGHBOURS entries.
+fn list_bytes(capacity: u32) -> u64 {
+    u64::from(capacity) * u64::from(MAX_NEIGHBOURS + 1) * 4
+}
+
+/// Most particles one solver holds on a device with `limits`: the neighbour list, 196 B a
+/// particle, is its largest binding.
 pub fn max_particles(limits: &wgpu::Limits) -> usize {
-    ((limits.max_storage_buffer_binding_size / (2 * VEC4_BYTES)) as usize).min(MAX_PARTICLES)
+    ((limits.max_storage_buffer_binding_size / list_bytes(1)) as usize).min(MAX_PARTICLES)
 }
 
 fn fit(capacity: usize, max: usize) -> Result<u32, SimError> {
@@ -274,7 +283,7 @@ impl Backend for GpuBackend {
             &frame.fluid,
             &frame.container,
             self.count,
-            self.particles.sort.table_size,
+            self.particles.capacity,
             frame.dt,
             frame.pointer,
         );
@@ -327,9 +336,10 @@ impl Backend for GpuBackend {
             .pick(&self.device, &self.queue, self.cur, self.count, ray, radius)
     }
 
-    /// Positions, velocities and scratch (5·16 B), density (8 B) and the sort's share.
+    /// Positions, velocities and scratch (5·16 B), density (8 B), the neighbour list and the
+    /// sort's share.
     fn bytes_per_particle(&self) -> f64 {
-        5.0 * VEC4_BYTES as f64 + 8.0 + self.particles.sort.bytes_per_item()
+        5.0 * VEC4_BYTES as f64 + 8.0 + list_bytes(1) as f64 + self.particles.sort.bytes_per_item()
     }
 
     fn allocations(&self) -> u32 {
@@ -385,7 +395,10 @@ impl GpuBackend {
             match (s, params.solver) {
                 (0, _) => dispatch(&mut pass, &p.predict, &g.predict, n),
                 (1, _) => self.particles.sort.encode(&mut pass, self.sort_method),
-                (2, _) => dispatch(&mut pass, &p.reorder, &g.reorder, n),
+                (2, _) => {
+                    dispatch(&mut pass, &p.reorder, &g.reorder, n);
+                    dispatch(&mut pass, &p.list, &g.list, n);
+                }
                 (3, Solver::Wcsph) => dispatch(&mut pass, &p.density, &g.density, n),
                 (4, Solver::Wcsph) => dispatch(&mut pass, &p.pressure, &g.pressure, n),
                 (5, Solver::Wcsph) => dispatch(&mut pass, &p.integrate, &g.integrate, n),

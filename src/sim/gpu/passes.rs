@@ -14,6 +14,7 @@ use std::sync::Arc;
 pub struct Pipelines {
     pub predict: wgpu::ComputePipeline,
     pub reorder: wgpu::ComputePipeline,
+    pub list: wgpu::ComputePipeline,
     pub density: wgpu::ComputePipeline,
     pub pressure: wgpu::ComputePipeline,
     pub integrate: wgpu::ComputePipeline,
@@ -30,6 +31,7 @@ pub struct Pipelines {
 pub struct Groups {
     pub predict: wgpu::BindGroup,
     pub reorder: wgpu::BindGroup,
+    pub list: wgpu::BindGroup,
     pub density: wgpu::BindGroup,
     pub pressure: wgpu::BindGroup,
     pub integrate: wgpu::BindGroup,
@@ -96,6 +98,8 @@ pub struct Buffers<'a> {
     pub vel: &'a [wgpu::Buffer; 2],
     pub scratch: &'a wgpu::Buffer,
     pub density: &'a wgpu::Buffer,
+    /// Each particle's neighbours, `(MAX_NEIGHBOURS + 1) × capacity` entries.
+    pub list: &'a wgpu::Buffer,
     pub recovered: &'a wgpu::Buffer,
     pub sort: &'a GpuSort,
 }
@@ -108,6 +112,7 @@ impl Pipelines {
         Self {
             predict: main(shaders::PREDICT),
             reorder: main(shaders::REORDER),
+            list: main(shaders::LIST),
             density: main(shaders::DENSITY),
             pressure: main(shaders::PRESSURE),
             integrate: main(shaders::INTEGRATE),
@@ -150,9 +155,19 @@ impl Pipelines {
                     (5, &b.vel[there]),
                 ],
             ),
+            list: bind(
+                &self.list,
+                &[(0, u), (1, &s.offsets), (2, &b.pos[here]), (10, b.list)],
+            ),
             density: bind(
                 &self.density,
-                &[(0, u), (1, &s.offsets), (2, &b.pos[here]), (3, b.density)],
+                &[
+                    (0, u),
+                    (1, &s.offsets),
+                    (2, &b.pos[here]),
+                    (3, b.density),
+                    (10, b.list),
+                ],
             ),
             pressure: bind(
                 &self.pressure,
@@ -163,6 +178,7 @@ impl Pipelines {
                     (3, b.density),
                     (4, &b.vel[there]),
                     (5, &b.vel[here]),
+                    (10, b.list),
                 ],
             ),
             integrate: bind(
@@ -177,6 +193,7 @@ impl Pipelines {
                     (6, &b.pos[there]),
                     (7, b.recovered),
                     (9, b.obstacles),
+                    (10, b.list),
                 ],
             ),
             pbf: self.bind_pbf(device, c, b),
@@ -203,6 +220,7 @@ impl Pipelines {
                     (2, at(from)),
                     (3, b.density),
                     (4, sorted),
+                    (10, b.list),
                 ],
             )
         };
@@ -217,6 +235,7 @@ impl Pipelines {
                     (4, sorted),
                     (5, at(to)),
                     (9, b.obstacles),
+                    (10, b.list),
                 ],
             )
         };
@@ -245,6 +264,7 @@ impl Pipelines {
                     (4, sorted),
                     (5, v_new),
                     (6, b.scratch),
+                    (10, b.list),
                 ],
             ),
             viscosity: bind(
@@ -258,6 +278,7 @@ impl Pipelines {
                     (5, v_new),
                     (6, b.scratch),
                     (7, v_out),
+                    (10, b.list),
                 ],
             ),
         }
