@@ -1,13 +1,20 @@
 //! Emitters add particles at their rate until the budget and then stop, the same in the GPU
-//! solver and the CPU twin; a moving wall makes waves and keeps the fluid inside.
+//! solver and the CPU twin; a moving wall makes waves and keeps the fluid inside; both with
+//! each solver.
 
 mod common;
 
 use tidepool::scene::preset;
-use tidepool::sim::Simulation;
+use tidepool::sim::{Simulation, Solver};
 
 #[test]
 fn an_emitter_fills_to_the_budget_and_stops() {
+    for solver in [Solver::Pbf, Solver::Wcsph] {
+        emitter_fills(solver);
+    }
+}
+
+fn emitter_fills(solver: Solver) {
     let ctx = common::gpu();
     // The fountain preset shrunk to a small basin, so both solvers run it quickly.
     let mut scene = preset("fountain").unwrap();
@@ -15,6 +22,7 @@ fn an_emitter_fills_to_the_budget_and_stops() {
     scene.fluid[0].max = [0.3, 0.03, 0.3];
     scene.emitters[0].position = [0.15, 0.06, 0.15];
     scene.emitters[0].rate = 1000.0;
+    scene.params.solver = solver;
     let rate = scene.emitters[0].rate;
     let start = scene.build().unwrap().0.len();
     // Room for 0.8 s of emission.
@@ -44,17 +52,20 @@ fn an_emitter_fills_to_the_budget_and_stops() {
                 let expected = f64::from(rate) * t;
                 assert!(
                     (emitted as f64 - expected).abs() < 60.0,
-                    "frame {frame}: {emitted} emitted after {t:.3} s, expected {expected:.0}"
+                    "{solver:?}, frame {frame}: {emitted} emitted after {t:.3} s, expected {expected:.0}"
                 );
             }
         }
     }
     let full_at = full_at.expect("the budget was never reached");
-    assert!((full_at - 0.8).abs() < 0.1, "full after {full_at:.2} s");
+    assert!(
+        (full_at - 0.8).abs() < 0.1,
+        "{solver:?}: full after {full_at:.2} s"
+    );
     assert_eq!(gpu.particle_count() as usize, capacity);
     assert!(gpu.emit(&[glam::Vec3::ONE], &[glam::Vec3::ZERO]) == 0);
     // While it ran, the jet rose well above the basin's 3 cm.
-    assert!(top > 0.2, "the fountain reached only {top} m");
+    assert!(top > 0.2, "{solver:?}: the fountain reached only {top} m");
     let s = pollster::block_on(gpu.read_state()).unwrap();
     assert_eq!(s.particles.len(), capacity);
     assert!(s.particles.iter().all(|p| p.position.is_finite()));
@@ -68,9 +79,16 @@ fn an_emitter_fills_to_the_budget_and_stops() {
 
 #[test]
 fn a_moving_wall_makes_waves_and_keeps_the_water_in() {
+    for solver in [Solver::Pbf, Solver::Wcsph] {
+        moving_wall(solver);
+    }
+}
+
+fn moving_wall(solver: Solver) {
     let ctx = common::gpu();
     let mut scene = preset("wave-tank").unwrap();
     scene.particles = Some(2500);
+    scene.params.solver = solver;
     let setup = scene.setup().unwrap();
     let rest = setup.state.container;
     let mut gpu = Simulation::gpu(&ctx, &setup).unwrap();
@@ -86,6 +104,15 @@ fn a_moving_wall_makes_waves_and_keeps_the_water_in() {
     let s = pollster::block_on(gpu.read_state()).unwrap();
     let c = gpu.container();
     assert!(s.particles.iter().all(|p| c.contains(p.position)));
+    let fastest = s
+        .particles
+        .iter()
+        .map(|p| p.velocity.length())
+        .fold(0.0, f32::max);
+    assert!(
+        fastest > 0.1,
+        "{solver:?}: the wall stirred the water only to {fastest} m/s"
+    );
     gpu.set_moving_wall(None).unwrap();
     assert_eq!(gpu.container(), rest);
     assert!(gpu

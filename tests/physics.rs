@@ -61,7 +61,7 @@ fn interpolate(table: &[(f32, f32)], t: f32) -> f32 {
 /// T = 1, 2, 3. The front is the furthest particle of the body (density above half ρ0, so
 /// spray is not the front) plus half a spacing: the water's edge lies half a spacing beyond
 /// the last particle's centre, as it does at the start.
-fn dam_break_front(which: Solver, spacing: f32) -> [f32; 3] {
+fn dam_break_front(which: Solver, spacing: f32) -> ([f32; 3], Vec<(f32, f32)>) {
     let (mut solver, _, params) = solver_for(preset("dam-break").unwrap(), spacing, which);
     let rest = params.rest_density;
     let a = DAM_COLUMN;
@@ -80,7 +80,65 @@ fn dam_break_front(which: Solver, spacing: f32) -> [f32; 3] {
             + 0.5 * spacing;
         samples.push((solver.time() as f32 * t_scale, front / a));
     }
-    [1.0, 2.0, 3.0].map(|t| interpolate(&samples, t))
+    ([1.0, 2.0, 3.0].map(|t| interpolate(&samples, t)), samples)
+}
+
+/// An SVG chart of the fronts against the experiment, written under `artifacts/` (the
+/// README shows the copies in `docs/`).
+fn plot(which: Solver, runs: &[(f32, Vec<(f32, f32)>)]) {
+    let (w, h, pad) = (520.0, 340.0, 44.0);
+    let x = |t: f32| pad + t / 3.2 * (w - 1.5 * pad);
+    let y = |z: f32| h - pad - (z - 1.0) / 3.0 * (h - 1.6 * pad);
+    let mut svg = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" \
+         font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+    );
+    for t in 0..=3 {
+        svg += &format!(
+            "<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\" stroke=\"#ddd\"/><text x=\"{0}\" y=\"{3}\" text-anchor=\"middle\">{t}</text>\n",
+            x(t as f32), y(1.0), y(4.0), h - pad + 16.0
+        );
+    }
+    for z in 1..=4 {
+        svg += &format!(
+            "<line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" stroke=\"#ddd\"/><text x=\"{3}\" y=\"{4}\" text-anchor=\"end\">{z}</text>\n",
+            x(0.0), y(z as f32), x(3.2), x(0.0) - 6.0, y(z as f32) + 4.0
+        );
+    }
+    svg += &format!(
+        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">T = t·√(2g/a)</text>\n<text x=\"12\" y=\"{}\" transform=\"rotate(-90 12 {})\" text-anchor=\"middle\">front Z = x/a</text>\n",
+        x(1.6), h - 6.0, y(2.5), y(2.5)
+    );
+    for (i, (per_column, samples)) in runs.iter().enumerate() {
+        let colour = ["#7aa6d8", "#1f4e9c"][i % 2];
+        let points: Vec<String> = samples
+            .iter()
+            .map(|&(t, z)| format!("{:.1},{:.1}", x(t), y(z)))
+            .collect();
+        svg += &format!(
+            "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\" points=\"{}\"/>\n<text x=\"{}\" y=\"{}\" fill=\"{colour}\">{}, {per_column:.0} particles per column</text>\n",
+            points.join(" "),
+            x(0.1),
+            y(4.0) + 16.0 * (i as f32 + 1.0),
+            which.name().to_uppercase(),
+        );
+    }
+    for &(t, z) in &MARTIN_MOYCE {
+        svg += &format!(
+            "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"3.5\" fill=\"#d04020\"/>\n",
+            x(t),
+            y(z)
+        );
+    }
+    svg += &format!(
+        "<text x=\"{}\" y=\"{}\" fill=\"#d04020\">● Martin &amp; Moyce (1952)</text>\n</svg>\n",
+        x(0.1),
+        y(4.0) + 16.0 * (runs.len() as f32 + 1.0)
+    );
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("artifacts");
+    std::fs::create_dir_all(&dir).unwrap();
+    let name = format!("dam-break-front-{}.svg", which.name());
+    std::fs::write(dir.join(&name), svg).unwrap();
 }
 
 /// At 20 particles per column height the front is within ±10% of the experiment at T = 1, 2
@@ -88,8 +146,10 @@ fn dam_break_front(which: Solver, spacing: f32) -> [f32; 3] {
 /// the worst error falls as the resolution rises.
 fn front_follows_martin_moyce(which: Solver) {
     let mut worst = Vec::new();
+    let mut runs = Vec::new();
     for spacing in [0.02, 0.015] {
-        let z = dam_break_front(which, spacing);
+        let (z, samples) = dam_break_front(which, spacing);
+        runs.push((DAM_COLUMN / spacing, samples));
         let mut err = 0.0f32;
         for (t, z) in [1.0, 2.0, 3.0].into_iter().zip(z) {
             let lab = interpolate(&MARTIN_MOYCE, t);
@@ -103,6 +163,7 @@ fn front_follows_martin_moyce(which: Solver) {
         }
         worst.push(err);
     }
+    plot(which, &runs);
     println!(
         "{which:?}: worst front error {:.1}% → {:.1}%",
         100.0 * worst[0],

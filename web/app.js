@@ -174,7 +174,9 @@ function showStats(sim) {
     ['fps', s.fps.toFixed(0)],
     ['ms / frame', s.frameMs.toFixed(1)],
     ['particles', s.particles.toLocaleString('en')],
+    ['solver', s.iterations ? `${s.solver}, ${s.iterations} iterations` : s.solver],
     ['substeps', `${s.substeps} × ${(s.dt * 1000).toFixed(2)} ms${s.slowed ? ' (slowed)' : ''}`],
+    ['realtime', `${s.realtime.toFixed(s.realtime < 0.1 ? 3 : 2)} sim s per s`],
     ['sim time', `${s.simTime.toFixed(2)} s`],
     ['canvas', `${s.canvas[0]}×${s.canvas[1]}`],
   ];

@@ -672,6 +672,9 @@ impl App {
             frame_ms: self.clock.mean() * 1000.0,
             particles: self.sim.particle_count(),
             sim_time: self.sim.time(),
+            solver: self.sim.params().solver.name(),
+            iterations: (self.sim.params().solver == crate::sim::Solver::Pbf)
+                .then_some(self.sim.params().iterations),
             substeps: plan.substeps,
             dt: plan.dt,
             slowed: plan.slowed || self.realtime < 0.95 * f64::from(self.sim.params().time_scale),

@@ -60,6 +60,10 @@ pub struct Stats {
     pub frame_ms: f64,
     pub particles: u32,
     pub sim_time: f64,
+    /// `pbf` or `wcsph`.
+    pub solver: &'static str,
+    /// PBF's Jacobi iterations per substep; none for WCSPH.
+    pub iterations: Option<u32>,
     pub substeps: u32,
     pub dt: f32,
     /// True when simulated time runs slower than wall time (the device cannot keep up).

@@ -8,8 +8,9 @@ pub const WORKGROUP_SIZE: u32 = 256;
 pub const SCAN_THREADS: u32 = 256;
 /// Elements scanned by one workgroup (2 KiB of workgroup memory, far below the 16 KiB limit).
 pub const SCAN_BLOCK: u32 = 2 * SCAN_THREADS;
-/// Fewest keys the grid table has: below it small scenes would get cells wider than `h`.
-pub const MIN_TABLE_SIZE: u32 = 1 << 15;
+/// Fewest keys the grid table has, so a small scene in a roomy tank keeps cells `h` wide; no
+/// more, since the counting sort clears and scans every key each substep.
+pub const MIN_TABLE_SIZE: u32 = 1 << 12;
 /// Grid keys per particle of capacity: room for a tank about 16 times the water's volume
 /// (at `h` = 2 spacings) before the cells widen.
 pub const TABLE_PER_PARTICLE: u32 = 2;
