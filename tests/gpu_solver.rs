@@ -222,6 +222,10 @@ fn live_changes_container_params_sort_and_timings() {
         "h far beyond the spacing must be refused"
     );
     assert_eq!(solver.params(), &before);
+    let mean_y = |s: &tidepool::sim::ParticleState| {
+        s.particles.iter().map(|p| p.position.y).sum::<f32>() / s.particles.len() as f32
+    };
+    let low = mean_y(&read(&solver));
     solver
         .set_params(&Params {
             gravity: [0.0, 9.81, 0.0],
@@ -231,18 +235,15 @@ fn live_changes_container_params_sort_and_timings() {
     let mut bitonic = solver.params().clone();
     bitonic.sort = SortMethod::Bitonic;
     solver.set_params(&bitonic).unwrap();
-    for _ in 0..10 {
+    for _ in 0..15 {
         solver.step(1.0 / 60.0);
     }
-    let mean_vy: f32 = read(&solver)
-        .particles
-        .iter()
-        .map(|p| p.velocity.y)
-        .sum::<f32>()
-        / 2000.0;
+    // A quarter second of falling upwards lifts the water by about 0.3 m.
+    let high = mean_y(&read(&solver));
+    println!("mean height {low} → {high} m");
     assert!(
-        mean_vy > 0.1,
-        "reversed gravity should lift the water, mean vy {mean_vy}"
+        high > low + 0.1,
+        "reversed gravity should lift the water: mean height {low} → {high} m"
     );
 }
 

@@ -29,3 +29,45 @@ fn for_each_neighbour(i: u32) {
         }
     }
 }
+
+// The particle a pass works on (set by `start`), and one neighbour of it at the current
+// positions (`pred`).
+var<private> self_index: u32;
+var<private> x_i: vec4<f32>;
+
+// Makes sorted particle i the one the pass works on; false past the live particles.
+fn start(i: u32) -> bool {
+    if (i >= params.particle_count) {
+        return false;
+    }
+    self_index = i;
+    x_i = pred[i];
+    return true;
+}
+
+struct Pair {
+    // False once the iterations have moved the neighbour out of reach (h).
+    near: bool,
+    // Unit vector from the neighbour to the particle, squared distance, q = 1 − r/h.
+    dir: vec3<f32>,
+    r2: f32,
+    q: f32,
+}
+
+fn pair(j: u32) -> Pair {
+    let r2 = near(j, x_i.xyz);
+    if (r2 < 0.0) {
+        return Pair(false, vec3<f32>(0.0), 0.0, 0.0);
+    }
+    let xj = pred[j];
+    let r = sqrt(r2);
+    return Pair(true, pair_dir(x_i.xyz - xj.xyz, r, x_i.w, xj.w), r2, 1.0 - r * params.inv_h);
+}
+
+// `pair(j)`, with the particle itself out of reach.
+fn other(j: u32) -> Pair {
+    if (j == self_index) {
+        return Pair(false, vec3<f32>(0.0), 0.0, 0.0);
+    }
+    return pair(j);
+}

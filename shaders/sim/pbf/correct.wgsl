@@ -10,10 +10,7 @@ var<private> lambda_i: f32;
 var<private> dp: vec3<f32>;
 
 fn visit(j: u32) {
-    if (j == self_index) {
-        return;
-    }
-    let p = pair(j);
+    let p = other(j);
     if (!p.near) {
         return;
     }
@@ -26,11 +23,9 @@ fn visit(j: u32) {
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (i >= params.particle_count) {
+    if (!start(i)) {
         return;
     }
-    self_index = i;
-    x_i = pred[i];
     lambda_i = density[i].y;
     for_each_neighbour(i);
     let limit = MAX_CORRECTION * params.h;

@@ -8,10 +8,7 @@ var<private> v_i: vec3<f32>;
 var<private> omega: vec3<f32>;
 
 fn visit(j: u32) {
-    if (j == self_index) {
-        return;
-    }
-    let p = pair(j);
+    let p = other(j);
     if (!p.near) {
         return;
     }
@@ -22,11 +19,9 @@ fn visit(j: u32) {
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (i >= params.particle_count) {
+    if (!start(i)) {
         return;
     }
-    self_index = i;
-    x_i = pred[i];
     v_i = vel[i].xyz;
     for_each_neighbour(i);
     omega_out[i] = vec4<f32>(omega, 0.0);

@@ -25,11 +25,9 @@ fn visit(j: u32) {
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (i >= params.particle_count) {
+    if (!start(i)) {
         return;
     }
-    self_index = i;
-    x_i = pred[i];
     for_each_neighbour(i);
     let rho = params.mass * params.density_coeff * sum;
     let c = max(rho * params.inv_rest_density - 1.0, 0.0);

@@ -29,11 +29,9 @@ fn visit(j: u32) {
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (i >= params.particle_count) {
+    if (!start(i)) {
         return;
     }
-    self_index = i;
-    x_i = pred[i];
     v_i = vel[i].xyz;
     let confine = params.vorticity > 0.0;
     var w_i = vec3<f32>(0.0);

@@ -3,12 +3,11 @@
 
 @group(0) @binding(3) var<storage, read_write> density: array<vec2<f32>>;
 
-var<private> p_i: vec3<f32>;
 var<private> sum: f32;
 var<private> near_sum: f32;
 
 fn visit(j: u32) {
-    let r2 = near(j, p_i);
+    let r2 = near(j, x_i.xyz);
     if (r2 >= 0.0) {
         let q = 1.0 - sqrt(r2) * params.inv_h;
         let q2 = q * q;
@@ -20,10 +19,9 @@ fn visit(j: u32) {
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (i >= params.particle_count) {
+    if (!start(i)) {
         return;
     }
-    p_i = pred[i].xyz;
     for_each_neighbour(i);
     density[i] = vec2<f32>(
         params.mass * params.density_coeff * sum,

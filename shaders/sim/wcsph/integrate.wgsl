@@ -10,12 +10,11 @@
 @group(0) @binding(6) var<storage, read_write> pos_out: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read_write> recovered: atomic<u32>;
 
-var<private> p_i: vec3<f32>;
 var<private> u_i: vec3<f32>;
 var<private> blend: vec3<f32>;
 
 fn visit(j: u32) {
-    let r2 = near(j, p_i);
+    let r2 = near(j, x_i.xyz);
     if (r2 < 0.0) {
         return;
     }
@@ -27,13 +26,12 @@ fn visit(j: u32) {
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (i >= params.particle_count) {
+    if (!start(i)) {
         return;
     }
-    let xi = pred[i];
+    let xi = x_i;
     let pi = xi.xyz;
     let ui = vel_in[i].xyz;
-    p_i = pi;
     u_i = ui;
     for_each_neighbour(i);
     var u = ui + params.xsph * params.poly6_coeff * blend;

@@ -19,43 +19,31 @@ fn near_pressure_of(rho_near: f32) -> f32 {
     return params.near_stiffness * max(rho_near - params.near_rest_density, 0.0);
 }
 
-var<private> self_index: u32;
-var<private> x_i: vec4<f32>;
 var<private> p_i: f32;
 var<private> pn_i: f32;
 var<private> acc: vec3<f32>;
 
 fn visit(j: u32) {
-    if (j == self_index) {
+    let p = other(j);
+    if (!p.near) {
         return;
     }
-    let pi = x_i.xyz;
-    let r2 = near(j, pi);
-    if (r2 < 0.0) {
-        return;
-    }
-    let xj = pred[j];
-    let d = pi - xj.xyz;
-    let r = sqrt(r2);
-    let dir = pair_dir(d, r, x_i.w, xj.w);
-    let q = 1.0 - r * params.inv_h;
+    let q = p.q;
     let rho_j = density[j];
     let p_j = pressure_of(rho_j.x);
     let pn_j = near_pressure_of(rho_j.y);
     let slope = params.density_grad_coeff * q;
     let near_slope = params.near_grad_coeff * q * q;
     let shared_p = 0.5 * (p_i + p_j) * slope + 0.5 * (pn_i + pn_j) * near_slope;
-    acc -= (params.mass / rho_j.x) * shared_p * dir;
+    acc -= (params.mass / rho_j.x) * shared_p * p.dir;
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (i >= params.particle_count) {
+    if (!start(i)) {
         return;
     }
-    self_index = i;
-    x_i = pred[i];
     let rho_i = density[i];
     p_i = pressure_of(rho_i.x);
     pn_i = near_pressure_of(rho_i.y);
