@@ -102,6 +102,33 @@ fn pbf_density_matches_brute_force() {
     assert!(worst < 1e-4, "worst relative density error {worst:e}");
 }
 
+/// A zero-length step (time frozen, `time_scale` 0) moves no particle, whichever solver runs.
+#[test]
+fn a_zero_length_step_moves_nothing() {
+    let ctx = common::gpu();
+    let mut scene = preset("dam-break").unwrap();
+    scene.particles = Some(2000);
+    let (state, params) = scene.build().unwrap();
+    for solver in [Solver::Pbf, Solver::Wcsph] {
+        let params = Params {
+            solver,
+            ..params.clone()
+        };
+        let mut sim = on_gpu(&ctx, &state, &params);
+        sim.substep(0.0);
+        sim.substep(0.0);
+        for p in read(&sim).particles {
+            let was = state.positions[p.id as usize];
+            assert!(
+                (p.position - was).length() < 1e-6,
+                "{solver:?}: particle {} moved from {was} to {}",
+                p.id,
+                p.position
+            );
+        }
+    }
+}
+
 #[test]
 fn density_matches_brute_force() {
     check_density_against_brute_force(Vec3::new(0.3, 0.2, 0.1), 10);

@@ -45,6 +45,11 @@ struct SimParams {
 // Clamped onto the grid, so a predicted position just outside the tank still has a cell.
 // Multiplying by 1/cell (not dividing) keeps cells bit-identical to the CPU twin's.
 fn cell_of(p: vec3<f32>) -> vec3<i32> {
+    // WGSL leaves clamping and converting NaN to the implementation: a non-finite position
+    // (which its substep's guard resets) gets the first cell, so its key stays in range.
+    if (!is_finite3(p)) {
+        return vec3<i32>(0);
+    }
     let top = vec3<f32>(params.grid_dims.xyz - vec3<u32>(1u));
     let c = floor((p - params.grid_origin.xyz) * params.grid_origin.w);
     return vec3<i32>(clamp(c, vec3<f32>(0.0), top));

@@ -24,8 +24,9 @@ pub const PULL_DAMPING: f32 = 6.0;
 /// constraint that explodes (a particle pressed into a crowd) moves at most this far.
 pub const MAX_CORRECTION: f32 = 0.25;
 
-/// Neighbours a particle's list holds; a particle with more walks the grid instead. Twice
-/// the ~33 neighbours at `h` = 2 spacings, with room for compression.
+/// Neighbours a particle's list holds; a particle with more walks the grid instead. About
+/// 1.5 times the ~33 neighbours at `h` = 2 spacings (the presets'), room for compression; from
+/// `h` ≈ 2.2 spacings on, most lists overflow and the passes walk the grid as before.
 pub const MAX_NEIGHBOURS: u32 = 48;
 
 /// Most static obstacles a scene may hold; the solver keeps them in one uniform block.

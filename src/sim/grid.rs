@@ -40,9 +40,12 @@ impl Grid {
         }
     }
 
-    /// The cell of `p`, clamped onto the grid. Multiplying by `1/cell` (not dividing) keeps
-    /// the result bit-identical to the GPU's.
+    /// The cell of `p`, clamped onto the grid (the first cell for a non-finite `p`).
+    /// Multiplying by `1/cell` (not dividing) keeps the result bit-identical to the GPU's.
     pub fn cell_of(&self, p: Vec3) -> IVec3 {
+        if !p.is_finite() {
+            return IVec3::ZERO;
+        }
         let top = (self.dims - UVec3::ONE).as_vec3();
         let c = ((p - self.origin) * self.inv_cell)
             .floor()
@@ -94,6 +97,9 @@ mod tests {
         assert_eq!(g.cell_of(Vec3::new(0.5, 0.4, 2.3)), g.dims.as_ivec3() - 1);
         assert_eq!(g.cell_of(Vec3::new(-9.0, 1e9, 2.1)), IVec3::new(0, 10, 2));
         assert_eq!(g.key(g.dims.as_ivec3() - 1), g.cell_count() - 1);
+        for p in [Vec3::NAN, Vec3::new(0.0, f32::INFINITY, 2.1)] {
+            assert_eq!(g.cell_of(p), IVec3::ZERO);
+        }
     }
 
     #[test]

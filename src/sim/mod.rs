@@ -1,4 +1,4 @@
-//! The SPH solver: parameters, hashed grid, the [`Simulation`] and its two backends (the
+//! The SPH solvers: parameters, the grid, the [`Simulation`] and its two backends (the
 //! GPU passes and their CPU twin).
 
 mod backend;

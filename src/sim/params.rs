@@ -54,7 +54,7 @@ pub const SETTINGS: [Setting; 24] = [
     )
     .step(0.0005)
     .default_note("0.04 (presets: 2× spacing)")
-    .help("SPH radius h, also the grid cell size; 1.2–4× the particle spacing"),
+    .help("SPH radius h, also the grid's narrowest cell; 1.2–4× the particle spacing"),
     number(
         "rest_density",
         "Rest density",
@@ -216,7 +216,7 @@ pub fn setting(name: &str) -> Option<&'static Setting> {
 #[serde(default, deny_unknown_fields)]
 pub struct Params {
     pub gravity: [f32; 3],
-    /// SPH smoothing radius `h` (also the hash-grid cell size).
+    /// SPH smoothing radius `h` (also the grid's narrowest cell).
     pub smoothing_radius: f32,
     pub rest_density: f32,
     /// `k` in `P = k(ρ − ρ0)` (the squared speed of sound).

@@ -171,8 +171,10 @@ pub struct Particle {
     pub id: u32,
     pub position: Vec3,
     pub velocity: Vec3,
-    /// Density and near-density from the last substep, kg/m³.
+    /// Density from the last substep, kg/m³ (PBF: before its last correction; see
+    /// `Simulation::measure_density`).
     pub density: f32,
+    /// WCSPH: near-density, kg/m³. PBF: the constraint's λ from its last iteration, m².
     pub near_density: f32,
 }
 

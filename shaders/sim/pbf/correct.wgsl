@@ -30,7 +30,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     for_each_neighbour(i);
     let limit = MAX_CORRECTION * params.h;
     let len = length(dp);
-    if (!is_finite3(dp)) {
+    // A zero-length step (time frozen) moves nothing.
+    if (!is_finite3(dp) || params.inv_dt == 0.0) {
         dp = vec3<f32>(0.0);
     } else if (len > limit) {
         dp *= limit / len;

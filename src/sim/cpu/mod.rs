@@ -1,4 +1,4 @@
-//! The CPU twin: the same substep as the GPU passes, in plain Rust, with the same hash,
+//! The CPU twin: the same substep as the GPU passes, in plain Rust, with the same grid,
 //! kernels, sort and order of floating-point operations. It is the oracle for the GPU tests
 //! and the reference for the physics tests. Particle loops run on rayon's pool (on the web
 //! without threads, rayon runs them on the calling thread).
@@ -321,7 +321,7 @@ fn external_accel(u: &SimParams, x: Vec3, v: Vec3) -> Vec3 {
     g * (1.0 - falloff) + falloff * (-a * dir - PULL_DAMPING * v)
 }
 
-/// Obstacle collision, as `collide` in `integrate.wgsl`.
+/// Obstacle collision, as `collide` in `collide.wgsl`.
 pub(super) fn collide(
     obstacles: &[Obstacle],
     damping: f32,

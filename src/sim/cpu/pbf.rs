@@ -102,7 +102,7 @@ impl Walk<'_> {
         });
         let limit = MAX_CORRECTION * u.h;
         let len = dp.length();
-        if !dp.is_finite() {
+        if !dp.is_finite() || u.inv_dt == 0.0 {
             dp = Vec3::ZERO;
         } else if len > limit {
             dp *= limit / len;

@@ -403,6 +403,7 @@ impl GpuBackend {
                 (4, Solver::Wcsph) => dispatch(&mut pass, &p.pressure, &g.pressure, n),
                 (5, Solver::Wcsph) => dispatch(&mut pass, &p.integrate, &g.integrate, n),
                 (3, Solver::Pbf) => {
+                    debug_assert!(params.iterations >= 1, "validation keeps iterations ≥ 1");
                     let mut from = Slot::Sorted;
                     for k in 1..=params.iterations {
                         let to = target(k, params.iterations);
