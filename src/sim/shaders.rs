@@ -20,7 +20,10 @@ const fn module(label: &'static str, files: Files) -> ShaderModuleSource {
     }
 }
 
-pub const PREDICT: ShaderModuleSource = module("predict", &[COMMON, wgsl!("sim/predict.wgsl")]);
+pub const PREDICT: ShaderModuleSource = module(
+    "predict",
+    &[COMMON, OBSTACLES, COLLIDE, wgsl!("sim/predict.wgsl")],
+);
 // The sorts run without `common.wgsl`, so they run and are tested without the solver.
 pub const COUNTING_SORT: ShaderModuleSource =
     module("counting sort", &[wgsl!("sim/counting_sort.wgsl")]);

@@ -38,6 +38,12 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let lo = params.box_min.xyz;
     let hi = params.box_max.xyz;
-    let moved = collide(x_i.xyz + dp, vec3<f32>(0.0), lo, hi);
+    // A correction, too, slides along an obstacle rather than crossing it.
+    var x = x_i.xyz + dp;
+    let hit = sweep(x_i.xyz, dp);
+    if (hit.t < 1.0) {
+        x = slide(x_i.xyz, dp, hit);
+    }
+    let moved = collide(x, vec3<f32>(0.0), lo, hi);
     pos_out[i] = vec4<f32>(clamp(moved.x, lo, hi), x_i.w);
 }

@@ -2,7 +2,7 @@
 //! iterations (λ, then the position correction), velocity from the position change, curl,
 //! and XSPH with vorticity confinement.
 
-use super::{collide, pair_dir, Neighbours, Stepped};
+use super::{collide, pair_dir, swept, Neighbours, Stepped};
 use crate::sim::constants::MAX_CORRECTION;
 use crate::sim::layout::SimParams;
 use glam::Vec3;
@@ -108,13 +108,8 @@ impl Walk<'_> {
             dp *= limit / len;
         }
         let (lo, hi) = u.bounds();
-        let (moved, _) = collide(
-            self.nb.obstacles,
-            u.damping,
-            (lo, hi),
-            x[i] + dp,
-            Vec3::ZERO,
-        );
+        let x_new = swept(self.nb.obstacles, (lo, hi), x[i], dp);
+        let (moved, _) = collide(self.nb.obstacles, u.damping, (lo, hi), x_new, Vec3::ZERO);
         moved.clamp(lo, hi)
     }
 

@@ -142,6 +142,7 @@ impl Pipelines {
                     (2, &b.vel[here]),
                     (3, &b.pos[there]),
                     (4, &s.keys),
+                    (9, b.obstacles),
                 ],
             ),
             reorder: bind(
