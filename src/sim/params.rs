@@ -122,7 +122,7 @@ pub const SETTINGS: [Setting; 24] = [
     number("relaxation", "Relaxation", "Solver", "", 0.1, (1e-4, 10.0))
         .slider(0.001, 1.0)
         .step(0.001)
-        .help("PBF: constraint relaxation ε as a share of the rest lattice's Σ|∇C|²"),
+        .help("PBF: constraint relaxation ε as a share of the rest lattice's Σ‖∇C‖²"),
     number(
         "scorr",
         "Artificial pressure",
