@@ -62,6 +62,15 @@ fn bad_arguments_and_scene_files_are_refused() {
         ],
         "unknown field",
     );
+    // …and says where.
+    refuses(
+        &[
+            "simulate",
+            "--scene",
+            &write("unknown-at.json", "{\n  \"fluidz\": []}"),
+        ],
+        "line 2",
+    );
     let nan_param = write(
         "nan.json",
         r#"{"fluid": [{"min": [0,0,0], "max": [0.1,0.1,0.1]}], "params": {"stiffness": -5}}"#,

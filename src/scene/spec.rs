@@ -211,7 +211,10 @@ impl Scene {
         let failed = |e: serde_json::Error| SceneError::Json(e.to_string());
         let mut value = serde_json::from_str(text).map_err(failed)?;
         upgrade(&mut value);
-        serde_json::from_value(value).map_err(failed)
+        // A value has no line numbers: the text, which fails the same way (the upgrade only
+        // adds a valid solver), says where.
+        serde_json::from_value(value)
+            .map_err(|e| failed(serde_json::from_str::<Self>(text).err().unwrap_or(e)))
     }
 
     pub fn to_json(&self) -> String {
