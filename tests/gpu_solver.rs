@@ -139,6 +139,23 @@ fn density_matches_brute_force_far_from_origin() {
     check_density_against_brute_force(Vec3::new(1e4, -1e4, 5e3), 11);
 }
 
+/// The GPU solver and its twin from `state`, `substeps` substeps of the largest dt apart:
+/// positions agree to 10⁻⁴·h, velocities to 10⁻³ relative.
+fn twins_agree(
+    ctx: &tidepool::gpu::GpuContext,
+    state: &InitialState,
+    params: &Params,
+    substeps: u32,
+    what: &str,
+) {
+    let mut gpu = on_gpu(ctx, state, params);
+    let mut cpu = on_cpu(state, params);
+    let (dx, dv) = twins_apart(&mut gpu, &mut cpu, substeps, params.max_dt());
+    println!("{what}: dx {dx:e}·h, dv {dv:e}");
+    assert!(dx < 1e-4, "{what}: positions differ by {dx:e}·h");
+    assert!(dv < 1e-3, "{what}: velocities differ by {dv:e} relative");
+}
+
 #[test]
 fn gpu_substep_matches_cpu_twin() {
     let ctx = common::gpu();
@@ -157,18 +174,7 @@ fn gpu_substep_matches_cpu_twin() {
                 solver,
                 ..params.clone()
             };
-            let mut gpu = on_gpu(&ctx, &state, &params);
-            let mut cpu = on_cpu(&state, &params);
-            let (dx, dv) = twins_apart(&mut gpu, &mut cpu, 1, params.max_dt());
-            println!("{solver:?} {sort:?}: dx {dx:e}·h, dv {dv:e}");
-            assert!(
-                dx < 1e-4,
-                "{solver:?} {sort:?}: positions differ by {dx:e}·h"
-            );
-            assert!(
-                dv < 1e-3,
-                "{solver:?} {sort:?}: velocities differ by {dv:e} relative"
-            );
+            twins_agree(&ctx, &state, &params, 1, &format!("{solver:?} {sort:?}"));
         }
     }
 }
@@ -182,20 +188,28 @@ fn crowded_particles_match_the_cpu_twin() {
     scene.particles = Some(3000);
     let (state, params) = scene.build().unwrap();
     let spacing = state.spacing;
+    let h = 3.5 * spacing;
+    let most = state
+        .positions
+        .iter()
+        .map(|p| {
+            state
+                .positions
+                .iter()
+                .filter(|q| (**q - *p).length() < h)
+                .count()
+        })
+        .max()
+        .unwrap();
+    let listed = tidepool::sim::constants::MAX_NEIGHBOURS as usize;
+    assert!(most > listed, "only {most} neighbours: no list overflows");
     for solver in [Solver::Wcsph, Solver::Pbf] {
         let params = Params {
             solver,
-            smoothing_radius: 3.5 * spacing,
+            smoothing_radius: h,
             ..params.clone()
         };
-        let mut gpu = on_gpu(&ctx, &state, &params);
-        let mut cpu = on_cpu(&state, &params);
-        let (dx, dv) = twins_apart(&mut gpu, &mut cpu, 2, params.max_dt());
-        assert!(dx < 1e-4, "{solver:?}: positions differ by {dx:e}·h");
-        assert!(
-            dv < 1e-3,
-            "{solver:?}: velocities differ by {dv:e} relative"
-        );
+        twins_agree(&ctx, &state, &params, 2, &format!("{solver:?}"));
     }
 }
 

@@ -104,6 +104,36 @@ pub struct Buffers<'a> {
     pub sort: &'a GpuSort,
 }
 
+/// The bind group of `p` over `list`.
+fn group(
+    device: &wgpu::Device,
+    p: &wgpu::ComputePipeline,
+    list: &[(u32, &wgpu::Buffer)],
+) -> wgpu::BindGroup {
+    bind_group(device, &p.get_bind_group_layout(0), &buffers(list))
+}
+
+impl<'a> Buffers<'a> {
+    /// What every pass that visits the neighbour lists binds (the uniforms, the grid's
+    /// offsets for a crowded particle's walk, the positions it measures at, density and the
+    /// lists), then its own.
+    fn visiting(
+        &self,
+        at: &'a wgpu::Buffer,
+        own: &[(u32, &'a wgpu::Buffer)],
+    ) -> Vec<(u32, &'a wgpu::Buffer)> {
+        let mut list = vec![
+            (0, self.uniforms),
+            (1, &self.sort.offsets),
+            (2, at),
+            (3, self.density),
+            (10, self.list),
+        ];
+        list.extend_from_slice(own);
+        list
+    }
+}
+
 impl Pipelines {
     pub fn new(device: &wgpu::Device) -> Self {
         let main = |source: crate::gpu::shader::ShaderModuleSource| {
@@ -128,9 +158,8 @@ impl Pipelines {
 
     /// The groups of the substep that starts from set `c`.
     pub fn bind(&self, device: &wgpu::Device, c: usize, b: &Buffers<'_>) -> Groups {
-        let bind = |p: &wgpu::ComputePipeline, list: &[(u32, &wgpu::Buffer)]| {
-            bind_group(device, &p.get_bind_group_layout(0), &buffers(list))
-        };
+        let bind =
+            |p: &wgpu::ComputePipeline, list: &[(u32, &wgpu::Buffer)]| group(device, p, list);
         let (u, s) = (b.uniforms, b.sort);
         let (here, there) = (c, 1 - c);
         Groups {
@@ -160,84 +189,43 @@ impl Pipelines {
                 &self.list,
                 &[(0, u), (1, &s.offsets), (2, &b.pos[here]), (10, b.list)],
             ),
-            density: bind(
-                &self.density,
-                &[
-                    (0, u),
-                    (1, &s.offsets),
-                    (2, &b.pos[here]),
-                    (3, b.density),
-                    (10, b.list),
-                ],
-            ),
+            density: bind(&self.density, &b.visiting(&b.pos[here], &[])),
             pressure: bind(
                 &self.pressure,
-                &[
-                    (0, u),
-                    (1, &s.offsets),
-                    (2, &b.pos[here]),
-                    (3, b.density),
-                    (4, &b.vel[there]),
-                    (5, &b.vel[here]),
-                    (10, b.list),
-                ],
+                &b.visiting(&b.pos[here], &[(4, &b.vel[there]), (5, &b.vel[here])]),
             ),
             integrate: bind(
                 &self.integrate,
-                &[
-                    (0, u),
-                    (1, &s.offsets),
-                    (2, &b.pos[here]),
-                    (3, b.density),
-                    (4, &b.vel[here]),
-                    (5, &b.vel[there]),
-                    (6, &b.pos[there]),
-                    (7, b.recovered),
-                    (9, b.obstacles),
-                    (10, b.list),
-                ],
+                &b.visiting(
+                    &b.pos[here],
+                    &[
+                        (4, &b.vel[here]),
+                        (5, &b.vel[there]),
+                        (6, &b.pos[there]),
+                        (7, b.recovered),
+                        (9, b.obstacles),
+                    ],
+                ),
             ),
             pbf: self.bind_pbf(device, c, b),
         }
     }
 
     fn bind_pbf(&self, device: &wgpu::Device, c: usize, b: &Buffers<'_>) -> PbfGroups {
-        let bind = |p: &wgpu::ComputePipeline, list: &[(u32, &wgpu::Buffer)]| {
-            bind_group(device, &p.get_bind_group_layout(0), &buffers(list))
-        };
-        let (u, offsets) = (b.uniforms, &b.sort.offsets);
+        let bind =
+            |p: &wgpu::ComputePipeline, list: &[(u32, &wgpu::Buffer)]| group(device, p, list);
+        let u = b.uniforms;
         let (sorted, result) = (&b.pos[c], &b.pos[1 - c]);
         let at = |slot: Slot| match slot {
             Slot::Sorted => sorted,
             Slot::Result => result,
             Slot::Scratch => b.scratch,
         };
-        let lambda = |from: Slot| {
-            bind(
-                &self.lambda,
-                &[
-                    (0, u),
-                    (1, offsets),
-                    (2, at(from)),
-                    (3, b.density),
-                    (4, sorted),
-                    (10, b.list),
-                ],
-            )
-        };
+        let lambda = |from: Slot| bind(&self.lambda, &b.visiting(at(from), &[(4, sorted)]));
         let correct = |(from, to): (Slot, Slot)| {
             bind(
                 &self.correct,
-                &[
-                    (0, u),
-                    (1, offsets),
-                    (2, at(from)),
-                    (3, b.density),
-                    (4, sorted),
-                    (5, at(to)),
-                    (9, b.obstacles),
-                    (10, b.list),
-                ],
+                &b.visiting(at(from), &[(4, sorted), (5, at(to)), (9, b.obstacles)]),
             )
         };
         let (v_new, v_out) = (&b.vel[c], &b.vel[1 - c]);
@@ -257,30 +245,14 @@ impl Pipelines {
             ),
             curl: bind(
                 &self.curl,
-                &[
-                    (0, u),
-                    (1, offsets),
-                    (2, result),
-                    (3, b.density),
-                    (4, sorted),
-                    (5, v_new),
-                    (6, b.scratch),
-                    (10, b.list),
-                ],
+                &b.visiting(result, &[(4, sorted), (5, v_new), (6, b.scratch)]),
             ),
             viscosity: bind(
                 &self.viscosity,
-                &[
-                    (0, u),
-                    (1, offsets),
-                    (2, result),
-                    (3, b.density),
-                    (4, sorted),
-                    (5, v_new),
-                    (6, b.scratch),
-                    (7, v_out),
-                    (10, b.list),
-                ],
+                &b.visiting(
+                    result,
+                    &[(4, sorted), (5, v_new), (6, b.scratch), (7, v_out)],
+                ),
             ),
         }
     }
