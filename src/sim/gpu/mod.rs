@@ -16,6 +16,7 @@
 
 mod passes;
 mod pick;
+pub mod scan;
 pub mod sort;
 
 use super::backend::{Backend, ParticleBuffers, PendingState, Substeps};

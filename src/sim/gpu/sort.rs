@@ -5,8 +5,9 @@
 use crate::gpu::{
     bind_group, buffers, compute_pipeline, dispatch, groups, storage, uniform, GpuContext,
 };
+use super::scan::{Scan, ScanPipelines};
 use crate::sim::constants::{SCAN_BLOCK, WORKGROUP_SIZE};
-use crate::sim::layout::{BitonicParams, ScanParams, SortParams};
+use crate::sim::layout::{BitonicParams, SortParams};
 use crate::sim::params::SortMethod;
 use crate::sim::shaders;
 use std::sync::Arc;
@@ -17,8 +18,7 @@ pub struct SortPipelines {
     clear: wgpu::ComputePipeline,
     histogram: wgpu::ComputePipeline,
     scatter: wgpu::ComputePipeline,
-    scan_blocks: wgpu::ComputePipeline,
-    add_block_sums: wgpu::ComputePipeline,
+    scan: ScanPipelines,
     init: wgpu::ComputePipeline,
     compare: wgpu::ComputePipeline,
     finish: wgpu::ComputePipeline,
@@ -27,15 +27,13 @@ pub struct SortPipelines {
 impl SortPipelines {
     pub fn new(device: &wgpu::Device) -> Self {
         let counting = shaders::COUNTING_SORT.create(device);
-        let scan = shaders::SCAN.create(device);
         let bitonic = shaders::BITONIC_SORT.create(device);
         let p = compute_pipeline;
         Self {
             clear: p(device, &counting, "clear"),
             histogram: p(device, &counting, "histogram"),
             scatter: p(device, &counting, "scatter"),
-            scan_blocks: p(device, &scan, "scan_blocks"),
-            add_block_sums: p(device, &scan, "add_block_sums"),
+            scan: ScanPipelines::new(device),
             init: p(device, &bitonic, "init"),
             compare: p(device, &bitonic, "compare_exchange"),
             finish: p(device, &bitonic, "finish"),
@@ -75,13 +73,6 @@ struct CountingSort {
     scatter: wgpu::BindGroup,
     scan: Scan,
     _rank: wgpu::Buffer,
-}
-
-/// Exclusive scan of `offsets` in place, level by level.
-struct Scan {
-    /// Per level: element count, scan bind group, add bind group.
-    levels: Vec<(u32, wgpu::BindGroup, wgpu::BindGroup)>,
-    _buffers: Vec<wgpu::Buffer>,
 }
 
 struct BitonicSort {
@@ -212,7 +203,7 @@ impl CountingSort {
                 &p.scatter,
                 &[(0, params), (1, keys), (3, &rank), (4, offsets), (5, order)],
             ),
-            scan: Scan::new(device, p, offsets, table_size + 1),
+            scan: Scan::new(device, &p.scan, offsets, table_size + 1),
             _rank: rank,
         }
     }
@@ -230,70 +221,13 @@ impl CountingSort {
             &self.histogram,
             groups(count, WORKGROUP_SIZE),
         );
-        self.scan.encode(p, pass);
+        self.scan.encode(&p.scan, pass);
         dispatch(
             pass,
             &p.scatter,
             &self.scatter,
             groups(count, WORKGROUP_SIZE),
         );
-    }
-}
-
-impl Scan {
-    fn new(device: &wgpu::Device, p: &SortPipelines, data: &wgpu::Buffer, len: u32) -> Self {
-        let mut levels = Vec::new();
-        let mut buffers: Vec<wgpu::Buffer> = Vec::new();
-        let mut level_len = len;
-        loop {
-            let blocks = level_len.div_ceil(SCAN_BLOCK);
-            let sums = storage(device, "scan block sums", u64::from(blocks) * 4);
-            let params = uniform(
-                device,
-                "scan params",
-                &ScanParams {
-                    len: level_len,
-                    ..Default::default()
-                },
-            );
-            let level_data = buffers.last().unwrap_or(data);
-            let scan_bg = bind(
-                device,
-                &p.scan_blocks,
-                &[(0, &params), (1, level_data), (2, &sums)],
-            );
-            let add_bg = bind(
-                device,
-                &p.add_block_sums,
-                &[(0, &params), (1, level_data), (3, &sums)],
-            );
-            levels.push((level_len, scan_bg, add_bg));
-            buffers.push(params);
-            buffers.push(sums);
-            if blocks == 1 {
-                break;
-            }
-            level_len = blocks;
-        }
-        Self {
-            levels,
-            _buffers: buffers,
-        }
-    }
-
-    fn encode(&self, p: &SortPipelines, pass: &mut wgpu::ComputePass<'_>) {
-        for (len, scan_bg, _) in &self.levels {
-            dispatch(pass, &p.scan_blocks, scan_bg, len.div_ceil(SCAN_BLOCK));
-        }
-        // The top level fits one block and is complete; fold each level's sums back down.
-        for (len, _, add_bg) in self.levels.iter().rev().skip(1) {
-            dispatch(
-                pass,
-                &p.add_block_sums,
-                add_bg,
-                groups(*len, WORKGROUP_SIZE),
-            );
-        }
     }
 }
 
