@@ -9,6 +9,7 @@ use glam::{Vec2, Vec3, Vec4};
 use tidepool::render::camera::{to_ndc, OrbitCamera};
 use tidepool::render::method::RenderMode;
 use tidepool::render::settings::{DebugView, Filter};
+use tidepool::render::volume::FieldSource;
 use tidepool::render::{Frame, Renderer};
 use tidepool::sim::{Aabb, ParticleBuffers};
 
@@ -51,17 +52,6 @@ struct Image {
     normals: Vec<Vec3>,
 }
 
-fn half(bits: u16) -> f32 {
-    let sign = if bits & 0x8000 != 0 { -1.0 } else { 1.0 };
-    let exp = i32::from((bits >> 10) & 0x1f);
-    let frac = f32::from(bits & 0x3ff);
-    sign * match exp {
-        0 => frac * 2f32.powi(-24),
-        31 => f32::INFINITY,
-        e => (1.0 + frac / 1024.0) * 2f32.powi(e - 15),
-    }
-}
-
 fn render(filter: Filter, iterations: u32, debug: DebugView) -> Image {
     let ctx = common::gpu();
     let particles = ball();
@@ -92,6 +82,10 @@ fn render(filter: Filter, iterations: u32, debug: DebugView) -> Image {
             particles: ParticleBuffers::one(&positions, &positions),
             count: particles.len() as u32,
             particle_radius: 0.5 * SPACING,
+            field: FieldSource {
+                h: 2.0 * SPACING,
+                particle_volume: SPACING * SPACING * SPACING,
+            },
             obstacles: &[],
         },
     );
@@ -116,7 +110,13 @@ fn render(filter: Filter, iterations: u32, debug: DebugView) -> Image {
         depth: offscreen::read_texture(&ctx, texture("smoothed depth"), 4),
         normals: normals
             .chunks(4)
-            .map(|c| Vec3::new(half(c[0]), half(c[1]), half(c[2])))
+            .map(|c| {
+                Vec3::new(
+                    offscreen::half(c[0]),
+                    offscreen::half(c[1]),
+                    offscreen::half(c[2]),
+                )
+            })
             .collect(),
     }
 }

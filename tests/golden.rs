@@ -33,6 +33,7 @@ const WORST_LEVELS: u8 = 64;
 struct Still {
     scene: tidepool::scene::Scene,
     spacing: f32,
+    field: tidepool::render::volume::FieldSource,
     /// Positions (id in w) and velocities as the renderer reads them.
     pos: Vec<Vec4>,
     vel: Vec<Vec4>,
@@ -60,6 +61,7 @@ fn still(name: &str, particles: u32, frames: u32) -> Still {
     Still {
         scene,
         spacing: setup.state.spacing,
+        field: tidepool::render::volume::FieldSource::of(&sim),
         pos,
         vel,
     }
@@ -134,6 +136,7 @@ fn every_render_method_matches_its_golden_images() {
                     particles: ParticleBuffers::one(&positions, &velocities),
                     count: pos.len() as u32,
                     particle_radius: 0.5 * s.spacing,
+                    field: s.field,
                     obstacles: &scene.obstacles,
                 },
             );

@@ -50,6 +50,7 @@ fn render_scene(
             particles,
             count: solver.particle_count(),
             particle_radius: 0.5 * state.spacing,
+            field: tidepool::render::volume::FieldSource::of(&solver),
             obstacles: solver.obstacles(),
         },
     );

@@ -107,4 +107,5 @@ fn gpu_layout_matches_wgsl() {
     check_layout::<tidepool::render::uniforms::ViewUniforms>();
     check_layout::<tidepool::render::uniforms::FluidUniforms>();
     check_layout::<tidepool::render::uniforms::FilterStep>();
+    check_layout::<tidepool::render::uniforms::VolumeUniforms>();
 }

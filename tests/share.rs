@@ -453,6 +453,10 @@ fn limits() -> Vec<(String, tidepool::settings::Range, Setter)> {
                 "filter_iterations" if x >= 0.0 => r.filter_iterations = x as u32,
                 "filter_iterations" => {}
                 "absorption" => r.absorption = x,
+                "volume_resolution" if x >= 0.0 => r.volume_resolution = x as u32,
+                "march_steps" if x >= 0.0 => r.march_steps = x as u32,
+                "volume_resolution" | "march_steps" => {}
+                "iso_level" => r.iso_level = x,
                 other => panic!("the test does not know the render setting {other}"),
             }
         });

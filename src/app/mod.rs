@@ -284,6 +284,7 @@ impl App {
                 particles,
                 count: self.sim.particle_count(),
                 particle_radius: 0.5 * self.sim.spacing(),
+                field: crate::render::volume::FieldSource::of(&self.sim),
                 obstacles: self.sim.obstacles(),
             },
         );

@@ -19,6 +19,10 @@ pub trait RenderMethod {
     fn intermediates(&self) -> Vec<(&'static str, &wgpu::Texture)> {
         Vec::new()
     }
+    /// Intermediate buffers by name, for tests.
+    fn buffers(&self) -> Vec<(&'static str, &wgpu::Buffer)> {
+        Vec::new()
+    }
 }
 
 /// One registry line: a method's name, the passes it times (after the scene pass), and how
@@ -30,7 +34,12 @@ pub struct Method {
 }
 
 /// Every render method, the default first.
-pub const METHODS: &[Method] = &[super::fluid::METHOD, super::particles::METHOD];
+pub const METHODS: &[Method] = &[
+    super::fluid::METHOD,
+    super::particles::METHOD,
+    super::raymarch::METHOD,
+    super::marching_cubes::METHOD,
+];
 
 /// The timed pass every method starts with.
 pub const SCENE_PASS: &str = "scene";
@@ -119,5 +128,10 @@ impl<'a> Stamps<'a> {
         end: bool,
     ) -> Option<wgpu::RenderPassTimestampWrites<'a>> {
         self.0?.render_writes(pass + 1, begin, end)
+    }
+
+    /// Timestamp writes for a compute pass that is the method's whole timed pass `pass`.
+    pub fn compute(self, pass: usize) -> Option<wgpu::ComputePassTimestampWrites<'a>> {
+        Some(self.0?.writes(0, pass + 1))
     }
 }

@@ -5,13 +5,16 @@
 pub mod camera;
 pub mod colormap;
 pub mod fluid;
+pub mod marching_cubes;
 pub mod method;
 mod particles;
 mod pipeline;
+pub mod raymarch;
 mod scene_pass;
 pub mod settings;
 pub mod shaders;
 pub mod uniforms;
+pub mod volume;
 
 use crate::gpu::{GpuContext, GpuTimer, PassTimings};
 use crate::sim::{Aabb, Obstacle, ParticleBuffers};
@@ -34,6 +37,8 @@ pub struct Frame<'a> {
     pub count: u32,
     /// Drawn radius of a particle, m.
     pub particle_radius: f32,
+    /// What the density volume is splatted with.
+    pub field: volume::FieldSource,
     pub obstacles: &'a [Obstacle],
 }
 

@@ -57,9 +57,10 @@ impl ThicknessResolution {
 }
 
 const WATER: &str = "Water";
+const VOLUME: &str = "Volume";
 
 /// Every render setting, in panel order.
-pub const SETTINGS: [Setting; 10] = [
+pub const SETTINGS: [Setting; 13] = [
     choice(
         "render_mode",
         "Render mode",
@@ -141,7 +142,38 @@ pub const SETTINGS: [Setting; 10] = [
         DebugView::DEFAULT.name(),
         DebugView::names,
     )
-    .help("show one intermediate target of the screen-space chain instead"),
+    .help("show depth, normals or thickness of the water instead of shading it"),
+    number(
+        "volume_resolution",
+        "Volume resolution",
+        VOLUME,
+        "samples",
+        128.0,
+        (16.0, 256.0),
+    )
+    .step(8.0)
+    .integer()
+    .effect(crate::settings::Effect::Style)
+    .help(
+        "density samples along the tank's longest side, for ray-march and marching-cubes; \
+         fewer where the device cannot hold them",
+    ),
+    number("iso_level", "Iso level", VOLUME, "", 0.5, (0.05, 0.95))
+        .step(0.05)
+        .effect(crate::settings::Effect::Style)
+        .help("density, relative to water at rest, where the surface lies"),
+    number(
+        "march_steps",
+        "March steps",
+        VOLUME,
+        "",
+        128.0,
+        (16.0, 512.0),
+    )
+    .step(16.0)
+    .integer()
+    .effect(crate::settings::Effect::Style)
+    .help("most steps a ray-marched pixel takes before it gives up"),
 ];
 
 /// The render setting called `name`.
@@ -166,6 +198,17 @@ pub struct FluidStyle {
     pub debug: DebugView,
 }
 
+/// Settings of the methods that draw from the density volume.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VolumeStyle {
+    /// Samples along the tank's longest side.
+    pub resolution: u32,
+    /// The surface's density, relative to water at rest.
+    pub iso: f32,
+    /// Ray-march steps per pixel.
+    pub max_steps: u32,
+}
+
 /// How the fluid looks.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Style {
@@ -174,6 +217,7 @@ pub struct Style {
     /// Speed at the top of the colormap, m/s.
     pub speed_range: f32,
     pub fluid: FluidStyle,
+    pub volume: VolumeStyle,
 }
 
 impl Default for Style {
@@ -190,6 +234,11 @@ impl Default for Style {
                 water_colour: [0.0; 3],
                 absorption: 0.0,
                 debug: DebugView::DEFAULT,
+            },
+            volume: VolumeStyle {
+                resolution: 0,
+                iso: 0.0,
+                max_steps: 0,
             },
         };
         for setting in &SETTINGS {
@@ -217,6 +266,9 @@ impl Style {
             "water_colour" => text(&format_colour(f.water_colour)),
             "absorption" => n(f.absorption),
             "debug_view" => text(f.debug.name()),
+            "volume_resolution" => Some(Value::Number(f64::from(self.volume.resolution))),
+            "iso_level" => n(self.volume.iso),
+            "march_steps" => Some(Value::Number(f64::from(self.volume.max_steps))),
             _ => None,
         }
     }
@@ -238,6 +290,9 @@ impl Style {
             "water_colour" => f.water_colour = parse_colour(name, text()?)?,
             "absorption" => f.absorption = number()? as f32,
             "debug_view" => f.debug = DebugView::parse(text()?)?,
+            "volume_resolution" => self.volume.resolution = number()? as u32,
+            "iso_level" => self.volume.iso = number()? as f32,
+            "march_steps" => self.volume.max_steps = number()? as u32,
             _ => return Err(SettingError::Unknown(name.into())),
         }
         Ok(())

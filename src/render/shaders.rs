@@ -1,6 +1,7 @@
 //! The renderer's WGSL modules, each given the solver's constants and the renderer's own.
 
 use super::colormap::STOPS;
+use super::volume::{FIELD_SCALE, MAX_REACH_SAMPLES};
 use super::BACKGROUND;
 use crate::gpu::shader::{wgsl, Files, ShaderModuleSource};
 use crate::sim::shaders::OBSTACLES;
@@ -9,7 +10,9 @@ fn prelude() -> String {
     let [r, g, b] = BACKGROUND;
     format!(
         "{}const COLORMAP_STOPS: u32 = {STOPS}u;\n\
-         const BACKGROUND: vec3<f32> = vec3<f32>({r:?}, {g:?}, {b:?});\n",
+         const BACKGROUND: vec3<f32> = vec3<f32>({r:?}, {g:?}, {b:?});\n\
+         const FIELD_SCALE: f32 = {FIELD_SCALE:?};\n\
+         const MAX_REACH_SAMPLES: f32 = {MAX_REACH_SAMPLES:?};\n",
         crate::sim::constants::wgsl_prelude()
     )
 }
@@ -28,6 +31,8 @@ const IMPOSTOR: (&str, &str) = wgsl!("render/impostor.wgsl");
 const FLUID_COMMON: (&str, &str) = wgsl!("render/fluid/common.wgsl");
 const FILTER: (&str, &str) = wgsl!("render/fluid/filter.wgsl");
 const SMOOTH: (&str, &str) = wgsl!("render/fluid/smooth.wgsl");
+const MATERIAL: (&str, &str) = wgsl!("render/material.wgsl");
+const VOLUME: (&str, &str) = wgsl!("render/volume/common.wgsl");
 
 pub const FLOOR: ShaderModuleSource = module("floor", &[VIEW, wgsl!("render/floor.wgsl")]);
 pub const SOLIDS: ShaderModuleSource = module(
@@ -100,7 +105,39 @@ pub const FLUID_SHADE: ShaderModuleSource = module(
         VIEW,
         FULLSCREEN,
         FLUID_COMMON,
+        MATERIAL,
         wgsl!("render/fluid/shade.wgsl"),
+    ],
+);
+pub const VOLUME_SPLAT: ShaderModuleSource =
+    module("volume splat", &[VOLUME, wgsl!("render/volume/splat.wgsl")]);
+pub const VOLUME_RESOLVE: ShaderModuleSource = module(
+    "volume resolve",
+    &[VOLUME, wgsl!("render/volume/resolve.wgsl")],
+);
+pub const RAY_MARCH: ShaderModuleSource = module(
+    "ray march",
+    &[
+        VIEW,
+        FULLSCREEN,
+        FLUID_COMMON,
+        MATERIAL,
+        VOLUME,
+        wgsl!("render/raymarch.wgsl"),
+    ],
+);
+pub const MC_MESH: ShaderModuleSource = module(
+    "marching cubes mesh",
+    &[VOLUME, wgsl!("render/marching_cubes/mesh.wgsl")],
+);
+pub const MC_DRAW: ShaderModuleSource = module(
+    "marching cubes draw",
+    &[
+        VIEW,
+        FULLSCREEN,
+        FLUID_COMMON,
+        MATERIAL,
+        wgsl!("render/marching_cubes/draw.wgsl"),
     ],
 );
 
@@ -117,4 +154,9 @@ pub const ALL: &[ShaderModuleSource] = &[
     BLUR_THICKNESS,
     FLUID_NORMALS,
     FLUID_SHADE,
+    VOLUME_SPLAT,
+    VOLUME_RESOLVE,
+    RAY_MARCH,
+    MC_MESH,
+    MC_DRAW,
 ];

@@ -93,3 +93,31 @@ gpu_struct! {
         pub _pad1: u32,
     }
 }
+
+gpu_struct! {
+    /// The density volume's lattice and the settings of the methods that read it, shared
+    /// with `volume/common.wgsl`.
+    pub struct VolumeUniforms {
+        /// Clip space to world, for the rays.
+        pub inv_view_proj: [[f32; 4]; 4],
+        /// xyz: world position of sample (0, 0, 0), m; w: sample spacing, m.
+        pub origin: [f32; 4],
+        /// xyz: samples per axis; w: particles splatted.
+        pub dims: [u32; 4],
+        /// xyz: occupancy blocks per axis; w: samples per block side.
+        pub blocks: [u32; 4],
+        /// Smoothing radius, m.
+        pub h: f32,
+        /// The density kernel's coefficient times a particle's volume: the field is 1 in
+        /// water at rest.
+        pub kernel: f32,
+        pub iso: f32,
+        /// Ray-march steps per pixel.
+        pub max_steps: u32,
+        /// Triangles the marching-cubes vertex buffer holds.
+        pub max_triangles: u32,
+        pub _pad0: u32,
+        pub _pad1: u32,
+        pub _pad2: u32,
+    }
+}

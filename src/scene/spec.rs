@@ -7,7 +7,7 @@ use super::limits::SPACING;
 use crate::render::colormap::Colormap;
 use crate::render::method::RenderMode;
 use crate::render::settings::{
-    format_colour, parse_colour, Filter, FluidStyle, ThicknessResolution,
+    format_colour, parse_colour, Filter, FluidStyle, ThicknessResolution, VolumeStyle,
 };
 use crate::render::Style;
 use crate::sim::emitter::Emitter;
@@ -93,11 +93,14 @@ pub struct RenderSpec {
     /// `#rrggbb`.
     pub water_colour: String,
     pub absorption: f32,
+    pub volume_resolution: u32,
+    pub iso_level: f32,
+    pub march_steps: u32,
 }
 
 impl RenderSpec {
     /// The render setting each field is, in field order.
-    pub const FIELDS: [(&'static str, &'static str); 9] = [
+    pub const FIELDS: [(&'static str, &'static str); 12] = [
         ("mode", "render_mode"),
         ("colormap", "colormap"),
         ("speed_range", "speed_range"),
@@ -107,6 +110,9 @@ impl RenderSpec {
         ("thickness_scale", "thickness_resolution"),
         ("water_colour", "water_colour"),
         ("absorption", "absorption"),
+        ("volume_resolution", "volume_resolution"),
+        ("iso_level", "iso_level"),
+        ("march_steps", "march_steps"),
     ];
 
     pub fn from_style(s: &Style) -> Self {
@@ -121,6 +127,9 @@ impl RenderSpec {
             thickness_scale: f.thickness.scale(),
             water_colour: format_colour(f.water_colour),
             absorption: f.absorption,
+            volume_resolution: s.volume.resolution,
+            iso_level: s.volume.iso,
+            march_steps: s.volume.max_steps,
         }
     }
 
@@ -141,6 +150,11 @@ impl RenderSpec {
                     .unwrap_or(default.fluid.water_colour),
                 absorption: self.absorption,
                 debug: default.fluid.debug,
+            },
+            volume: VolumeStyle {
+                resolution: self.volume_resolution,
+                iso: self.iso_level,
+                max_steps: self.march_steps,
             },
         }
     }

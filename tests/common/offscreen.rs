@@ -41,6 +41,56 @@ pub fn read_texture<T: bytemuck::Pod>(
     pollster::block_on(read_buffer(&ctx.device, &ctx.queue, &buffer, elems)).unwrap()
 }
 
+/// Every texel of a 3D `texture` of `bytes_per_texel`, as `T`s, x fastest.
+pub fn read_volume<T: bytemuck::Pod>(
+    ctx: &GpuContext,
+    texture: &wgpu::Texture,
+    bytes_per_texel: u32,
+) -> Vec<T> {
+    let size = texture.size();
+    let row = size.width * bytes_per_texel;
+    let padded = row.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+    let rows = size.height * size.depth_or_array_layers;
+    let buffer = storage(&ctx.device, "volume readback", u64::from(padded * rows));
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded),
+                rows_per_image: Some(size.height),
+            },
+        },
+        size,
+    );
+    ctx.queue.submit([encoder.finish()]);
+    let bytes: Vec<u8> = pollster::block_on(read_buffer(
+        &ctx.device,
+        &ctx.queue,
+        &buffer,
+        (padded * rows) as usize,
+    ))
+    .unwrap();
+    bytes
+        .chunks(padded as usize)
+        .flat_map(|r| bytemuck::pod_collect_to_vec::<u8, T>(&r[..row as usize]))
+        .collect()
+}
+
+/// An IEEE half as f32.
+pub fn half(bits: u16) -> f32 {
+    let sign = if bits & 0x8000 != 0 { -1.0 } else { 1.0 };
+    let exp = i32::from((bits >> 10) & 0x1f);
+    let frac = f32::from(bits & 0x3ff);
+    sign * match exp {
+        0 => frac * 2f32.powi(-24),
+        31 => f32::INFINITY,
+        e => (1.0 + frac / 1024.0) * 2f32.powi(e - 15),
+    }
+}
+
 pub fn save_png(name: &str, size: (u32, u32), pixels: &[[u8; 4]]) {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("artifacts");
     std::fs::create_dir_all(&dir).unwrap();

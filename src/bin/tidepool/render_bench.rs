@@ -100,6 +100,7 @@ pub fn run(args: Args) -> Result<(), String> {
                     particles,
                     count: solver.particle_count(),
                     particle_radius: 0.5 * solver.spacing(),
+                    field: tidepool::render::volume::FieldSource::of(&solver),
                     obstacles: solver.obstacles(),
                 },
             );

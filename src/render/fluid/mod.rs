@@ -240,21 +240,40 @@ impl Bindings {
     }
 }
 
-fn fluid_uniforms(f: &MethodFrame<'_>, t: &Targets, splat_radius: f32) -> FluidUniforms {
+/// The material's uniforms for a surface drawn at the output's size: what every surface
+/// method shares with the screen-space one.
+pub fn material_uniforms(f: &MethodFrame<'_>) -> FluidUniforms {
     let style = &f.style.fluid;
-    let (w, h) = (t.size.0 as f32, t.size.1 as f32);
-    let (tw, th) = (t.thickness_size.0 as f32, t.thickness_size.1 as f32);
+    let (w, h) = (f.size.0.max(1) as f32, f.size.1.max(1) as f32);
     let complement = style
         .water_colour
         .map(|c| style.absorption * (1.0 - c).max(0.05));
     let [r, g, b] = style.water_colour;
-    let projection = glam::Mat4::from_cols_array_2d(&f.view.proj);
     FluidUniforms {
         inv_view: glam::Mat4::from_cols_array_2d(&f.view.view)
             .inverse()
             .to_cols_array_2d(),
         water_colour: [r, g, b, 1.0],
         absorption: [complement[0], complement[1], complement[2], 0.0],
+        size: [w, h, 1.0 / w, 1.0 / h],
+        debug_view: match style.debug {
+            DebugView::None => 0,
+            DebugView::Depth => 1,
+            DebugView::SmoothedDepth => 2,
+            DebugView::Normals => 3,
+            DebugView::Thickness => 4,
+        },
+        refraction: REFRACTION,
+        ..FluidUniforms::default()
+    }
+}
+
+fn fluid_uniforms(f: &MethodFrame<'_>, t: &Targets, splat_radius: f32) -> FluidUniforms {
+    let style = &f.style.fluid;
+    let (w, h) = (t.size.0 as f32, t.size.1 as f32);
+    let (tw, th) = (t.thickness_size.0 as f32, t.thickness_size.1 as f32);
+    let projection = glam::Mat4::from_cols_array_2d(&f.view.proj);
+    FluidUniforms {
         size: [w, h, 1.0 / w, 1.0 / h],
         thickness_size: [tw, th, 1.0 / tw, 1.0 / th],
         filter_radius: if style.filter_iterations > 0 {
@@ -265,15 +284,7 @@ fn fluid_uniforms(f: &MethodFrame<'_>, t: &Targets, splat_radius: f32) -> FluidU
         depth_range: DEPTH_RANGE * splat_radius,
         focal_px: projection.y_axis.y * h * 0.5,
         max_filter_px: MAX_FILTER_PX,
-        debug_view: match style.debug {
-            DebugView::None => 0,
-            DebugView::Depth => 1,
-            DebugView::SmoothedDepth => 2,
-            DebugView::Normals => 3,
-            DebugView::Thickness => 4,
-        },
-        refraction: REFRACTION,
-        ..FluidUniforms::default()
+        ..material_uniforms(f)
     }
 }
 

@@ -2,10 +2,10 @@
 //! index) and `offsets` (key k owns sorted slots `offsets[k]..offsets[k + 1]`). Counting sort
 //! and bitonic sort produce the same structure and can be swapped between substeps.
 
+use super::scan::{Scan, ScanPipelines};
 use crate::gpu::{
     bind_group, buffers, compute_pipeline, dispatch, groups, storage, uniform, GpuContext,
 };
-use super::scan::{Scan, ScanPipelines};
 use crate::sim::constants::{SCAN_BLOCK, WORKGROUP_SIZE};
 use crate::sim::layout::{BitonicParams, SortParams};
 use crate::sim::params::SortMethod;

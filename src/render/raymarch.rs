@@ -1,0 +1,93 @@
+//! Ray-marched water: every pixel's ray walks the density volume (`volume`), skipping the
+//! occupancy blocks that cannot hold the surface, and the first crossing of the iso level,
+//! refined by bisection, is shaded in the water's material.
+//!
+//! | pass      | reads                                   | writes |
+//! |-----------|-----------------------------------------|--------|
+//! | volume    | particle positions                      | density volume, block maxima |
+//! | ray march | volume, block maxima, scene colour and depth | the output target |
+
+use super::method::{Method, MethodFrame, RenderMethod};
+use super::pipeline::{begin, draw, Cached, Draw};
+use super::volume::VolumeSurface;
+use super::{shaders, Style};
+use crate::gpu::{bind_group, GpuContext};
+use std::sync::Arc;
+use wgpu::BindingResource as R;
+
+pub const METHOD: Method = Method {
+    name: "ray-march",
+    passes: &PASSES,
+    create: |ctx, format| Box::new(RayMarch::new(ctx, format)),
+};
+
+/// Timed passes, in order (after the scene pass).
+pub const PASSES: [&str; 2] = ["volume", "ray march"];
+
+struct Pipelines {
+    march: wgpu::RenderPipeline,
+}
+
+pub struct RayMarch {
+    pipelines: Arc<Pipelines>,
+    surface: VolumeSurface,
+    /// Over the scene's targets and the volume, re-made when either is replaced.
+    group: Cached<(wgpu::TextureView, wgpu::TextureView), wgpu::BindGroup>,
+}
+
+impl RayMarch {
+    pub fn new(ctx: &GpuContext, format: wgpu::TextureFormat) -> Self {
+        Self {
+            pipelines: ctx.shared(format, |d| Pipelines {
+                march: Draw::fullscreen(&shaders::RAY_MARCH.create(d), format).pipeline(d),
+            }),
+            surface: VolumeSurface::new(ctx),
+            group: Cached::default(),
+        }
+    }
+}
+
+impl RenderMethod for RayMarch {
+    fn resize(&mut self, _: &GpuContext, _: (u32, u32), _: &Style) {}
+
+    fn encode(&mut self, f: &mut MethodFrame<'_>) {
+        self.surface.prepare(f, 0, 0);
+        let (p, s, scene) = (&self.pipelines, &self.surface, f.scene);
+        let Some(volume) = s.volume() else {
+            return;
+        };
+        let key = (scene.colour_view.clone(), volume.view.clone());
+        let group = self.group.get(&key, || {
+            bind_group(
+                &f.ctx.device,
+                &p.march.get_bind_group_layout(0),
+                &[
+                    (0, s.view.as_entire_binding()),
+                    (1, s.fluid.as_entire_binding()),
+                    (3, R::TextureView(&scene.colour_view)),
+                    (8, R::Sampler(&s.sampler)),
+                    (9, R::TextureView(&scene.depth_view)),
+                    (10, volume.uniforms.as_entire_binding()),
+                    (11, R::TextureView(&volume.view)),
+                    (12, R::TextureView(&volume.occupancy_view)),
+                ],
+            )
+        });
+        let timestamps = f.stamps.writes(1, true, true);
+        let mut pass = begin(
+            f.encoder,
+            "ray march",
+            f.target,
+            wgpu::Color::BLACK,
+            None,
+            timestamps,
+        );
+        draw(&mut pass, &p.march, group, 3, 1);
+    }
+
+    fn intermediates(&self) -> Vec<(&'static str, &wgpu::Texture)> {
+        self.surface.volume().map_or_else(Vec::new, |v| {
+            vec![("volume", &v.texture), ("occupancy", &v.occupancy)]
+        })
+    }
+}
