@@ -99,10 +99,17 @@ function buildPanel(sim, changed) {
       const select = document.createElement('select');
       select.id = id;
       select.name = spec.name;
+      const unavailable = new Map(spec.unavailable.map((u) => [u.option, u.reason]));
       for (const o of spec.options) {
         const option = document.createElement('option');
         option.value = o;
         option.textContent = o;
+        if (unavailable.has(o)) {
+          // Greyed out with the reason, never a blank canvas.
+          option.disabled = true;
+          option.textContent = `${o} (unavailable)`;
+          option.title = `This device cannot use ${o}: ${unavailable.get(o)}`;
+        }
         select.append(option);
       }
       select.addEventListener('change', () => apply(spec.name, select.value));

@@ -146,7 +146,16 @@ impl App {
         let limits = Limits {
             spacing: sim.spacing(),
             max_particles: device.max_particles,
+            render: crate::render::method::RenderCaps::of(&ctx.device.limits()),
         };
+        if let Some(why) = settings.style.mode.unsupported(&limits.render) {
+            notices.push(format!(
+                "This device cannot draw the water as {} ({why}); showing {} instead.",
+                settings.style.mode.name(),
+                crate::render::method::RenderMode::default().name()
+            ));
+            settings.style.mode = crate::render::method::RenderMode::default();
+        }
         let viewport = css.max(Vec2::ONE);
         let aspect = viewport.x / viewport.y;
         let camera = camera_spec.map_or_else(

@@ -4,6 +4,7 @@
 //! the app's values of all of them.
 
 use super::startup::PARTICLES_DESKTOP;
+use crate::render::method::{RenderCaps, RenderMode};
 use crate::render::Style;
 use crate::scene::limits::{EXTENT, MIN_BOX, PARTICLES};
 use crate::scene::{preset, RenderSpec, Scene, PRESETS};
@@ -74,8 +75,8 @@ pub const APP_SETTINGS: [Setting; 7] = [
 ];
 
 /// Panel sections, in order.
-const GROUPS: [&str; 7] = [
-    "Scene", "View", "Water", "Forces", "Fluid", "Solver", "Tool",
+const GROUPS: [&str; 8] = [
+    "Scene", "View", "Water", "Volume", "Forces", "Fluid", "Solver", "Tool",
 ];
 
 /// Every setting, in panel order: by section, each section in declaration order.
@@ -104,6 +105,8 @@ pub struct Limits {
     pub spacing: f32,
     /// Most particles this device's buffers hold.
     pub max_particles: u32,
+    /// What the device offers the render methods.
+    pub render: RenderCaps,
 }
 
 impl Limits {
@@ -120,6 +123,28 @@ impl Limits {
             _ => valid,
         })
     }
+
+    /// The options of choice `s` this device cannot use, with why.
+    pub fn unavailable(&self, s: &Setting) -> Vec<Unavailable> {
+        if s.name != "render_mode" {
+            return Vec::new();
+        }
+        RenderMode::all()
+            .filter_map(|m| {
+                Some(Unavailable {
+                    option: m.name(),
+                    reason: m.unsupported(&self.render)?,
+                })
+            })
+            .collect()
+    }
+}
+
+/// An option the panel shows greyed out.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Unavailable {
+    pub option: &'static str,
+    pub reason: String,
 }
 
 /// One setting as the panel and `paramSpecs()` see it.
@@ -141,6 +166,8 @@ pub struct Spec {
     pub step: f64,
     pub integer: bool,
     pub options: Vec<&'static str>,
+    /// Options this device cannot use, greyed out with the reason.
+    pub unavailable: Vec<Unavailable>,
     pub effect: &'static str,
 }
 
@@ -163,6 +190,7 @@ pub fn specs(limits: &Limits) -> Vec<Spec> {
                 step: 0.0,
                 integer: false,
                 options: s.options(),
+                unavailable: limits.unavailable(s),
                 effect: effect_name(s.effect),
             };
             match s.kind {
@@ -278,6 +306,17 @@ impl Settings {
             }
             "render_scale" => self.render_scale = number()? as f32,
             "tool" => self.tool = Tool::parse(value.text(name)?)?,
+            "render_mode" => {
+                let mode = RenderMode::parse(value.text(name)?)?;
+                if let Some(why) = mode.unsupported(&limits.render) {
+                    return Err(SettingError::Unsupported {
+                        what: "the render mode".into(),
+                        option: mode.name(),
+                        why,
+                    });
+                }
+                self.style.mode = mode;
+            }
             _ if crate::sim::params::setting(name).is_some() => {
                 // The scene narrows some ranges (the smoothing radius follows the spacing).
                 let value = match s.kind {
@@ -350,11 +389,61 @@ mod tests {
     const LIMITS: Limits = Limits {
         spacing: 0.015,
         max_particles: 100_000,
+        render: RenderCaps {
+            max_texture_dimension_3d: 2048,
+            max_storage_textures_per_shader_stage: 4,
+            max_storage_buffer_binding_size: 128 << 20,
+        },
     };
+
+    #[test]
+    fn a_render_mode_the_device_cannot_run_is_greyed_out_and_refused_in_words() {
+        let flat = Limits {
+            render: RenderCaps {
+                max_texture_dimension_3d: 8,
+                ..LIMITS.render
+            },
+            ..LIMITS
+        };
+        let spec = specs(&flat)
+            .into_iter()
+            .find(|s| s.name == "render_mode")
+            .unwrap();
+        let greyed: Vec<_> = spec.unavailable.iter().map(|u| u.option).collect();
+        assert_eq!(greyed, ["ray-march", "marching-cubes"]);
+        assert!(spec.unavailable[0].reason.contains("3D textures reach 8"));
+        let mut s = settings();
+        let e = s
+            .set(&flat, "render_mode", &Value::Text("ray-march".into()))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("cannot use the render mode \"ray-march\""),
+            "{e}"
+        );
+        assert_eq!(s.style.mode, RenderMode::default());
+        s.set(&flat, "render_mode", &Value::Text("particles".into()))
+            .unwrap();
+        s.set(
+            &LIMITS,
+            "render_mode",
+            &Value::Text("marching-cubes".into()),
+        )
+        .unwrap();
+        assert!(specs(&LIMITS).iter().all(|s| s.unavailable.is_empty()));
+    }
 
     #[test]
     fn names_are_unique_every_spec_reads_back_and_sliders_lie_in_range() {
         let all = registry();
+        let declared = APP_SETTINGS.len()
+            + crate::render::settings::SETTINGS.len()
+            + crate::sim::params::SETTINGS.len();
+        assert_eq!(
+            all.len(),
+            declared,
+            "every setting's group is a panel group"
+        );
         let mut names: Vec<_> = all.iter().map(|s| s.name).collect();
         names.sort_unstable();
         names.dedup();

@@ -25,12 +25,37 @@ pub trait RenderMethod {
     }
 }
 
-/// One registry line: a method's name, the passes it times (after the scene pass), and how
-/// to make one for an output format.
+/// One registry line: a method's name, the passes it times (after the scene pass), what it
+/// needs of a device, and how to make one for an output format.
 pub struct Method {
     pub name: &'static str,
     pub passes: &'static [&'static str],
+    /// Why a device with these limits cannot run the method, or `None` where it can.
+    pub unsupported: fn(&RenderCaps) -> Option<String>,
     pub create: fn(&GpuContext, wgpu::TextureFormat) -> Box<dyn RenderMethod>,
+}
+
+/// The device limits the render methods depend on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RenderCaps {
+    pub max_texture_dimension_3d: u32,
+    pub max_storage_textures_per_shader_stage: u32,
+    pub max_storage_buffer_binding_size: u64,
+}
+
+impl RenderCaps {
+    pub fn of(limits: &wgpu::Limits) -> Self {
+        Self {
+            max_texture_dimension_3d: limits.max_texture_dimension_3d,
+            max_storage_textures_per_shader_stage: limits.max_storage_textures_per_shader_stage,
+            max_storage_buffer_binding_size: limits.max_storage_buffer_binding_size,
+        }
+    }
+}
+
+/// Needs nothing past what Tidepool asks of every device.
+pub fn runs_anywhere(_: &RenderCaps) -> Option<String> {
+    None
 }
 
 /// Every render method, the default first.
@@ -71,6 +96,11 @@ impl RenderMode {
 
     pub fn name(self) -> &'static str {
         METHODS[self.0].name
+    }
+
+    /// Why a device with `caps` cannot draw this way, or `None` where it can.
+    pub fn unsupported(self, caps: &RenderCaps) -> Option<String> {
+        (METHODS[self.0].unsupported)(caps)
     }
 
     pub fn index(self) -> usize {

@@ -12,6 +12,7 @@ use wgpu::BindingResource as R;
 pub const METHOD: Method = Method {
     name: "particles",
     passes: &["particles"],
+    unsupported: super::method::runs_anywhere,
     create: |ctx, format| Box::new(ParticleView::new(ctx, format)),
 };
 

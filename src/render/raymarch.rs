@@ -18,6 +18,7 @@ use wgpu::BindingResource as R;
 pub const METHOD: Method = Method {
     name: "ray-march",
     passes: &PASSES,
+    unsupported: super::volume::unsupported,
     create: |ctx, format| Box::new(RayMarch::new(ctx, format)),
 };
 

@@ -149,7 +149,7 @@ pub const SETTINGS: [Setting; 13] = [
         VOLUME,
         "samples",
         128.0,
-        (16.0, 256.0),
+        (super::volume::grid::MIN_RESOLUTION as f64, 256.0),
     )
     .step(8.0)
     .integer()

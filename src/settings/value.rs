@@ -118,4 +118,10 @@ pub enum SettingError {
     },
     #[error("{name} must be #rrggbb, got \"{}\"", shorten(.got))]
     NotAColour { name: String, got: String },
+    #[error("this device cannot use {what} \"{option}\": {why}")]
+    Unsupported {
+        what: String,
+        option: &'static str,
+        why: String,
+    },
 }

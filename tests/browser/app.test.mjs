@@ -253,6 +253,61 @@ test('without WebGPU the page says so and names browsers that have it', TIMEOUT,
   assert.deepEqual(errors.filter((e) => e.startsWith('page:')), []);
 });
 
+test('ray-marched and marching-cubes water render with their timings, settings and links', TIMEOUT, async (t) => {
+  const { page, errors } = await freshPage(t, env, { viewport: { width: 900, height: 600 } });
+  assert.equal(await openApp(page, env.server.url, '?particles=1500'), 'running');
+  const specs = await page.evaluate(() => window.tidepool.paramSpecs());
+  const mode = specs.find((s) => s.name === 'render_mode');
+  assert.deepEqual(mode.options, ['screen-space', 'particles', 'ray-march', 'marching-cubes']);
+  assert.deepEqual(mode.unavailable, [], 'SwiftShader runs every method');
+  const dir = ensureArtifacts();
+  for (const [name, passes] of [['ray-march', 3], ['marching-cubes', 5]]) {
+    await page.locator('#tp-p-render_mode').selectOption(name);
+    await waitFrames(page, 3);
+    const shot = await page.locator('#tp-canvas').screenshot();
+    fs.writeFileSync(path.join(dir, `browser-${name}.png`), shot);
+    const png = PNG.sync.read(shot);
+    let blue = 0;
+    for (let i = 0; i < png.data.length; i += 4) blue += png.data[i + 2] > png.data[i] + 30 ? 1 : 0;
+    assert.ok(blue > png.data.length / 4 / 100, `${name}: only ${blue} water-blue pixels`);
+    await page.waitForFunction((n) => {
+      const s = window.tidepool.stats();
+      return !s.timestamps || (s.renderGpuMs && s.renderGpuMs.length === n);
+    }, passes, { timeout: 60_000 });
+    await page.locator('#tp-p-debug_view').selectOption('normals');
+    await waitFrames(page, 2);
+    const normals = await page.locator('#tp-canvas').screenshot();
+    assert.notEqual(normals.toString('base64'), shot.toString('base64'), `${name}: the normals view differs`);
+    await page.locator('#tp-p-debug_view').selectOption('none');
+  }
+  // Volume settings are settings like any other: ranges, refusals in words, share links.
+  const refused = await page.evaluate(() => {
+    try {
+      window.tidepool.setParam('volume_resolution', 100000);
+      return 'accepted';
+    } catch (e) {
+      return String(e.message ?? e);
+    }
+  });
+  assert.match(refused, /volume_resolution.*outside the valid range/);
+  await page.evaluate(() => {
+    window.tidepool.setParam('volume_resolution', 64);
+    window.tidepool.setParam('iso_level', 0.4);
+  });
+  const link = await page.evaluate(() => window.tidepool.shareString());
+  await page.evaluate(() => {
+    window.tidepool.setParam('render_mode', 'particles');
+    window.tidepool.setParam('volume_resolution', 128);
+  });
+  await page.evaluate((l) => window.tidepool.loadShare(l), link);
+  await waitFrames(page, 2);
+  const p = await page.evaluate(() => window.tidepool.params());
+  assert.equal(p.render_mode, 'marching-cubes');
+  assert.equal(p.volume_resolution, 64);
+  assert.equal(p.iso_level, 0.4);
+  assert.deepEqual(errors, []);
+});
+
 test('screen-space water and every debug view render without errors', TIMEOUT, async (t) => {
   const { context, page, errors } = await freshPage(t, env, { viewport: { width: 900, height: 600 } });
   assert.equal(await openApp(page, env.server.url, '?particles=1500'), 'running');

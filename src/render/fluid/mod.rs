@@ -25,6 +25,7 @@ use wgpu::BindingResource as R;
 pub const METHOD: Method = Method {
     name: "screen-space",
     passes: &PASSES,
+    unsupported: super::method::runs_anywhere,
     create: |ctx, format| Box::new(FluidSurface::new(ctx, format)),
 };
 

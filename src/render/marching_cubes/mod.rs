@@ -25,6 +25,7 @@ use wgpu::BindingResource as R;
 pub const METHOD: Method = Method {
     name: "marching-cubes",
     passes: &PASSES,
+    unsupported,
     create: |ctx, format| Box::new(MarchingCubes::new(ctx, format)),
 };
 
@@ -37,6 +38,21 @@ pub const VERTEX_BYTES: u64 = 16;
 /// in a frame, and within every device's storage binding.
 pub const MESH_BYTES: u64 = 32 << 20;
 pub const THICKNESS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
+
+/// The vertex buffer a device must hold for a useful mesh: a ball at the coarsest volume.
+const MIN_MESH_BYTES: u64 = 4 << 20;
+
+fn unsupported(caps: &super::method::RenderCaps) -> Option<String> {
+    super::volume::unsupported(caps).or_else(|| {
+        (caps.max_storage_buffer_binding_size < MIN_MESH_BYTES).then(|| {
+            format!(
+                "its storage buffers hold {} KiB, and a mesh needs {} KiB",
+                caps.max_storage_buffer_binding_size >> 10,
+                MIN_MESH_BYTES >> 10
+            )
+        })
+    })
+}
 
 struct Pipelines {
     classify: wgpu::ComputePipeline,

@@ -16,6 +16,9 @@ pub const BYTES_PER_SAMPLE: u64 = 12;
 /// The most memory a volume may take, whatever the device offers: a phone's share.
 pub const MAX_VOLUME_BYTES: u64 = 96 << 20;
 
+/// The fewest samples along the tank's longest side the `volume_resolution` setting allows.
+pub const MIN_RESOLUTION: u32 = 16;
+
 /// What the device allows a volume.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct VolumeLimits {

@@ -54,6 +54,22 @@ impl FieldSource {
     }
 }
 
+/// Why a device cannot hold the coarsest density volume, if it cannot: the resolve pass
+/// writes one 3D storage texture of at least [`grid::MIN_RESOLUTION`] samples a side.
+pub fn unsupported(caps: &super::method::RenderCaps) -> Option<String> {
+    if caps.max_texture_dimension_3d < grid::MIN_RESOLUTION {
+        Some(format!(
+            "its 3D textures reach {} samples a side, and the density volume needs {}",
+            caps.max_texture_dimension_3d,
+            grid::MIN_RESOLUTION
+        ))
+    } else if caps.max_storage_textures_per_shader_stage == 0 {
+        Some("it cannot write storage textures, which the density volume is built in".into())
+    } else {
+        None
+    }
+}
+
 struct Pipelines {
     splat: wgpu::ComputePipeline,
     resolve: wgpu::ComputePipeline,
