@@ -20,6 +20,9 @@ pub struct Args {
     /// Simulated frames before drawing, so the water has left its starting box.
     #[arg(long, default_value_t = 20)]
     settle: u32,
+    /// Write the last frame of each method as DIR/render-<method>.png.
+    #[arg(long, value_name = "DIR")]
+    images: Option<std::path::PathBuf>,
     #[command(flatten)]
     timing: crate::Timing,
 }
@@ -70,12 +73,12 @@ pub fn run(args: Args) -> Result<(), String> {
     }
     solver.wait_idle();
     let format = wgpu::TextureFormat::Rgba8UnormSrgb;
-    let (_target, view) = tidepool::gpu::texture(
+    let (target, view) = tidepool::gpu::texture(
         &ctx.device,
         "render bench target",
         size,
         format,
-        wgpu::TextureUsages::RENDER_ATTACHMENT,
+        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
     );
     let camera = OrbitCamera::framing(solver.container(), size.0 as f32 / size.1 as f32);
     let mut rows = Vec::new();
@@ -118,6 +121,10 @@ pub fn run(args: Args) -> Result<(), String> {
                 sum.1 += ms / f64::from(frames);
             }
         }
+        if let Some(dir) = &args.images {
+            let path = dir.join(format!("render-{}.png", mode.name()));
+            write_png(&ctx, &target, &path)?;
+        }
         rows.push(Row {
             mode: mode.name(),
             total_ms: sums.iter().map(|(_, ms)| ms).sum(),
@@ -152,4 +159,49 @@ pub fn run(args: Args) -> Result<(), String> {
         );
     }
     Ok(())
+}
+
+/// Reads `texture` (RGBA8) back and writes it to `path`.
+fn write_png(
+    ctx: &GpuContext,
+    texture: &wgpu::Texture,
+    path: &std::path::Path,
+) -> Result<(), String> {
+    let (w, h) = (texture.width(), texture.height());
+    let row = w * 4;
+    let padded = row.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+    let buffer = tidepool::gpu::storage(&ctx.device, "image readback", u64::from(padded * h));
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded),
+                rows_per_image: Some(h),
+            },
+        },
+        texture.size(),
+    );
+    ctx.queue.submit([encoder.finish()]);
+    let bytes: Vec<u8> = pollster::block_on(tidepool::gpu::read_buffer(
+        &ctx.device,
+        &ctx.queue,
+        &buffer,
+        (padded * h) as usize,
+    ))
+    .map_err(|e| format!("could not read the frame back: {e}"))?;
+    let pixels: Vec<u8> = bytes
+        .chunks(padded as usize)
+        .flat_map(|r| r[..row as usize].iter().copied())
+        .collect();
+    let fail = |e: &dyn std::fmt::Display| format!("could not write {}: {e}", path.display());
+    let file = std::fs::File::create(path).map_err(|e| fail(&e))?;
+    let mut png = png::Encoder::new(std::io::BufWriter::new(file), w, h);
+    png.set_color(png::ColorType::Rgba);
+    png.set_depth(png::BitDepth::Eight);
+    png.write_header()
+        .and_then(|mut writer| writer.write_image_data(&pixels))
+        .map_err(|e| fail(&e))
 }
