@@ -11,6 +11,9 @@ pub struct PassTimings {
     pub substeps: u32,
     /// `(pass name, ms)` in pipeline order.
     pub stages: Vec<(&'static str, f64)>,
+    /// Which of its timer's readbacks this is, from 1: a reader that changed what the GPU
+    /// draws can tell timings taken before the change from later ones.
+    pub readback: u64,
 }
 
 impl PassTimings {
@@ -35,6 +38,8 @@ pub struct GpuTimer {
     /// Substeps recorded into the frame whose readback is in flight.
     in_flight: u32,
     latest: Option<PassTimings>,
+    /// Readbacks completed so far.
+    readbacks: u64,
 }
 
 impl GpuTimer {
@@ -71,6 +76,7 @@ impl GpuTimer {
             state: Arc::new(AtomicU8::new(IDLE)),
             in_flight: 0,
             latest: None,
+            readbacks: 0,
         }
     }
 
@@ -159,6 +165,7 @@ impl GpuTimer {
                 };
                 self.readback.unmap();
                 if !ticks.is_empty() {
+                    self.readbacks += 1;
                     self.latest = Some(self.summarise(&ticks));
                 }
                 self.state.store(IDLE, Ordering::Release);
@@ -186,6 +193,7 @@ impl GpuTimer {
         PassTimings {
             substeps: self.in_flight,
             stages,
+            readback: self.readbacks,
         }
     }
 
