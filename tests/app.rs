@@ -315,3 +315,120 @@ fn a_press_on_the_water_pulls_when_the_pull_tool_is_chosen_even_after_a_load() {
     a.pointer(PointerInput::Up { id: 1, time: now });
     assert!(a.simulation().pointer().is_none());
 }
+
+/// Runs frames of 16 ms, each sized, stepped and drawn offscreen at the drawing size, until
+/// the benchmark ends or `limit` frames have run; returns its outcome.
+fn bench_frames(
+    a: &mut App,
+    limit: u32,
+) -> Option<Result<tidepool::app::benchmark::report::Report, AppError>> {
+    let mut now = 0.0;
+    for _ in 0..limit {
+        now += 16.0;
+        a.resize(CSS, 1.0);
+        a.frame(now);
+        let [w, h] = a.stats().canvas;
+        let (_target, view) = offscreen::target(a.context(), (w, h), FORMAT);
+        a.draw(&view);
+        // Timestamp readbacks resolve only when the device is polled.
+        a.context().wait_idle();
+        if let Some(outcome) = a.take_benchmark() {
+            return Some(outcome);
+        }
+    }
+    None
+}
+
+#[test]
+fn the_benchmark_runs_every_mode_and_solver_then_gives_the_scene_back() {
+    use tidepool::render::method::RenderMode;
+    let mut a = running("pool", 800);
+    a.set("viscosity", &Value::Number(7.0)).unwrap();
+    a.set("render_scale", &Value::Number(0.75)).unwrap();
+    a.paused = true;
+    let before = a.settings().clone();
+    let camera = *a.camera();
+    let notices = a
+        .start_benchmark(r#"{"frames": 4, "warmup": 2, "particles": [600, 900], "scales": 0.5}"#)
+        .unwrap();
+    assert!(notices.is_empty(), "{notices:?}");
+    // The panel and the API cannot change what is being measured.
+    let e = a.set("viscosity", &Value::Number(1.0)).unwrap_err();
+    assert!(e.to_string().contains("benchmark is running"), "{e}");
+    assert!(a.reset().is_err() && a.begin_edit().is_err());
+    assert!(
+        a.start_benchmark("{}").is_err(),
+        "a second benchmark started"
+    );
+    let first = a.benchmark_progress().unwrap();
+    assert!(first.text.starts_with("Benchmark 1 of "), "{}", first.text);
+
+    let report = bench_frames(&mut a, 400)
+        .expect("the benchmark ended")
+        .unwrap();
+    let solvers = tidepool::app::settings::find("solver").unwrap().options();
+    assert_eq!(
+        report.runs.len(),
+        2 * RenderMode::names().len() * solvers.len()
+    );
+    for mode in RenderMode::names() {
+        assert!(
+            report.runs.iter().any(|r| r.mode == mode),
+            "{mode} never ran"
+        );
+    }
+    for solver in &solvers {
+        assert!(
+            report.runs.iter().any(|r| r.solver == *solver),
+            "{solver} never ran"
+        );
+    }
+    for r in &report.runs {
+        assert!(r.fps > 0.0 && r.fps.is_finite(), "{r:?}");
+        assert!((r.fps - 62.5).abs() < 1e-6, "16 ms frames: {r:?}");
+        assert!(r.realtime > 0.0 && r.substeps >= 1.0, "{r:?}");
+        assert_eq!(r.canvas, [160, 120], "scale 0.5 of 320×240");
+        assert!(r.count > 300 && r.count < 1200, "{r:?}");
+    }
+    if a.context().timestamps {
+        // Each run's render timings name its own method's passes.
+        for r in &report.runs {
+            if let Some(gpu) = &r.render_gpu_ms {
+                let names: Vec<&str> = gpu.iter().map(|p| p.0).collect();
+                assert_eq!(names, RenderMode::parse(r.mode).unwrap().passes());
+            }
+        }
+        assert!(report.runs.iter().any(|r| r.render_gpu_ms.is_some()));
+        assert!(report.runs.iter().any(|r| r.solver_gpu_ms.is_some()));
+    }
+    assert_eq!(report.csv().lines().count(), report.runs.len() + 1);
+    // The user's scene, settings, camera and pause are back.
+    assert_eq!(a.settings(), &before);
+    assert_eq!(a.simulation().params().viscosity, 7.0);
+    assert_eq!(*a.camera(), camera);
+    assert!(a.paused && !a.benchmarking());
+    a.set("viscosity", &Value::Number(1.0)).unwrap();
+}
+
+#[test]
+fn a_cancelled_benchmark_rejects_and_restores_the_settings() {
+    let mut a = running("dam-break", 800);
+    a.set("render_mode", &Value::Text("particles".into()))
+        .unwrap();
+    let before = a.settings().clone();
+    a.start_benchmark(r#"{"frames": 50}"#).unwrap();
+    assert!(bench_frames(&mut a, 10).is_none());
+    assert!(a.benchmark_progress().unwrap().frame > 0);
+    assert!(a.cancel_benchmark());
+    let e = a.take_benchmark().unwrap().unwrap_err();
+    assert_eq!(e.js_name(), "AbortError");
+    assert!(e.to_string().contains("cancelled"), "{e}");
+    assert_eq!(a.settings(), &before);
+    assert!(!a.cancel_benchmark() && a.take_benchmark().is_none());
+    // Bad options are refused in words and start nothing.
+    let e = a
+        .start_benchmark(r#"{"modes": ["ray-traced"]}"#)
+        .unwrap_err();
+    assert!(e.to_string().contains("unknown render mode"), "{e}");
+    assert!(!a.benchmarking());
+}

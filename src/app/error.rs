@@ -24,6 +24,9 @@ pub enum AppError {
     /// A request that does not fit the app's state (an edit outside the builder, say).
     #[error("{0}")]
     Refused(String),
+    /// The user stopped what was running (the benchmark).
+    #[error("{0}")]
+    Cancelled(String),
 }
 
 impl AppError {
@@ -38,6 +41,8 @@ impl AppError {
             AppError::Scene(_) => "SceneError",
             AppError::Simulation(_) => "SimulationError",
             AppError::Refused(_) => "Refused",
+            // The name the web platform gives a cancelled operation.
+            AppError::Cancelled(_) => "AbortError",
         }
     }
 }

@@ -3,6 +3,7 @@
 //! (`crate::web`) only feeds it DOM events and a canvas texture; everything here is tested
 //! natively on any wgpu adapter.
 
+pub mod benchmark;
 pub mod budget;
 mod error;
 pub mod input;
@@ -20,6 +21,7 @@ use crate::scene::edit::{drag_change, Builder, Handle, Item, List, NewItem};
 use crate::scene::{share, CameraSpec, Scene};
 use crate::settings::{Effect, Value};
 use crate::sim::{Aabb, PendingPick, Pointer, Simulation};
+use benchmark::Bench;
 use budget::SubstepBudget;
 use glam::{Vec2, Vec3};
 use input::{Action, Gestures, PointerInput, Press};
@@ -59,6 +61,7 @@ pub struct App {
     device: Device,
     /// The scene builder, while the user edits.
     builder: Option<Builder>,
+    bench: Bench,
 }
 
 /// One request of the scene builder.
@@ -186,6 +189,7 @@ impl App {
             notices,
             device,
             builder: None,
+            bench: Bench::Idle,
         };
         app.sim.set_profiling(true);
         Ok(app)
@@ -265,7 +269,9 @@ impl App {
             self.timings = Some(t);
         }
         self.render_timings = self.renderer.timings();
-        if !self.paused {
+        self.benchmark_frame(now);
+        // A benchmark measures the simulation running; the user's pause comes back after it.
+        if !self.paused || self.benchmarking() {
             let seconds = self.budget.allow(elapsed, self.sim.params());
             self.sim.step(seconds as f32);
             self.realtime = seconds * f64::from(self.sim.params().time_scale) / elapsed.max(1e-6);
@@ -304,6 +310,10 @@ impl App {
     /// A pointer event on the canvas: a gesture for the camera, the picker or the tool. A
     /// press pulls when the pull tool is chosen.
     pub fn pointer(&mut self, input: PointerInput) {
+        // A moved camera or a push would change what the benchmark measures.
+        if self.benchmarking() {
+            return;
+        }
         let g = &mut self.gestures;
         let actions = match input {
             PointerInput::Down(p) => g.down(Press {
@@ -394,6 +404,7 @@ impl App {
 
     /// Starts the scene over from the current settings.
     pub fn reset(&mut self) -> Result<(), AppError> {
+        self.idle()?;
         self.rebuild(self.sim.spacing(), 0)
     }
 
@@ -446,6 +457,12 @@ impl App {
 
     /// Sets one setting; on refusal nothing changes and the error says why.
     pub fn set(&mut self, name: &str, value: &Value) -> Result<(), AppError> {
+        self.idle()?;
+        self.apply_setting(name, value).map(|_| ())
+    }
+
+    /// Sets one setting as [`Self::set`] does, benchmark or not; returns what it took.
+    fn apply_setting(&mut self, name: &str, value: &Value) -> Result<Effect, AppError> {
         let before = self.settings.clone();
         let effect = self.settings.set(&self.limits, name, value)?;
         let result = match effect {
@@ -465,18 +482,19 @@ impl App {
                 r
             }
             Effect::Preset => self.load_preset(),
-            Effect::Rebuild => self.reset(),
+            Effect::Rebuild => self.rebuild(self.sim.spacing(), 0),
             Effect::Tool | Effect::Style => Ok(()),
         };
         if result.is_err() {
             self.settings = before;
         }
-        result
+        result.map(|()| effect)
     }
 
     /// Returns every setting to the running preset's defaults, keeping the particle count
     /// and render scale.
     pub fn reset_defaults(&mut self) -> Result<(), AppError> {
+        self.idle()?;
         self.settings = self.preset_settings()?;
         self.start_preset()
     }
@@ -498,6 +516,7 @@ impl App {
     /// Replaces the running scene with one from a link or a file; returns what was changed
     /// from what it asked for.
     pub fn load(&mut self, decoded: share::Decoded) -> Result<Vec<String>, AppError> {
+        self.idle()?;
         let mut changes = decoded.changes;
         let scene = decoded.scene;
         let cap = self.device.budget_cap();
@@ -532,6 +551,7 @@ impl App {
     /// Opens the scene builder on the running scene's starting layout, paused; returns its
     /// items.
     pub fn begin_edit(&mut self) -> Result<Vec<Item>, AppError> {
+        self.idle()?;
         let builder = Builder::new(self.scene());
         // The scene's budget bounds a refill; the count can sit below it and grow to it.
         let most = self.sim.particle_count().max(self.settings.particles);
