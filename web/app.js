@@ -25,12 +25,27 @@ function toast(text) {
 
 const query = new URLSearchParams(location.search);
 const embedded = query.has('embed');
+// A page that only runs the benchmark, with its options from the query.
+const benchOnly = query.has('bench');
 
 function startOptions() {
   const options = {};
   if (query.has('s')) options.link = query.get('s');
   if (query.has('scene')) options.scene = query.get('scene');
-  if (query.has('particles')) options.particles = Number(query.get('particles'));
+  // On a ?bench page `particles` is the benchmark's list; its runs set the count.
+  if (query.has('particles') && !benchOnly) options.particles = Number(query.get('particles'));
+  return options;
+}
+
+// sim.benchmark()'s options from a ?bench page's query: lists are comma-separated. Rust
+// checks them all, so a typo is refused in words rather than guessed at here.
+function benchQueryOptions() {
+  const options = {};
+  const list = (key) => query.get(key).split(',').map((v) => v.trim()).filter((v) => v !== '');
+  if (query.has('scene')) options.scene = query.get('scene');
+  for (const key of ['frames', 'warmup']) if (query.has(key)) options[key] = Number(query.get(key));
+  for (const key of ['particles', 'scales']) if (query.has(key)) options[key] = list(key).map(Number);
+  for (const key of ['modes', 'solvers']) if (query.has(key)) options[key] = list(key);
   return options;
 }
 
@@ -296,6 +311,7 @@ function wirePanel(sim, refresh) {
   document.addEventListener('keydown', (e) => {
     if (e.ctrlKey || e.metaKey || e.altKey) return;
     if (e.target.closest && e.target.closest('input, select, textarea, button')) return;
+    if ($('tp-bench').open) return;
     switch (e.key) {
       case ' ': e.preventDefault(); togglePause(); break;
       case 's': case 'S': step(); break;
@@ -497,6 +513,128 @@ function wireBuilder(sim, refresh) {
   };
 }
 
+// ---- Benchmark ----
+// The runs, their numbers, the CSV, the share text and the chart's SVG all come from Rust
+// (sim.benchmark); this is the dialog around them. While it is open the rest of the page is
+// inert, and the app refuses setParam, so nothing changes what is measured.
+
+function wireBenchmark(sim, done) {
+  const dialog = $('tp-bench');
+  const status = $('tp-bench-status');
+  const bar = $('tp-bench-progress');
+  const cancel = $('tp-bench-cancel');
+  const csv = $('tp-bench-csv');
+  const share = $('tp-bench-share');
+  const close = $('tp-bench-close');
+  const shareText = $('tp-bench-share-text');
+  let running = false;
+  let result = null;
+
+  const show = (el, on) => { el.hidden = !on; };
+  const progress = () => {
+    const p = sim.benchmarkProgress();
+    if (!p) return;
+    status.textContent = p.text;
+    bar.value = (p.run - 1 + p.frame / p.frames) / p.runs;
+  };
+
+  function table(runs) {
+    const head = ['Method', 'Solver', 'Particles', 'Scale', 'fps', 'ms / frame', 'GPU render ms', 'GPU solver ms', 'Realtime'];
+    const ms = (passes) => (passes ? passes.reduce((sum, [, v]) => sum + v, 0).toFixed(2) : '–');
+    const rows = runs.map((r) => [r.mode, r.solver.toUpperCase(), r.count.toLocaleString('en'), String(r.scale),
+      r.fps.toFixed(1), r.frameMs.toFixed(1), ms(r.renderGpuMs), ms(r.solverGpuMs), r.realtime.toFixed(2)]);
+    const line = (cells, tag) => {
+      const tr = document.createElement('tr');
+      for (const c of cells) {
+        const cell = document.createElement(tag);
+        cell.textContent = c;
+        tr.append(cell);
+      }
+      return tr;
+    };
+    $('tp-bench-table').replaceChildren(line(head, 'th'), ...rows.map((r) => line(r, 'td')));
+  }
+
+  function showResult(r) {
+    result = r;
+    const words = [`${r.runs.length} runs of ${r.frames} frames on ${r.adapter || 'this WebGPU adapter'}; your settings are back and the scene starts over.`];
+    if (r.notices.length) words.push(`Changed from the options: ${r.notices.join(' ')}`);
+    status.textContent = words.join(' ');
+    bar.value = 1;
+    // The chart is SVG text from Rust with every label escaped; parsed as SVG, never as HTML.
+    const svg = new DOMParser().parseFromString(r.svg, 'image/svg+xml').documentElement;
+    $('tp-bench-chart').replaceChildren(document.importNode(svg, true));
+    table(r.runs);
+    show($('tp-bench-results'), true);
+    show(csv, true);
+    show(share, true);
+  }
+
+  // Runs the benchmark with `options` in the dialog; resolves to its result, or null.
+  async function run(options) {
+    if (running) return null;
+    running = true;
+    result = null;
+    show($('tp-bench-results'), false);
+    show($('tp-bench-share-label'), false);
+    show(shareText, false);
+    for (const b of [csv, share, close]) show(b, false);
+    show(cancel, true);
+    show(bar, true);
+    bar.value = 0;
+    status.textContent = 'Starting the benchmark…';
+    if (!dialog.open) dialog.showModal();
+    const timer = setInterval(progress, 250);
+    try {
+      const pending = sim.benchmark(options);
+      progress();
+      showResult(await pending);
+    } catch (e) {
+      status.textContent = e && e.name === 'AbortError'
+        ? 'Benchmark cancelled; your settings are back and the scene starts over.'
+        : `The benchmark could not run: ${e && e.message ? e.message : e}`;
+      show(bar, false);
+    } finally {
+      clearInterval(timer);
+      running = false;
+      show(cancel, false);
+      show(close, true);
+      close.focus();
+      done();
+    }
+    return result;
+  }
+
+  cancel.addEventListener('click', () => sim.cancelBenchmark());
+  // Escape cancels a running benchmark but keeps the dialog open to say so.
+  dialog.addEventListener('cancel', (e) => {
+    if (!running) return;
+    e.preventDefault();
+    sim.cancelBenchmark();
+  });
+  close.addEventListener('click', () => dialog.close());
+  csv.addEventListener('click', () => {
+    const a = document.createElement('a');
+    a.href = URL.createObjectURL(new Blob([result.csv], { type: 'text/csv' }));
+    a.download = 'tidepool-benchmark.csv';
+    a.click();
+    setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+  });
+  share.addEventListener('click', async () => {
+    try {
+      await navigator.clipboard.writeText(result.share);
+      toast('Benchmark result copied.');
+    } catch {
+      shareText.value = result.share;
+      show($('tp-bench-share-label'), true);
+      show(shareText, true);
+      shareText.focus();
+      shareText.select();
+    }
+  });
+  return { run };
+}
+
 // Embed mode: canvas only, a play/pause button and an "open full" link; the simulation
 // starts once the canvas is on screen and pauses whenever it leaves it or the tab is hidden.
 function wireEmbed(sim) {
@@ -563,12 +701,17 @@ async function start(bindings) {
   $('tp-loading').hidden = true;
   if (embedded) {
     wireEmbed(sim);
+  } else if (benchOnly) {
+    document.body.classList.add('tp-bench-page');
+    wireBenchmark(sim, () => {}).run(benchQueryOptions());
   } else {
     // A scene loaded or rebuilt while the builder is open is what it edits from then on.
     let builder = null;
     const refreshPanel = buildPanel(sim, () => builder.sync());
     builder = wireBuilder(sim, refreshPanel);
     wirePanel(sim, () => { refreshPanel(); builder.sync(); });
+    const bench = wireBenchmark(sim, refreshPanel);
+    $('tp-bench-start').addEventListener('click', () => bench.run({}));
   }
   showNotices(sim.notices());
   document.documentElement.dataset.state = 'running';

@@ -3,6 +3,7 @@
 
 use super::dom;
 use super::shell::Shell;
+use crate::app::benchmark::{chart, report::Report};
 use crate::app::input::{PointerInput, PointerKind, Press};
 use crate::app::settings::specs;
 use crate::app::startup::Options;
@@ -18,12 +19,15 @@ use web_sys::{HtmlCanvasElement, PointerEvent, WheelEvent};
 
 type Listener = Closure<dyn FnMut(web_sys::Event)>;
 type FrameCallback = Closure<dyn FnMut(f64)>;
+type BenchOutcome = Result<Report, AppError>;
 
 struct Inner {
     shell: RefCell<Shell>,
     canvas: HtmlCanvasElement,
     frame: RefCell<Option<FrameCallback>>,
     listeners: RefCell<Vec<(&'static str, Listener)>>,
+    /// Where the running benchmark's outcome goes: the promise `benchmark()` returned.
+    bench: RefCell<Option<futures_channel::oneshot::Sender<BenchOutcome>>>,
 }
 
 /// A running simulation on one canvas.
@@ -84,6 +88,38 @@ fn read_options(options: &JsValue) -> Options {
                 Some(v.as_f64().unwrap_or(f64::NAN))
             }
         }),
+    }
+}
+
+/// The benchmark options as JSON, which `app::benchmark::plan` checks in words.
+fn bench_options(options: &JsValue) -> Result<String, JsValue> {
+    if options.is_undefined() || options.is_null() {
+        return Ok("{}".into());
+    }
+    js_sys::JSON::stringify(options)
+        .ok()
+        .and_then(|s| s.as_string())
+        .ok_or_else(|| refused("the benchmark options must be an object, like { frames: 20 }"))
+}
+
+/// What `benchmark()` resolves to: the report, with its CSV, share text and chart.
+fn bench_result(report: &Report) -> JsValue {
+    let mut out = serde_json::to_value(report).unwrap_or_default();
+    if let Some(map) = out.as_object_mut() {
+        map.insert("csv".into(), report.csv().into());
+        map.insert("share".into(), report.share_text().into());
+        map.insert("svg".into(), chart::svg(report).into());
+    }
+    to_js(&out)
+}
+
+/// Hands a finished benchmark's outcome to the promise waiting for it.
+fn deliver_benchmark(inner: &Inner) {
+    let Some(outcome) = inner.shell.borrow_mut().app.take_benchmark() else {
+        return;
+    };
+    if let Some(tx) = inner.bench.borrow_mut().take() {
+        let _ = tx.send(outcome);
     }
 }
 
@@ -189,6 +225,7 @@ fn start_loop(inner: &Rc<Inner>) {
     let f = Closure::new(move |now: f64| {
         if let Some(inner) = weak.upgrade() {
             inner.shell.borrow_mut().frame(now);
+            deliver_benchmark(&inner);
             request_frame(&inner);
         }
     });
@@ -216,6 +253,7 @@ impl Tidepool {
             canvas,
             frame: RefCell::new(None),
             listeners: RefCell::new(Vec::new()),
+            bench: RefCell::new(None),
         });
         listen(&inner)?;
         start_loop(&inner);
@@ -477,8 +515,51 @@ impl Tidepool {
         self.app_mut().end_edit(play);
     }
 
-    /// Stops the simulation and removes its input listeners.
+    /// Runs every render method and solver at a few particle counts and render scales for a
+    /// fixed number of frames each (see the README for `options`), then gives the user's
+    /// scene and settings back. Resolves to `{adapter, timestamps, scene, frames, warmup,
+    /// notices, runs: [{mode, solver, particles, count, scale, canvas, frames, fps, frameMs,
+    /// substeps, realtime, renderGpuMs, solverGpuMs}], csv, share, svg}`; rejects with an
+    /// `Error` saying why for bad options, and one named `AbortError` when cancelled.
+    pub fn benchmark(&self, options: JsValue) -> js_sys::Promise {
+        let started = bench_options(&options)
+            .and_then(|json| self.app_mut().start_benchmark(&json).map_err(error));
+        if let Err(e) = started {
+            return js_sys::Promise::reject(&e);
+        }
+        let (tx, rx) = futures_channel::oneshot::channel();
+        *self.inner.bench.borrow_mut() = Some(tx);
+        wasm_bindgen_futures::future_to_promise(async move {
+            match rx.await {
+                Ok(Ok(report)) => Ok(bench_result(&report)),
+                Ok(Err(e)) => Err(error(e)),
+                // The Tidepool object was freed while the benchmark ran.
+                Err(_) => Err(refused("the benchmark stopped: the simulation was freed")),
+            }
+        })
+    }
+
+    /// Where the running benchmark is: `{run, runs, mode, solver, particles, scale, frame,
+    /// frames, warmingUp, text}`, or `null` when none runs.
+    #[wasm_bindgen(js_name = benchmarkProgress)]
+    pub fn benchmark_progress(&self) -> JsValue {
+        self.app()
+            .benchmark_progress()
+            .map_or(JsValue::NULL, |p| to_js(&p))
+    }
+
+    /// Stops a running benchmark and gives the scene back; its promise rejects with an
+    /// `AbortError`. Returns whether one was running.
+    #[wasm_bindgen(js_name = cancelBenchmark)]
+    pub fn cancel_benchmark(&self) -> bool {
+        let cancelled = self.app_mut().cancel_benchmark();
+        deliver_benchmark(&self.inner);
+        cancelled
+    }
+
+    /// Stops the simulation (and a running benchmark) and removes its input listeners.
     pub fn destroy(&self) {
+        self.cancel_benchmark();
         self.inner.frame.borrow_mut().take();
         for (name, f) in self.inner.listeners.borrow_mut().drain(..) {
             let _ = self

@@ -342,3 +342,131 @@ test('screen-space water and every debug view render without errors', TIMEOUT, a
   assert.ok(colours.size > 50, `only ${colours.size} distinct colours`);
   assert.deepEqual(errors, []);
 });
+
+// The benchmark's small plan for tests: two counts, one scale, every mode and solver.
+const SMALL_BENCH = { frames: 4, warmup: 2, particles: [600, 900], scales: [0.5] };
+
+test('sim.benchmark times every render method and both solvers, then gives the settings back', TIMEOUT, async (t) => {
+  const { page, errors } = await freshPage(t, env, { viewport: { width: 900, height: 600 } });
+  assert.equal(await openApp(page, env.server.url, '?particles=800'), 'running');
+  await page.evaluate(() => window.tidepool.setParam('viscosity', 6));
+  const before = await page.evaluate(() => window.tidepool.params());
+  const specs = await page.evaluate(() => window.tidepool.paramSpecs());
+  const modes = specs.find((s) => s.name === 'render_mode').options;
+  const solvers = specs.find((s) => s.name === 'solver').options;
+
+  const r = await page.evaluate((options) => window.tidepool.benchmark(options), SMALL_BENCH);
+  console.log(r.share);
+  assert.equal(r.runs.length, 2 * modes.length * solvers.length);
+  for (const m of modes) assert.ok(r.runs.some((run) => run.mode === m), `${m} never ran`);
+  for (const s of solvers) assert.ok(r.runs.some((run) => run.solver === s), `${s} never ran`);
+  for (const run of r.runs) {
+    for (const key of ['fps', 'frameMs', 'realtime', 'substeps', 'count']) {
+      assert.ok(Number.isFinite(run[key]) && run[key] > 0, `${key} of ${JSON.stringify(run)}`);
+    }
+    for (const [, ms] of [...(run.renderGpuMs ?? []), ...(run.solverGpuMs ?? [])]) {
+      assert.ok(Number.isFinite(ms) && ms >= 0, `${ms} ms in ${JSON.stringify(run)}`);
+    }
+  }
+  if (r.timestamps) assert.ok(r.runs.some((run) => run.renderGpuMs && run.solverGpuMs), 'no GPU times read back');
+  else assert.match(r.share, /GPU times unavailable/);
+  const lines = r.csv.trim().split('\n');
+  assert.match(lines[0], /^adapter,mode,solver,particles,/);
+  assert.equal(lines.length, r.runs.length + 1);
+  assert.match(r.share, /^Tidepool benchmark on /);
+  assert.match(r.svg, /^<svg [^>]*viewBox/);
+  assert.deepEqual(await page.evaluate(() => window.tidepool.params()), before);
+
+  // While one runs, settings are refused in words; a cancelled one rejects with AbortError.
+  const outcome = await page.evaluate(async () => {
+    const sim = window.tidepool;
+    const pending = sim.benchmark({ frames: 100 });
+    let refused = '';
+    try { sim.setParam('viscosity', 1); } catch (e) { refused = e.message; }
+    const second = await sim.benchmark({}).catch((e) => e.message);
+    sim.cancelBenchmark();
+    const cancelled = await pending.then(() => 'resolved', (e) => `${e.name}: ${e.message}`);
+    return { refused, second, cancelled };
+  });
+  assert.match(outcome.refused, /a benchmark is running/);
+  assert.match(outcome.second, /a benchmark is running/);
+  assert.match(outcome.cancelled, /^AbortError: the benchmark was cancelled/);
+  // Bad options are refused in words, and nothing starts.
+  const bad = await page.evaluate(async () => Promise.all([
+    { modes: ['ray-traced'] }, { frames: NaN }, { particles: [] }, { framez: 3 }, 'fast',
+  ].map((o) => window.tidepool.benchmark(o).then(() => 'accepted', (e) => e.message))));
+  assert.match(bad[0], /unknown render mode "ray-traced": use /);
+  assert.match(bad[1], /frames must be a finite number, got NaN or null/);
+  assert.match(bad[2], /particles is empty/);
+  assert.match(bad[3], /unknown benchmark option "framez"/);
+  assert.match(bad[4], /must be an object/);
+  assert.equal(await page.evaluate(() => window.tidepool.benchmarkProgress()), null);
+  assert.deepEqual(await page.evaluate(() => window.tidepool.params()), before);
+  assert.deepEqual(errors, []);
+});
+
+test('?bench runs the benchmark alone and shows its chart, a CSV download and a share text', TIMEOUT, async (t) => {
+  const { context, page, errors } = await freshPage(t, env, PHONE);
+  const query = '?bench&frames=3&warmup=1&particles=500,800&scales=0.5&solvers=pbf,wcsph';
+  assert.equal(await openApp(page, env.server.url, query), 'running');
+  assert.equal(await page.locator('#tp-panel').isVisible(), false);
+  await page.locator('#tp-bench-status').filter({ hasText: /Benchmark \d+ of \d+: / }).waitFor({ timeout: 60_000 });
+  const chart = page.locator('#tp-bench-chart svg');
+  await chart.waitFor({ timeout: 240_000 });
+  const runs = await page.locator('#tp-bench-table tr').count() - 1;
+  const modes = (await page.evaluate(() => window.tidepool.paramSpecs()))
+    .find((s) => s.name === 'render_mode').options;
+  assert.equal(runs, 2 * 2 * modes.length);
+  assert.ok(await chart.locator('rect.bar').count() >= runs, 'the chart has a bar per run');
+  const box = await chart.boundingBox();
+  assert.ok(box.width <= 390 && box.height > 100, `chart ${JSON.stringify(box)} on a 390 px screen`);
+  await page.screenshot({ path: path.join(ensureArtifacts(), 'browser-benchmark-phone.png'), fullPage: true });
+
+  const [download] = await Promise.all([page.waitForEvent('download'), page.locator('#tp-bench-csv').click()]);
+  assert.equal(download.suggestedFilename(), 'tidepool-benchmark.csv');
+  const csv = fs.readFileSync(await download.path(), 'utf8').trim().split('\n');
+  assert.match(csv[0], /^adapter,mode,solver,/);
+  assert.equal(csv.length, runs + 1);
+
+  // Share result copies the text; where the clipboard is refused it shows it in a box.
+  await context.grantPermissions(['clipboard-read', 'clipboard-write']);
+  await page.locator('#tp-bench-share').click();
+  await page.locator('#tp-toast').filter({ hasText: 'copied' }).waitFor();
+  const copied = await page.evaluate(() => navigator.clipboard.readText());
+  assert.match(copied, /^Tidepool benchmark on /);
+  await page.evaluate(() => { navigator.clipboard.writeText = () => Promise.reject(new DOMException('denied', 'NotAllowedError')); });
+  await page.locator('#tp-bench-share').click();
+  const box2 = page.locator('#tp-bench-share-text');
+  await box2.waitFor();
+  assert.equal(await box2.inputValue(), copied);
+  await page.locator('#tp-bench-close').click();
+  assert.equal(await page.locator('#tp-bench').isVisible(), false);
+  assert.deepEqual(errors, []);
+});
+
+test('the panel\'s Benchmark button shows progress, locks the panel and Escape cancels it', TIMEOUT, async (t) => {
+  const { page, errors } = await freshPage(t, env, { viewport: { width: 1100, height: 700 } });
+  assert.equal(await openApp(page, env.server.url, '?particles=700'), 'running');
+  const before = await page.evaluate(() => window.tidepool.params());
+  await page.locator('#tp-bench-start').click();
+  assert.equal(await page.locator('#tp-bench').isVisible(), true);
+  await page.waitForFunction(() => window.tidepool.benchmarkProgress()?.frame > 0, null, { timeout: 60_000 });
+  await page.locator('#tp-bench-status').filter({ hasText: /^Benchmark 1 of \d+: .+ particles, scale .+ — / }).waitFor();
+  // The rest of the page is inert while it runs: its controls cannot even take focus.
+  const focused = await page.evaluate(() => {
+    const el = document.getElementById('tp-p-viscosity');
+    el.focus();
+    return document.activeElement === el;
+  });
+  assert.equal(focused, false, 'a panel control took focus during the benchmark');
+  await page.keyboard.press('Escape');
+  await page.locator('#tp-bench-status').filter({ hasText: 'cancelled' }).waitFor();
+  assert.equal(await page.locator('#tp-bench').isVisible(), true, 'the dialog stays to say so');
+  assert.equal(await page.evaluate(() => window.tidepool.benchmarkProgress()), null);
+  await page.locator('#tp-bench-close').click();
+  assert.equal(await page.locator('#tp-bench').isVisible(), false);
+  assert.deepEqual(await page.evaluate(() => window.tidepool.params()), before);
+  await page.locator('#tp-p-viscosity').fill('2.5');
+  assert.equal(await page.evaluate(() => window.tidepool.params().viscosity), 2.5);
+  assert.deepEqual(errors, []);
+});
