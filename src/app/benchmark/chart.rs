@@ -14,10 +14,11 @@ const ROW: f64 = 22.0;
 const BAR: f64 = 15.0;
 const FONT: f64 = 14.0;
 const PAD: f64 = 10.0;
-/// Colours for passes in the order the legend lists them: distinct for colour-blind eyes
-/// (Okabe & Ito) and on the page's dark background.
-const PALETTE: [&str; 8] = [
+/// Colours for passes in the order the legend lists them: Okabe & Ito's eight, distinct for
+/// colour-blind eyes, then lighter ones, so every pass of four render methods has its own.
+const PALETTE: [&str; 12] = [
     "#56b4e9", "#e69f00", "#009e73", "#f0e442", "#cc79a7", "#d55e00", "#0072b2", "#b8b8b8",
+    "#a6dcff", "#ffd08a", "#8fe3c0", "#f2b8de",
 ];
 const SOLVER_COLOUR: &str = "#8c8cff";
 const FPS_COLOUR: &str = "#4fc3a1";
@@ -382,6 +383,31 @@ mod tests {
         let svg = svg(&report(false));
         assert!(svg.contains("this device has no timestamp queries"));
         assert_eq!(svg.matches("class=\"bar\"").count(), 4);
+    }
+
+    #[test]
+    fn every_pass_of_many_methods_has_its_own_colour() {
+        // The scene pass and the passes of four methods of 2–5 passes each.
+        const NAMES: [&str; 12] = ["a", "b", "c", "d", "e", "f", "g", "h", "i", "j", "k", "l"];
+        let mut r = report(true);
+        for (run, names) in r.runs.iter_mut().zip(NAMES.chunks(3)) {
+            run.render_gpu_ms = Some(names.iter().map(|n| (*n, 1.0)).collect());
+        }
+        let svg = svg(&r);
+        let legend: Vec<&str> = svg
+            .split("<rect x=")
+            .skip(1)
+            .filter_map(|e| e.split("fill=\"").nth(1)?.split('"').next())
+            .collect();
+        assert_eq!(
+            legend.len(),
+            NAMES.len() + 1,
+            "every pass and the solver: {legend:?}"
+        );
+        let mut distinct = legend.clone();
+        distinct.sort_unstable();
+        distinct.dedup();
+        assert_eq!(distinct.len(), legend.len(), "{legend:?}");
     }
 
     #[test]
