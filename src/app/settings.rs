@@ -389,11 +389,7 @@ mod tests {
     const LIMITS: Limits = Limits {
         spacing: 0.015,
         max_particles: 100_000,
-        render: RenderCaps {
-            max_texture_dimension_3d: 2048,
-            max_storage_textures_per_shader_stage: 4,
-            max_storage_buffer_binding_size: 128 << 20,
-        },
+        render: RenderCaps::WEBGPU,
     };
 
     #[test]

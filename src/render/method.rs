@@ -44,6 +44,13 @@ pub struct RenderCaps {
 }
 
 impl RenderCaps {
+    /// What WebGPU guarantees every device: its default limits.
+    pub const WEBGPU: Self = Self {
+        max_texture_dimension_3d: 2048,
+        max_storage_textures_per_shader_stage: 4,
+        max_storage_buffer_binding_size: 128 << 20,
+    };
+
     pub fn of(limits: &wgpu::Limits) -> Self {
         Self {
             max_texture_dimension_3d: limits.max_texture_dimension_3d,

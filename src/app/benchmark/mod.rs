@@ -275,6 +275,7 @@ mod tests {
             limits: Limits {
                 spacing: 0.015,
                 max_particles: 100_000,
+                render: crate::render::method::RenderCaps::WEBGPU,
             },
         };
         plan(json, &defaults).unwrap()

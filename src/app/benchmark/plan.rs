@@ -165,6 +165,20 @@ pub fn plan(options: &str, defaults: &Defaults) -> Result<Plan, String> {
     };
     modes.sort_by_key(|m| m.index());
     modes.dedup();
+    let render = &defaults.limits.render;
+    modes.retain(|m| match m.unsupported(render) {
+        Some(why) => {
+            notices.push(format!(
+                "Left out {}: this device cannot run it ({why}).",
+                m.name()
+            ));
+            false
+        }
+        None => true,
+    });
+    if modes.is_empty() {
+        return Err("this device can run none of the render modes asked for".into());
+    }
 
     let solver_setting = find("solver").ok_or("the solver setting is missing")?;
     let options = solver_setting.options();
@@ -298,6 +312,7 @@ mod tests {
         limits: Limits {
             spacing: 0.015,
             max_particles: 50_000,
+            render: crate::render::method::RenderCaps::WEBGPU,
         },
     };
 
@@ -394,6 +409,30 @@ mod tests {
             runs,
             [(6_000, 0.25), (6_000, 0.3), (12_000, 0.25), (12_000, 0.3)]
         );
+    }
+
+    #[test]
+    fn modes_the_device_cannot_run_are_left_out_with_a_word() {
+        let flat = Defaults {
+            limits: Limits {
+                render: crate::render::method::RenderCaps {
+                    max_texture_dimension_3d: 8,
+                    ..crate::render::method::RenderCaps::WEBGPU
+                },
+                ..DEFAULTS.limits
+            },
+            ..DEFAULTS
+        };
+        let p = plan("{}", &flat).unwrap();
+        assert!(p.runs.iter().all(|r| r.mode.name() != "ray-march"));
+        assert!(p.runs.iter().any(|r| r.mode.name() == "particles"));
+        assert!(
+            p.notices.iter().any(|n| n.contains("Left out ray-march")),
+            "{:?}",
+            p.notices
+        );
+        let e = plan(r#"{"modes": ["marching-cubes"]}"#, &flat).unwrap_err();
+        assert!(e.contains("none of the render modes"), "{e}");
     }
 
     #[test]
