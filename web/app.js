@@ -202,6 +202,7 @@ function showStats(sim) {
     ['sim time', `${s.simTime.toFixed(2)} s`],
     ['canvas', `${s.canvas[0]}×${s.canvas[1]}`],
   ];
+  if (s.volume) rows.push(['volume', `${s.volume.join('×')} samples`]);
   if (s.gpuMs) {
     const total = s.gpuMs.reduce((sum, [, ms]) => sum + ms, 0);
     rows.push(['GPU solver', `${total.toFixed(2)} ms`]);

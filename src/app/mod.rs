@@ -715,6 +715,7 @@ impl App {
             canvas: [self.drawing.0, self.drawing.1],
             gpu_ms: named(&self.timings),
             render_gpu_ms: named(&self.render_timings),
+            volume: self.renderer.method().and_then(|m| m.volume_samples()),
             timestamps: self.sim.has_timestamps(),
             adapter: self.device.adapter.clone(),
             first_frame_ms: self.clock.first(),

@@ -80,6 +80,8 @@ pub struct Stats {
     pub gpu_ms: Option<Vec<(String, f64)>>,
     /// GPU ms per render pass of the current mode over the last timed frame.
     pub render_gpu_ms: Option<Vec<(String, f64)>>,
+    /// Samples per axis of the density volume the current mode draws from, if any.
+    pub volume: Option<[u32; 3]>,
     /// Whether this adapter can time passes at all.
     pub timestamps: bool,
     pub adapter: String,

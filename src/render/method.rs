@@ -23,6 +23,11 @@ pub trait RenderMethod {
     fn buffers(&self) -> Vec<(&'static str, &wgpu::Buffer)> {
         Vec::new()
     }
+    /// Samples per axis of the density volume the method draws from, if it uses one: the
+    /// resolution in use after any fallback.
+    fn volume_samples(&self) -> Option<[u32; 3]> {
+        None
+    }
 }
 
 /// One registry line: a method's name, the passes it times (after the scene pass), what it

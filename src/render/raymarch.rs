@@ -86,6 +86,10 @@ impl RenderMethod for RayMarch {
         draw(&mut pass, &p.march, group, 3, 1);
     }
 
+    fn volume_samples(&self) -> Option<[u32; 3]> {
+        self.surface.volume().map(|v| v.grid.dims.to_array())
+    }
+
     fn intermediates(&self) -> Vec<(&'static str, &wgpu::Texture)> {
         self.surface.volume().map_or_else(Vec::new, |v| {
             vec![("volume", &v.texture), ("occupancy", &v.occupancy)]

@@ -112,7 +112,8 @@ test('a panel slider sets the parameter; bad API values throw and the app runs o
   s = await page.evaluate(() => window.tidepool.stats());
   assert.equal(s.solver, 'pbf');
   assert.equal(s.iterations, 3);
-  assert.match(await page.locator('#tp-stats').textContent(), /pbf, 3 iterations/);
+  // The panel's stats refresh on an interval, not every frame.
+  await page.waitForFunction(() => /pbf, 3 iterations/.test(document.querySelector('#tp-stats').textContent), null, { timeout: 30_000 });
   const p = await page.evaluate(() => window.tidepool.params());
   assert.equal(p.damping, 0.3);
   assert.equal(p.viscosity, 3.25);
@@ -294,6 +295,11 @@ test('ray-marched and marching-cubes water render with their timings, settings a
     window.tidepool.setParam('volume_resolution', 64);
     window.tidepool.setParam('iso_level', 0.4);
   });
+  await waitFrames(page, 2);
+  // The stats say which resolution the volume runs at.
+  const volume = await page.evaluate(() => window.tidepool.stats().volume);
+  assert.equal(volume.length, 3);
+  assert.ok(volume.every((n) => Number.isInteger(n) && n > 1) && Math.max(...volume) <= 64, `volume ${volume}`);
   const link = await page.evaluate(() => window.tidepool.shareString());
   await page.evaluate(() => {
     window.tidepool.setParam('render_mode', 'particles');

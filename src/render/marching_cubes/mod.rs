@@ -344,6 +344,10 @@ impl RenderMethod for MarchingCubes {
         })
     }
 
+    fn volume_samples(&self) -> Option<[u32; 3]> {
+        self.surface.volume().map(|v| v.grid.dims.to_array())
+    }
+
     fn intermediates(&self) -> Vec<(&'static str, &wgpu::Texture)> {
         let mut out = Vec::new();
         if let Some(v) = self.surface.volume() {
