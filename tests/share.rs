@@ -248,12 +248,18 @@ fn hostile_links_come_back_usable_with_the_changes_in_words() {
 #[test]
 fn scene_files_read_like_links() {
     let s = preset("drop").unwrap();
-    let d = tidepool::scene::share::from_json(&s.to_json());
+    let d = tidepool::scene::share::from_json(&s.to_json()).unwrap();
     assert!(d.changes.is_empty(), "{:?}", d.changes);
     assert_eq!(d.scene, s);
-    let d = tidepool::scene::share::from_json("{not json");
-    assert!(d.changes[0].contains("not valid JSON"));
-    let d = tidepool::scene::share::from_json(r#"{"version": 7, "particles": -5}"#);
+    // What is not a scene file is refused, so the app keeps the scene it has.
+    let e = tidepool::scene::share::from_json("{not json").unwrap_err();
+    assert!(e.contains("not valid JSON"), "{e}");
+    let e = tidepool::scene::share::from_json("[1, 2]").unwrap_err();
+    assert!(e.contains("not a scene description"), "{e}");
+    let huge = " ".repeat(tidepool::scene::share::MAX_FILE_BYTES + 1);
+    let e = tidepool::scene::share::from_json(&huge).unwrap_err();
+    assert!(e.contains("larger than"), "{e}");
+    let d = tidepool::scene::share::from_json(r#"{"version": 7, "particles": -5}"#).unwrap();
     assert!(
         d.changes.iter().any(|c| c.contains("newer")),
         "{:?}",
@@ -311,11 +317,11 @@ fn scenes_open_with_the_solver_they_were_made_with() {
     let mut json: serde_json::Value = serde_json::to_value(&chose).unwrap();
     json["version"] = 2.into();
     json["params"]["solver"] = "pbf".into();
-    let file = tidepool::scene::share::from_json(&json.to_string());
+    let file = tidepool::scene::share::from_json(&json.to_string()).unwrap();
     assert_eq!(file.scene.params.solver, Solver::Pbf);
     assert_eq!(file.scene.params.iterations, 7);
     json.as_object_mut().unwrap().remove("params");
-    let file = tidepool::scene::share::from_json(&json.to_string());
+    let file = tidepool::scene::share::from_json(&json.to_string()).unwrap();
     assert_eq!(file.scene.params.solver, Solver::Wcsph);
     assert_eq!(
         Scene::from_json(&json.to_string()).unwrap().params.solver,

@@ -294,16 +294,33 @@ function wirePanel(sim, refresh) {
     }
     refresh();
   };
-  $('tp-import-file').addEventListener('change', async (e) => {
+  // The size is checked before anything is read, and a file that cannot be read (a folder,
+  // a file removed meanwhile) is a message, never the fatal overlay.
+  const importFile = async (file) => {
+    const max = window.wasmBindings.maxSceneFileBytes();
+    if (file.size > max) {
+      message(`Kept the current scene: ${file.name} is ${(file.size / 2 ** 20).toFixed(1)} MiB, and a scene file is at most ${max / 2 ** 20} MiB.`, true);
+      return;
+    }
+    let text;
+    try {
+      text = await file.text();
+    } catch (e) {
+      message(`Kept the current scene: ${file.name} could not be read (${e.message || e.name}).`, true);
+      return;
+    }
+    importText(text);
+  };
+  $('tp-import-file').addEventListener('change', (e) => {
     const file = e.target.files[0];
-    if (file) importText(await file.text());
     e.target.value = '';
+    if (file) importFile(file);
   });
   document.addEventListener('dragover', (e) => e.preventDefault());
-  document.addEventListener('drop', async (e) => {
+  document.addEventListener('drop', (e) => {
     e.preventDefault();
     const file = e.dataTransfer && e.dataTransfer.files[0];
-    if (file) importText(await file.text());
+    if (file) importFile(file);
   });
   $('tp-defaults').addEventListener('click', () => {
     try { sim.resetDefaults(); message('Every control is back to its default.'); } catch (e) { message(e.message, true); }

@@ -104,44 +104,29 @@ pub fn fallback() -> Scene {
 }
 
 /// Reads a scene file's JSON (an export, or one written by hand) with the same care as a
-/// link: never fails, and lists what it changed.
-pub fn from_json(text: &str) -> Decoded {
+/// link, listing what it changed. A file that is too large, not JSON or not a scene is
+/// refused, with why, so whoever opened it keeps the scene they had.
+pub fn from_json(text: &str) -> Result<Decoded, String> {
     let mut changes = Vec::new();
-    let value = if text.len() > MAX_FILE_BYTES {
-        changes.push(format!(
-            "The scene file is larger than {MAX_FILE_BYTES} bytes; showing the default scene."
+    if text.len() > MAX_FILE_BYTES {
+        return Err(format!(
+            "the file is larger than a scene file may be ({} MiB)",
+            MAX_FILE_BYTES >> 20
         ));
-        None
-    } else {
-        match serde_json::from_str::<Value>(text) {
-            Ok(v @ Value::Object(_)) => Some(v),
-            Ok(_) => {
-                changes.push(
-                    "The file is JSON but not a scene description; showing the default scene."
-                        .into(),
-                );
-                None
-            }
-            Err(e) => {
-                changes.push(format!(
-                    "The file is not valid JSON ({e}); showing the default scene."
-                ));
-                None
-            }
-        }
+    }
+    let value = match serde_json::from_str::<Value>(text) {
+        Ok(v @ Value::Object(_)) => v,
+        Ok(_) => return Err("the file is JSON but not a scene description".into()),
+        Err(e) => return Err(format!("the file is not valid JSON ({e})")),
     };
-    if let Some(v) = value
-        .as_ref()
-        .and_then(|v| v.get("version"))
-        .and_then(Value::as_u64)
-    {
+    if let Some(v) = value.get("version").and_then(Value::as_u64) {
         if v > u64::from(SCENE_VERSION) {
             changes.push(format!(
                 "The file comes from a newer Tidepool (format {v}); what this version understands was used."
             ));
         }
     }
-    finish(value, changes)
+    Ok(finish(Some(value), changes))
 }
 
 fn read_payload(text: &str, changes: &mut Vec<String>) -> Option<Value> {

@@ -54,6 +54,13 @@ fn refused(message: impl Into<String>) -> JsValue {
     error(AppError::Refused(message.into()))
 }
 
+/// The largest scene file `importScene` reads, in bytes, for a page to check a file's size
+/// before reading it.
+#[wasm_bindgen(js_name = maxSceneFileBytes)]
+pub fn max_scene_file_bytes() -> u32 {
+    crate::scene::share::MAX_FILE_BYTES as u32
+}
+
 fn value_of(v: &JsValue) -> Result<Value, JsValue> {
     if let Some(x) = v.as_f64() {
         Ok(Value::Number(x))
@@ -403,7 +410,8 @@ impl Tidepool {
     /// Loads a scene from JSON (an exported file); like `loadShare`, returns what was changed.
     #[wasm_bindgen(js_name = importScene)]
     pub fn import_scene(&self, json: &str) -> Result<JsValue, JsValue> {
-        let decoded = crate::scene::share::from_json(json);
+        let decoded = crate::scene::share::from_json(json)
+            .map_err(|why| refused(format!("Kept the current scene: {why}.")))?;
         let changes = self.app_mut().load(decoded).map_err(error)?;
         Ok(to_js(&changes))
     }

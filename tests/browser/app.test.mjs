@@ -254,6 +254,31 @@ test('without WebGPU the page says so and names browsers that have it', TIMEOUT,
   assert.deepEqual(errors.filter((e) => e.startsWith('page:')), []);
 });
 
+test('the page runs under a strict Content-Security-Policy that refuses inline scripts', TIMEOUT, async (t) => {
+  const res = await fetch(env.server.url);
+  const policy = res.headers.get('content-security-policy');
+  assert.match(policy, /default-src 'self'/);
+  assert.match(policy, /script-src 'self' 'wasm-unsafe-eval'/);
+  assert.match(policy, /frame-ancestors \*/);
+  assert.doesNotMatch(policy, /unsafe-inline/);
+  const html = await res.text();
+  assert.doesNotMatch(html, /<script(?![^>]*\bsrc=)[^>]*>/, 'every script has a src');
+  const { page, errors } = await freshPage(t, env, { viewport: { width: 900, height: 600 } });
+  assert.equal(await openApp(page, env.server.url, '?particles=1000'), 'running');
+  await waitFrames(page, 2);
+  assert.deepEqual(errors, [], 'the app itself breaks no rule');
+  // The policy is in force: an inline script does not run, and the violation is reported.
+  const ran = await page.evaluate(() => {
+    const s = document.createElement('script');
+    s.textContent = 'window.inlineRan = true;';
+    document.head.append(s);
+    return window.inlineRan === true;
+  });
+  assert.equal(ran, false);
+  await page.waitForFunction(() => true);
+  assert.ok(errors.some((e) => /CSP violation: script-src/.test(e)), `no violation reported: ${errors}`);
+});
+
 test('ray-marched and marching-cubes water render with their timings, settings and links', TIMEOUT, async (t) => {
   const { page, errors } = await freshPage(t, env, { viewport: { width: 900, height: 600 } });
   assert.equal(await openApp(page, env.server.url, '?particles=1500'), 'running');

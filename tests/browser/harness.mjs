@@ -23,10 +23,20 @@ const TYPES = {
   '.svg': 'image/svg+xml',
 };
 
+// The page's Content-Security-Policy as a server sends it: the policy of index.html's meta
+// tag, plus `frame-ancestors *`, which only a header can carry, so any site may embed it.
+export function contentSecurityPolicy(dir = DIST) {
+  const html = fs.readFileSync(path.join(dir, 'index.html'), 'utf8');
+  const meta = html.match(/<meta http-equiv="Content-Security-Policy" content="([^"]+)">/);
+  if (!meta) throw new Error(`${dir}/index.html has no Content-Security-Policy meta tag`);
+  return `${meta[1]}; frame-ancestors *`;
+}
+
 export async function serve(dir = DIST, base = BASE) {
   if (!fs.existsSync(path.join(dir, 'index.html'))) {
     throw new Error(`${dir}/index.html is missing: build the app first (trunk build --release --offline)`);
   }
+  const policy = contentSecurityPolicy(dir);
   const server = http.createServer((req, res) => {
     const url = new URL(req.url, 'http://localhost');
     if (!url.pathname.startsWith(base)) {
@@ -39,7 +49,10 @@ export async function serve(dir = DIST, base = BASE) {
       res.writeHead(404).end('not found');
       return;
     }
-    res.writeHead(200, { 'content-type': TYPES[path.extname(file)] ?? 'application/octet-stream' });
+    res.writeHead(200, {
+      'content-type': TYPES[path.extname(file)] ?? 'application/octet-stream',
+      'content-security-policy': policy,
+    });
     fs.createReadStream(file).pipe(res);
   });
   await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
@@ -101,6 +114,13 @@ export const PHONE = {
 // Collects console errors and page errors, so a test can assert there were none.
 export function watchErrors(page) {
   const errors = [];
+  // Every test fails on a Content-Security-Policy violation, which a page only reports as
+  // an event.
+  page.addInitScript(() => {
+    document.addEventListener('securitypolicyviolation', (e) => {
+      console.error(`CSP violation: ${e.violatedDirective} blocked ${e.blockedURI || 'inline code'}`);
+    });
+  });
   page.on('console', (m) => { if (m.type() === 'error') errors.push(`console: ${m.text()}`); });
   page.on('pageerror', (e) => errors.push(`page: ${e.message}`));
   return errors;

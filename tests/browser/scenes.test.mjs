@@ -60,6 +60,48 @@ test('a hostile link shows a notice and the app runs', TIMEOUT, async (t) => {
   assert.deepEqual(errors, []);
 });
 
+test('importing or dropping what is not a scene keeps the current one and says why', TIMEOUT, async (t) => {
+  const { page, errors } = await freshPage(t, env, { viewport: { width: 1000, height: 700 } });
+  assert.equal(await openApp(page, env.server.url, '?scene=drop&particles=800'), 'running');
+  const before = await page.evaluate(() => window.tidepool.shareString());
+  const message = () => page.locator('#tp-message').textContent();
+  const refuse = async (file, words) => {
+    await page.locator('#tp-import-file').setInputFiles(file);
+    await page.waitForFunction((w) => document.querySelector('#tp-message').textContent.includes(w), words, { timeout: 30_000 });
+    assert.match(await message(), /^Kept the current scene/);
+    assert.equal(await page.evaluate(() => window.tidepool.shareString()), before);
+  };
+  await refuse({ name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from('{"version": 3, "fluid": [') }, 'not valid JSON');
+  await refuse({ name: 'list.json', mimeType: 'application/json', buffer: Buffer.from('[1, 2, 3]') }, 'not a scene description');
+  // Too large: refused from its size, before it is read.
+  await refuse({ name: 'huge.json', mimeType: 'application/json', buffer: Buffer.alloc(5 * 2 ** 20, 32) }, 'at most 4 MiB');
+  // A drop whose file cannot be read (as a dropped folder's cannot) is a message too.
+  await page.evaluate(() => {
+    const file = new File(['{}'], 'folder', { type: '' });
+    Object.defineProperty(file, 'text', { value: () => Promise.reject(new DOMException('A folder', 'NotReadableError')) });
+    const dt = new DataTransfer();
+    dt.items.add(file);
+    const drop = new DragEvent('drop', { bubbles: true, cancelable: true, dataTransfer: dt });
+    // The event's dataTransfer hands out its own File objects; give it the unreadable one.
+    Object.defineProperty(drop, 'dataTransfer', { value: { files: [file] } });
+    document.body.dispatchEvent(drop);
+  });
+  await page.waitForFunction(() => document.querySelector('#tp-message').textContent.includes('could not be read'), null, { timeout: 30_000 });
+  assert.equal(await page.locator('#tp-fatal').isVisible(), false);
+  assert.equal(await page.evaluate(() => window.tidepool.shareString()), before);
+  // A real scene file still loads.
+  const dam = await page.evaluate(() => {
+    const scene = JSON.parse(window.tidepool.exportScene());
+    scene.name = 'imported';
+    scene.params.gravity[1] = -4.5;
+    return JSON.stringify(scene);
+  });
+  await page.locator('#tp-import-file').setInputFiles({ name: 'scene.json', mimeType: 'application/json', buffer: Buffer.from(dam) });
+  await page.waitForFunction(() => document.querySelector('#tp-message').textContent === 'Scene loaded.', null, { timeout: 60_000 });
+  assert.equal(await page.evaluate(() => window.tidepool.params().gravity_y), -4.5);
+  assert.deepEqual(errors, []);
+});
+
 test('embedded in an iframe on another origin, it renders and pauses when scrolled away', TIMEOUT, async (t) => {
   const share = await (async () => {
     const context = await env.browser.newContext();
