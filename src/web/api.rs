@@ -356,6 +356,7 @@ impl Tidepool {
             let out = js_sys::Object::new();
             js_sys::Reflect::set(&out, &"positions".into(), &flat(&|p| p.position))?;
             js_sys::Reflect::set(&out, &"velocities".into(), &flat(&|p| p.velocity))?;
+            js_sys::Reflect::set(&out, &"recovered".into(), &state.recovered.into())?;
             Ok(out.into())
         })
     }
