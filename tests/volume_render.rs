@@ -129,7 +129,7 @@ fn texture<'a>(d: &'a Drawn, name: &str) -> &'a wgpu::Texture {
 
 /// The volume's samples as the GPU left them: density and gradient.
 fn gpu_samples(ctx: &tidepool::gpu::GpuContext, d: &Drawn) -> Vec<[f32; 4]> {
-    let raw: Vec<[u16; 4]> = offscreen::read_volume(ctx, texture(d, "volume"), 8);
+    let raw: Vec<[u16; 4]> = offscreen::read_texture(ctx, texture(d, "volume"), 8);
     raw.iter().map(|t| t.map(offscreen::half)).collect()
 }
 
@@ -168,7 +168,7 @@ fn the_density_volume_matches_its_cpu_twin() {
         "{:?}",
         twin[g.index(c)]
     );
-    let occupancy: Vec<f32> = offscreen::read_volume(&ctx, texture(&d, "occupancy"), 4);
+    let occupancy: Vec<f32> = offscreen::read_texture(&ctx, texture(&d, "occupancy"), 4);
     let occupancy_twin = cpu::occupancy(&field_cpu, &g);
     assert_eq!(occupancy.len(), occupancy_twin.len());
     for (a, b) in occupancy.iter().zip(&occupancy_twin) {

@@ -9,10 +9,11 @@ pub mod shader;
 mod timer;
 mod util;
 
-pub use readback::{read_buffer, Readback};
+pub use readback::{read_buffer, read_texture, Readback};
 pub use timer::{GpuTimer, PassTimings};
 pub use util::{
-    bind_group, buffers, compute_pipeline, dispatch, groups, storage, texture, uniform,
+    bind_buffers, bind_group, buffers, compute_pipeline, dispatch, groups, storage, texture,
+    uniform,
 };
 
 use cache::Cache;

@@ -120,3 +120,38 @@ pub async fn read_buffer<T: Pod>(
         .wait(device)
         .await
 }
+
+/// Every texel of `texture` (2D or 3D, `bytes_per_texel` each), x fastest, then y, then
+/// layer, without the row padding a copy needs; waits for them.
+pub async fn read_texture<T: Pod>(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+    bytes_per_texel: u32,
+) -> Result<Vec<T>, wgpu::BufferAsyncError> {
+    let size = texture.size();
+    let row = size.width * bytes_per_texel;
+    let padded = row.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+    let rows = size.height * size.depth_or_array_layers;
+    let buffer = super::storage(device, "texture readback", u64::from(padded * rows));
+    let mut encoder = device.create_command_encoder(&Default::default());
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded),
+                rows_per_image: Some(size.height),
+            },
+        },
+        size,
+    );
+    queue.submit([encoder.finish()]);
+    let bytes: Vec<u8> = read_buffer(device, queue, &buffer, (padded * rows) as usize).await?;
+    buffer.destroy();
+    Ok(bytes
+        .chunks(padded as usize)
+        .flat_map(|r| bytemuck::pod_collect_to_vec::<u8, T>(&r[..row as usize]))
+        .collect())
+}

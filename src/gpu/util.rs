@@ -45,6 +45,15 @@ pub fn buffers<'a>(list: &[(u32, &'a wgpu::Buffer)]) -> Vec<(u32, wgpu::BindingR
         .collect()
 }
 
+/// A bind group of whole buffers on `pipeline`'s first group, its layout implied by WGSL.
+pub fn bind_buffers(
+    device: &wgpu::Device,
+    pipeline: &wgpu::ComputePipeline,
+    list: &[(u32, &wgpu::Buffer)],
+) -> wgpu::BindGroup {
+    bind_group(device, &pipeline.get_bind_group_layout(0), &buffers(list))
+}
+
 pub fn storage(device: &wgpu::Device, label: &str, bytes: u64) -> wgpu::Buffer {
     device.create_buffer(&wgpu::BufferDescriptor {
         label: Some(label),

@@ -4,7 +4,6 @@
 #![allow(dead_code)]
 
 use tidepool::gpu::GpuContext;
-use tidepool::gpu::{read_buffer, storage};
 
 pub fn target(
     ctx: &GpuContext,
@@ -15,68 +14,19 @@ pub fn target(
     tidepool::gpu::texture(&ctx.device, "offscreen", size, format, usage)
 }
 
-/// Every texel of `texture` (rows must be a multiple of 256 bytes), as `T`s.
+/// Every texel of a 2D or 3D `texture` of `bytes_per_texel`, as `T`s, x fastest.
 pub fn read_texture<T: bytemuck::Pod>(
     ctx: &GpuContext,
     texture: &wgpu::Texture,
     bytes_per_texel: u32,
 ) -> Vec<T> {
-    let (w, h) = (texture.width(), texture.height());
-    let buffer = storage(&ctx.device, "readback", u64::from(w * h * bytes_per_texel));
-    let mut encoder = ctx.device.create_command_encoder(&Default::default());
-    encoder.copy_texture_to_buffer(
-        texture.as_image_copy(),
-        wgpu::TexelCopyBufferInfo {
-            buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(w * bytes_per_texel),
-                rows_per_image: Some(h),
-            },
-        },
-        texture.size(),
-    );
-    ctx.queue.submit([encoder.finish()]);
-    let elems = (w * h * bytes_per_texel) as usize / std::mem::size_of::<T>();
-    pollster::block_on(read_buffer(&ctx.device, &ctx.queue, &buffer, elems)).unwrap()
-}
-
-/// Every texel of a 3D `texture` of `bytes_per_texel`, as `T`s, x fastest.
-pub fn read_volume<T: bytemuck::Pod>(
-    ctx: &GpuContext,
-    texture: &wgpu::Texture,
-    bytes_per_texel: u32,
-) -> Vec<T> {
-    let size = texture.size();
-    let row = size.width * bytes_per_texel;
-    let padded = row.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-    let rows = size.height * size.depth_or_array_layers;
-    let buffer = storage(&ctx.device, "volume readback", u64::from(padded * rows));
-    let mut encoder = ctx.device.create_command_encoder(&Default::default());
-    encoder.copy_texture_to_buffer(
-        texture.as_image_copy(),
-        wgpu::TexelCopyBufferInfo {
-            buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(padded),
-                rows_per_image: Some(size.height),
-            },
-        },
-        size,
-    );
-    ctx.queue.submit([encoder.finish()]);
-    let bytes: Vec<u8> = pollster::block_on(read_buffer(
+    pollster::block_on(tidepool::gpu::read_texture(
         &ctx.device,
         &ctx.queue,
-        &buffer,
-        (padded * rows) as usize,
+        texture,
+        bytes_per_texel,
     ))
-    .unwrap();
-    bytes
-        .chunks(padded as usize)
-        .flat_map(|r| bytemuck::pod_collect_to_vec::<u8, T>(&r[..row as usize]))
-        .collect()
+    .unwrap()
 }
 
 /// An IEEE half as f32.

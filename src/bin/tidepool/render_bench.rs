@@ -56,6 +56,10 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
 
 pub fn run(args: Args) -> Result<(), String> {
     let size = parse_size(&args.size)?;
+    if let Some(dir) = &args.images {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("could not make {}: {e}", dir.display()))?;
+    }
     let frames = args.timing.frames()?;
     let ctx = GpuContext::native().map_err(|e| e.to_string())?;
     if !ctx.timestamps {
@@ -168,34 +172,13 @@ fn write_png(
     path: &std::path::Path,
 ) -> Result<(), String> {
     let (w, h) = (texture.width(), texture.height());
-    let row = w * 4;
-    let padded = row.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-    let buffer = tidepool::gpu::storage(&ctx.device, "image readback", u64::from(padded * h));
-    let mut encoder = ctx.device.create_command_encoder(&Default::default());
-    encoder.copy_texture_to_buffer(
-        texture.as_image_copy(),
-        wgpu::TexelCopyBufferInfo {
-            buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(padded),
-                rows_per_image: Some(h),
-            },
-        },
-        texture.size(),
-    );
-    ctx.queue.submit([encoder.finish()]);
-    let bytes: Vec<u8> = pollster::block_on(tidepool::gpu::read_buffer(
+    let pixels: Vec<u8> = pollster::block_on(tidepool::gpu::read_texture(
         &ctx.device,
         &ctx.queue,
-        &buffer,
-        (padded * h) as usize,
+        texture,
+        4,
     ))
     .map_err(|e| format!("could not read the frame back: {e}"))?;
-    let pixels: Vec<u8> = bytes
-        .chunks(padded as usize)
-        .flat_map(|r| r[..row as usize].iter().copied())
-        .collect();
     let fail = |e: &dyn std::fmt::Display| format!("could not write {}: {e}", path.display());
     let file = std::fs::File::create(path).map_err(|e| fail(&e))?;
     let mut png = png::Encoder::new(std::io::BufWriter::new(file), w, h);

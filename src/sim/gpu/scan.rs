@@ -1,7 +1,7 @@
 //! Exclusive prefix sum of a `u32` buffer in place, on the GPU: the counting sort's cell
 //! offsets and the marching-cubes triangle offsets.
 
-use crate::gpu::{bind_group, buffers, compute_pipeline, dispatch, groups, storage, uniform};
+use crate::gpu::{bind_buffers, compute_pipeline, dispatch, groups, storage, uniform};
 use crate::sim::constants::{SCAN_BLOCK, WORKGROUP_SIZE};
 use crate::sim::layout::ScanParams;
 use crate::sim::shaders;
@@ -28,14 +28,6 @@ pub struct Scan {
     _buffers: Vec<wgpu::Buffer>,
 }
 
-fn bind(
-    device: &wgpu::Device,
-    p: &wgpu::ComputePipeline,
-    list: &[(u32, &wgpu::Buffer)],
-) -> wgpu::BindGroup {
-    bind_group(device, &p.get_bind_group_layout(0), &buffers(list))
-}
-
 impl Scan {
     pub fn new(device: &wgpu::Device, p: &ScanPipelines, data: &wgpu::Buffer, len: u32) -> Self {
         let mut levels = Vec::new();
@@ -53,12 +45,12 @@ impl Scan {
                 },
             );
             let level_data = buffers.last().unwrap_or(data);
-            let scan_bg = bind(
+            let scan_bg = bind_buffers(
                 device,
                 &p.scan_blocks,
                 &[(0, &params), (1, level_data), (2, &sums)],
             );
-            let add_bg = bind(
+            let add_bg = bind_buffers(
                 device,
                 &p.add_block_sums,
                 &[(0, &params), (1, level_data), (3, &sums)],

@@ -4,7 +4,7 @@
 
 use super::scan::{Scan, ScanPipelines};
 use crate::gpu::{
-    bind_group, buffers, compute_pipeline, dispatch, groups, storage, uniform, GpuContext,
+    bind_buffers, bind_group, compute_pipeline, dispatch, groups, storage, uniform, GpuContext,
 };
 use crate::sim::constants::{SCAN_BLOCK, WORKGROUP_SIZE};
 use crate::sim::layout::{BitonicParams, SortParams};
@@ -39,14 +39,6 @@ impl SortPipelines {
             finish: p(device, &bitonic, "finish"),
         }
     }
-}
-
-fn bind(
-    device: &wgpu::Device,
-    p: &wgpu::ComputePipeline,
-    list: &[(u32, &wgpu::Buffer)],
-) -> wgpu::BindGroup {
-    bind_group(device, &p.get_bind_group_layout(0), &buffers(list))
 }
 
 /// Keys in, neighbour structure out, for up to a fixed key count and a fixed table size.
@@ -192,13 +184,13 @@ impl CountingSort {
     ) -> Self {
         let rank = storage(device, "rank", u64::from(count) * 4);
         Self {
-            clear: bind(device, &p.clear, &[(0, params), (2, offsets)]),
-            histogram: bind(
+            clear: bind_buffers(device, &p.clear, &[(0, params), (2, offsets)]),
+            histogram: bind_buffers(
                 device,
                 &p.histogram,
                 &[(0, params), (1, keys), (2, offsets), (3, &rank)],
             ),
-            scatter: bind(
+            scatter: bind_buffers(
                 device,
                 &p.scatter,
                 &[(0, params), (1, keys), (3, &rank), (4, offsets), (5, order)],
@@ -236,12 +228,12 @@ impl BitonicSort {
         let p = &sort.pipelines;
         let padded = sort.capacity.next_power_of_two();
         let pairs = storage(device, "bitonic pairs", u64::from(padded) * 8);
-        let init = bind(
+        let init = bind_buffers(
             device,
             &p.init,
             &[(1, &pairs), (2, &sort.params), (3, &sort.keys)],
         );
-        let finish = bind(
+        let finish = bind_buffers(
             device,
             &p.finish,
             &[
