@@ -432,3 +432,49 @@ fn a_cancelled_benchmark_rejects_and_restores_the_settings() {
     assert!(e.to_string().contains("unknown render mode"), "{e}");
     assert!(!a.benchmarking());
 }
+
+#[test]
+fn the_device_cap_holds_for_the_page_the_panel_and_links_and_a_url_needs_its_s() {
+    let a = app(Options {
+        particles: Some(1e9),
+        ..Options::default()
+    });
+    let device = Device {
+        adapter: String::new(),
+        software: true,
+        phone: false,
+        max_particles: max_particles(a.context()),
+    };
+    let cap = device.budget_cap();
+    assert!(
+        cap < device.max_particles,
+        "the cap is the page's, not the buffers'"
+    );
+    assert!(a.simulation().particle_count() <= cap);
+    assert!(
+        a.notices().iter().any(|n| n.contains(&cap.to_string())),
+        "{:?}",
+        a.notices()
+    );
+    let mut a = a;
+    let e = a
+        .set("particles", &Value::Number(f64::from(cap) + 100.0))
+        .unwrap_err();
+    assert_eq!(e.js_name(), "SettingError");
+    let before = a.scene();
+    let e = a
+        .load_link("https://example.org/tidepool/?scene=pool&ids=2.x")
+        .unwrap_err();
+    assert_eq!(e.js_name(), "SceneError");
+    assert!(e.to_string().contains("no s= parameter"), "{e}");
+    assert_eq!(a.scene(), before, "a refused URL keeps the scene");
+    let mut fountain = preset("fountain").unwrap();
+    fountain.particles = Some(2_000_000);
+    let link = tidepool::scene::share::encode(&fountain);
+    let changes = a
+        .load_link(&format!("https://example.org/?ids=1.2&s={link}#top"))
+        .unwrap();
+    assert!(changes.iter().any(|c| c.contains("at most")), "{changes:?}");
+    assert_eq!(a.scene().emitters, fountain.emitters);
+    assert!(a.simulation().capacity() <= cap);
+}

@@ -123,3 +123,50 @@ fn moving_wall(solver: Solver) {
         }))
         .is_err());
 }
+
+/// Eight nozzles of 5 m at 1 mm (a layer of about 78 million points each) in a scene whose
+/// budget is small: the layers are bounded, the fill fits the budget, and the emitters stop
+/// at the budget even in buffers kept larger (the builder's room).
+#[test]
+fn wide_fine_nozzles_fill_only_to_the_budget_never_the_buffers() {
+    use tidepool::sim::emitter::{Emitter, MAX_EMITTERS};
+    let mut scene = preset("fountain").unwrap();
+    scene.spacing = 0.001;
+    scene.params.smoothing_radius = 0.002;
+    scene.fluid[0].max = [0.02, 0.01, 0.02];
+    scene.emitters = vec![
+        Emitter {
+            position: [0.3, 0.3, 0.15],
+            direction: [0.0, -1.0, 0.0],
+            rate: 1e6,
+            speed: 50.0,
+            radius: 5.0,
+        };
+        MAX_EMITTERS
+    ];
+    scene.particles = Some(3_000);
+    let mut setup = scene.setup().unwrap();
+    assert_eq!(setup.capacity, 3_000);
+    assert!(setup.state.len() <= 3_000);
+    setup.room = 6_000;
+    let mut sim = Simulation::cpu(&setup).unwrap();
+    assert_eq!(sim.capacity(), 6_000);
+    for _ in 0..3 {
+        sim.step(1.0 / 60.0);
+        assert!(sim.particle_count() <= 3_000, "{}", sim.particle_count());
+    }
+    assert_eq!(sim.particle_count(), 3_000, "the nozzles fill the budget");
+    // A fill far past the budget at this spacing is made coarser until it fits.
+    scene.fluid[0].max = [1.0, 0.2, 0.3];
+    let (state, params) = scene.build().unwrap();
+    assert!(
+        state.len() <= 3_000 && state.len() > 2_000,
+        "{}",
+        state.len()
+    );
+    assert!(state.spacing > 0.001);
+    assert_eq!(
+        params.smoothing_radius / state.spacing,
+        scene.params.smoothing_radius / scene.spacing
+    );
+}

@@ -4,6 +4,7 @@
 
 use glam::Vec3;
 use proptest::prelude::*;
+use serde_json::json;
 use tidepool::render::settings::format_colour;
 use tidepool::scene::limits::EXTENT;
 use tidepool::scene::share::{decode, encode, within_limits};
@@ -608,4 +609,187 @@ fn a_nozzle_direction_at_the_edge_of_zero_decodes_within_limits() {
             back.changes
         );
     }
+}
+
+/// A device whose cap is small, so the CPU twin steps each case quickly.
+fn small_device() -> tidepool::app::startup::Device {
+    tidepool::app::startup::Device {
+        adapter: "test".into(),
+        software: true,
+        phone: false,
+        max_particles: 1_000,
+    }
+}
+
+/// What the app starts from a decoded scene on `device`: its budget within the cap, then
+/// the simulation's setup; stepped one frame on the CPU twin, it stays within the cap.
+fn starts_within_the_cap(
+    decoded: tidepool::scene::share::Decoded,
+    device: &tidepool::app::startup::Device,
+    what: &str,
+) -> Option<String> {
+    use tidepool::app::settings::Settings;
+    use tidepool::app::startup::scene_budget;
+    let cap = device.budget_cap() as usize;
+    let (n, _) = scene_budget(decoded.scene.particles, device.default_particles(), device);
+    let spacing = decoded.scene.spacing;
+    let settings = Settings::from_scene(decoded.scene, n, 1.0);
+    // A scene that cannot be built is refused in words and the app shows the dam break.
+    match settings.scene(spacing).setup() {
+        Ok(setup) => starts(setup, cap, what, None),
+        Err(e) => {
+            let dam = tidepool::scene::share::fallback();
+            let spacing = dam.spacing;
+            let setup = Settings::from_scene(dam, n, 1.0).scene(spacing).setup();
+            starts(setup.unwrap(), cap, what, Some(e.to_string()))
+        }
+    }
+}
+
+/// Runs `setup` one frame on the CPU twin; returns why the scene itself was refused, if it
+/// was.
+fn starts(
+    setup: tidepool::sim::Setup,
+    cap: usize,
+    what: &str,
+    refused: Option<String>,
+) -> Option<String> {
+    assert!(
+        setup.capacity <= cap && setup.state.len() <= cap,
+        "{what}: {} particles, room for {}, cap {cap}",
+        setup.state.len(),
+        setup.capacity
+    );
+    let mut sim = tidepool::sim::Simulation::cpu(&setup).unwrap_or_else(|e| panic!("{what}: {e}"));
+    let plan = sim.step(1.0 / 60.0);
+    assert!(plan.dt.is_finite() && plan.dt >= 0.0, "{what}: {plan:?}");
+    assert!(sim.particle_count() as usize <= cap, "{what}");
+    let state = pollster::block_on(sim.read_state()).unwrap();
+    assert!(
+        state.particles.iter().all(|p| p.position.is_finite()),
+        "{what}"
+    );
+    refused
+}
+
+/// Every clamped field at its range's ends and past them, in a link and in a file (a value
+/// past an end written into the JSON as it is): each starts and steps without a panic,
+/// within the cap. `max_speed` 0 and `interaction_radius` 0.005 once stopped start-up.
+#[test]
+fn a_link_or_file_at_or_past_any_range_end_starts_within_the_cap() {
+    let device = small_device();
+    let base = every_field();
+    for (what, range, set) in limits() {
+        for (end, up) in [(range.min, false), (range.max, true)] {
+            for value in [end as f32, beyond(end, up)] {
+                let mut scene = base.clone();
+                set(&mut scene, value);
+                starts_within_the_cap(
+                    decode(&encode(&scene)),
+                    &device,
+                    &format!("{what} = {value}"),
+                );
+            }
+        }
+    }
+    // The values that once stopped start-up, as a file and as a link written by hand.
+    for (name, raw) in [
+        ("max_speed", 0.0),
+        ("max_speed", -1.0),
+        ("max_speed", 0.01),
+        ("interaction_radius", 0.005),
+        ("interaction_radius", 0.004),
+        ("interaction_radius", 0.0),
+    ] {
+        let mut json = serde_json::to_value(&base).unwrap();
+        json["params"][name] = serde_json::json!(raw);
+        let text = json.to_string();
+        let what = format!("{name} = {raw}");
+        for d in [
+            tidepool::scene::share::from_json(&text),
+            decode(&raw_link(&text)),
+        ] {
+            assert_eq!(starts_within_the_cap(d, &device, &what), None, "{what}");
+        }
+    }
+}
+
+/// A link to `json` as it is, past every check the encoder makes.
+fn raw_link(json: &str) -> String {
+    use base64::Engine;
+    let packed = miniz_oxide::deflate::compress_to_vec(json.as_bytes(), 6);
+    format!(
+        "{SCENE_VERSION}.{}",
+        base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(packed)
+    )
+}
+
+#[test]
+fn a_url_is_read_by_its_s_parameter_and_one_without_is_refused_in_words() {
+    use tidepool::scene::share::link_text;
+    let link = encode(&preset("drop").unwrap());
+    for url in [
+        format!("https://example.org/tidepool/?embed&s={link}#top"),
+        // Another parameter ending in "s=" came first: it is not the scene.
+        format!("https://example.org/tidepool/?chars=abc&s={link}"),
+        format!("https://example.org/tidepool/?ids=1.2&s={link}"),
+        format!("https://example.org/tidepool/#s={link}"),
+        format!("https://example.org/tidepool/#/view?s={link}"),
+        format!("?s={}", link.replace('.', "%2E")),
+        format!("  {link}  "),
+    ] {
+        assert_eq!(link_text(&url).as_deref(), Ok(link.as_str()), "{url}");
+        let d = decode(&url);
+        assert!(d.changes.is_empty(), "{url}: {:?}", d.changes);
+        assert_eq!(d.scene, preset("drop").unwrap(), "{url}");
+    }
+    for url in [
+        "https://example.org/tidepool/?scene=pool",
+        "https://example.org/tidepool/?class=x",
+        "https://example.org/",
+    ] {
+        let why = link_text(url).unwrap_err();
+        assert!(why.contains("no s= parameter"), "{url}: {why}");
+        let d = decode(url);
+        assert_eq!(d.scene, tidepool::scene::share::fallback());
+        assert!(d.changes[0].contains("no s= parameter"), "{:?}", d.changes);
+    }
+}
+
+#[test]
+fn thousands_of_unknown_keys_make_a_notice_of_a_few_short_lines() {
+    use tidepool::scene::notices::{MAX_NOTICES, MAX_NOTICE_CHARS};
+    let mut json = serde_json::to_value(preset("pool").unwrap()).unwrap();
+    for k in 0..2_500 {
+        json[format!("u{k}")] = 1.into();
+        json["params"][format!("p{k}")] = 1.into();
+    }
+    // Hundreds of clamped fields too.
+    json["fluid"] = serde_json::json!(vec![
+        serde_json::json!({"min": [-1e9, -1e9, -1e9], "max": [1e9, 1e9, 1e9]});
+        40
+    ]);
+    let text = json.to_string();
+    let link = raw_link(&text);
+    assert!(
+        link.len() < tidepool::scene::share::MAX_LINK_CHARS,
+        "{}",
+        link.len()
+    );
+    for d in [decode(&link), tidepool::scene::share::from_json(&text)] {
+        assert!(d.changes.len() <= MAX_NOTICES, "{:?}", d.changes);
+        assert!(d
+            .changes
+            .iter()
+            .all(|c| c.chars().count() <= MAX_NOTICE_CHARS));
+        let all = d.changes.join(" ");
+        assert!(all.len() < 2_000, "{} bytes: {all}", all.len());
+        assert!(all.contains("more"), "{all}");
+        assert!(within_limits(&d.scene));
+    }
+    let d = tidepool::scene::share::from_json(&json!({"a": 1, "b": 2}).to_string());
+    assert_eq!(
+        d.changes,
+        ["Ignored \"a\" and \"b\": this version does not know them."]
+    );
 }

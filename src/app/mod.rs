@@ -18,7 +18,8 @@ use crate::gpu::GpuContext;
 use crate::render::camera::{from_ndc, to_ndc, OrbitCamera};
 use crate::render::{Frame, Renderer};
 use crate::scene::edit::{drag_change, Builder, Handle, Item, List, NewItem};
-use crate::scene::{share, CameraSpec, Scene};
+use crate::scene::notices::summarise;
+use crate::scene::{share, CameraSpec, Scene, SceneError};
 use crate::settings::{Effect, Value};
 use crate::sim::{Aabb, PendingPick, Pointer, Simulation};
 use benchmark::Bench;
@@ -148,7 +149,7 @@ impl App {
         renderer.set_profiling(true);
         let limits = Limits {
             spacing: sim.spacing(),
-            max_particles: device.max_particles,
+            max_particles: device.budget_cap(),
             render: crate::render::method::RenderCaps::of(&ctx.device.limits()),
         };
         if let Some(why) = settings.style.mode.unsupported(&limits.render) {
@@ -165,6 +166,7 @@ impl App {
             || OrbitCamera::framing(sim.container(), aspect),
             |c| camera_from(c, sim.container(), aspect),
         );
+        let notices = summarise(notices);
         let mut app = Self {
             ctx,
             sim,
@@ -408,12 +410,12 @@ impl App {
         self.rebuild(self.sim.spacing(), 0)
     }
 
-    /// The running simulation restarted from the current settings, in place, with room for
-    /// at least `capacity` particles; `spacing` is what the smoothing radius in the settings
-    /// is relative to.
-    fn rebuild(&mut self, spacing: f32, capacity: usize) -> Result<(), AppError> {
+    /// The running simulation restarted from the current settings, in place, with buffers
+    /// for at least `room` particles (the emitters still fill only to the scene's budget);
+    /// `spacing` is what the smoothing radius in the settings is relative to.
+    fn rebuild(&mut self, spacing: f32, room: usize) -> Result<(), AppError> {
         let mut setup = self.settings.scene(spacing).setup()?;
-        setup.capacity = setup.capacity.max(capacity);
+        setup.room = room;
         self.sim.restart(&setup)?;
         self.settings.params = self.sim.params().clone();
         self.limits.spacing = self.sim.spacing();
@@ -513,22 +515,22 @@ impl App {
         scene
     }
 
+    /// Loads the scene of a share string, or of a URL holding one in its `s` parameter; a
+    /// URL without one is refused in words and the running scene stays.
+    pub fn load_link(&mut self, text: &str) -> Result<Vec<String>, AppError> {
+        let link = share::link_text(text).map_err(|why| SceneError::NoLink(format!("{why}.")))?;
+        self.load(share::decode(&link))
+    }
+
     /// Replaces the running scene with one from a link or a file; returns what was changed
     /// from what it asked for.
     pub fn load(&mut self, decoded: share::Decoded) -> Result<Vec<String>, AppError> {
         self.idle()?;
         let mut changes = decoded.changes;
         let scene = decoded.scene;
-        let cap = self.device.budget_cap();
-        let particles = scene
-            .particles
-            .unwrap_or(self.settings.particles)
-            .clamp(MIN_PARTICLES, cap);
-        if scene.particles.is_some_and(|n| n != particles) {
-            changes.push(format!(
-                "Using {particles} particles, the most this device runs well."
-            ));
-        }
+        let (particles, notice) =
+            startup::scene_budget(scene.particles, self.settings.particles, &self.device);
+        changes.extend(notice);
         let mut camera = scene.camera;
         if let Err(e) = self.adopt(scene, particles, 0) {
             changes.push(format!(
@@ -545,7 +547,7 @@ impl App {
             }
             None => self.reset_view(),
         }
-        Ok(changes)
+        Ok(summarise(changes))
     }
 
     /// Opens the scene builder on the running scene's starting layout, paused; returns its
@@ -657,7 +659,10 @@ impl App {
     /// Shows an edited `scene` from its start, in place, with room for at least `capacity`
     /// particles; the camera and the debug view stay as they are.
     fn show(&mut self, scene: Scene, capacity: usize) -> Result<(), AppError> {
-        let particles = scene.particles.unwrap_or(self.settings.particles);
+        let particles = scene
+            .particles
+            .unwrap_or(self.settings.particles)
+            .clamp(MIN_PARTICLES, self.device.budget_cap());
         let before = self.settings.clone();
         self.adopt(scene, particles, capacity)?;
         self.settings.style.fluid.debug = before.style.fluid.debug;

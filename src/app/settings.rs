@@ -103,7 +103,8 @@ pub struct Limits {
     /// Particle spacing of the running scene, m: the smoothing radius must stay within
     /// [`crate::sim::H_OVER_SPACING`] of it.
     pub spacing: f32,
-    /// Most particles this device's buffers hold.
+    /// The device's particle cap ([`super::startup::Device::budget_cap`]): the most the
+    /// panel, `setParam` and the benchmark may ask for.
     pub max_particles: u32,
     /// What the device offers the render methods.
     pub render: RenderCaps,

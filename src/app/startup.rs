@@ -46,13 +46,26 @@ impl Device {
         }
     }
 
-    /// The largest budget a loaded scene gets: a few times the default, so a link asking for
-    /// millions cannot stall a phone.
+    /// The particle cap of this device, the page's promise: the most any scene gets (a
+    /// preset, `?particles=`, a link, a file, a builder edit, an emitter's budget, the panel
+    /// and the benchmark), a few times the default, so a link asking for millions cannot
+    /// stall a phone.
     pub fn budget_cap(&self) -> u32 {
         (self.default_particles() * BUDGET_CAP_FACTOR)
             .min(self.max_particles)
             .max(MIN_PARTICLES)
     }
+}
+
+/// The particles a scene that asks for `asked` (none: `otherwise`) gets on `device`: within
+/// its cap, with a notice where that is fewer than asked.
+pub fn scene_budget(asked: Option<u32>, otherwise: u32, device: &Device) -> (u32, Option<String>) {
+    let cap = device.budget_cap();
+    let n = asked.unwrap_or(otherwise).clamp(MIN_PARTICLES, cap);
+    let notice = asked.filter(|a| *a > cap).map(|a| {
+        format!("The scene asks for {a} particles; this device runs at most {cap}, so it uses that many.")
+    });
+    (n, notice)
 }
 
 /// Whether an adapter called `name` (or flagged as a fallback) is a software adapter.
@@ -76,13 +89,11 @@ pub struct Start {
 pub fn plan(options: &Options, device: &Device) -> Start {
     let mut notices = Vec::new();
     let default = device.default_particles();
+    let cap = device.budget_cap();
     let asked = match options.particles {
         None => None,
         Some(n) if n.is_finite() => {
-            let clamped = n.round().clamp(
-                f64::from(MIN_PARTICLES),
-                f64::from(device.max_particles.max(MIN_PARTICLES)),
-            );
+            let clamped = n.round().clamp(f64::from(MIN_PARTICLES), f64::from(cap));
             if clamped != n {
                 notices.push(format!(
                     "Asked for {n} particles; using {clamped}, the nearest this device allows."
@@ -112,18 +123,13 @@ pub fn plan(options: &Options, device: &Device) -> Start {
         }),
         (None, None) => share::fallback(),
     };
-    // A scene's own budget, within what this device runs, unless the page asked for one.
-    let cap = device.budget_cap();
-    let particles = match (asked, scene.particles) {
-        (Some(n), _) => n,
-        (None, Some(n)) if n > cap => {
-            notices.push(format!(
-                "The scene asks for {n} particles; this device runs at most {cap}, so it uses that many."
-            ));
-            cap
+    let particles = match asked {
+        Some(n) => n,
+        None => {
+            let (n, notice) = scene_budget(scene.particles, default, device);
+            notices.extend(notice);
+            n
         }
-        (None, Some(n)) => n.max(MIN_PARTICLES),
-        (None, None) => default,
     };
     Start {
         scene,
@@ -174,8 +180,14 @@ mod tests {
             },
             &d,
         );
-        assert_eq!(s.particles, d.max_particles);
+        assert_eq!(s.particles, d.budget_cap());
+        assert!(d.budget_cap() < d.max_particles);
         assert!(s.notices[0].contains("1000000000"), "{:?}", s.notices);
+        assert!(
+            s.notices[0].contains(&d.budget_cap().to_string()),
+            "{:?}",
+            s.notices
+        );
         let s = plan(
             &Options {
                 particles: Some(f64::NAN),

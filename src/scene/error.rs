@@ -25,6 +25,9 @@ pub enum SceneError {
     FluidSphere(usize),
     #[error("the scene has no fluid inside its container")]
     NoFluid,
+    /// A URL that holds no share string.
+    #[error("{0}")]
+    NoLink(String),
     #[error("{0}")]
     Sim(#[from] SimError),
 }

@@ -4,6 +4,7 @@
 pub mod edit;
 mod error;
 pub mod limits;
+pub mod notices;
 mod presets;
 pub mod share;
 mod spec;

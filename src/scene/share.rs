@@ -12,6 +12,7 @@ use super::limits::{
     CAMERA_DISTANCE, CAMERA_PITCH, EXTENT, MAX_BODIES, MAX_NAME_CHARS, MIN_BOX, PARTICLES, RADIUS,
     SPACING,
 };
+use super::notices::{summarise, Unknown};
 use super::spec::{
     BoxSpec, CameraSpec, RenderSpec, Scene, SphereSpec, DEFAULT_BUDGET, SCENE_VERSION,
 };
@@ -72,12 +73,72 @@ pub struct Decoded {
     pub changes: Vec<String>,
 }
 
-/// Reads a share string, a whole URL holding one in `s=`, or anything else. Never fails:
-/// what cannot be read is replaced by defaults, and `changes` says so.
+/// Reads a share string, a whole URL holding one in its `s` parameter, or anything else.
+/// Never fails: what cannot be read is replaced by defaults, and `changes` says so.
 pub fn decode(text: &str) -> Decoded {
     let mut changes = Vec::new();
-    let value = read_payload(text, &mut changes);
+    let value = match link_text(text) {
+        Ok(link) => read_payload(&link, &mut changes),
+        Err(why) => {
+            changes.push(format!("{why}; showing the default scene."));
+            None
+        }
+    };
     finish(value, changes)
+}
+
+/// The share string `text` holds: `text` itself when it is not a URL, else the `s`
+/// parameter of its query (or of its hash, `#s=…` or `#/?s=…`), percent-decoded. A URL
+/// without one is refused in words.
+pub fn link_text(text: &str) -> Result<String, String> {
+    let text = text.trim();
+    let url = text.contains("://") || text.starts_with(['?', '#', '/']) || text.starts_with("s=");
+    if !url {
+        return Ok(text.into());
+    }
+    let (before_hash, hash) = text.split_once('#').unwrap_or((text, ""));
+    let query = before_hash.split_once('?').map_or("", |(_, q)| q);
+    let query = if text.starts_with("s=") {
+        before_hash
+    } else {
+        query
+    };
+    let hash_query = hash.split_once('?').map_or(hash, |(_, q)| q);
+    [query, hash_query]
+        .into_iter()
+        .flat_map(|q| q.split('&'))
+        .find_map(|pair| pair.strip_prefix("s="))
+        .map(percent_decode)
+        .ok_or_else(|| {
+            format!(
+                "The address \"{}\" holds no scene (it has no s= parameter)",
+                shown(text)
+            )
+        })
+}
+
+/// `%XX` escapes as the bytes they stand for; anything else as it is.
+fn percent_decode(text: &str) -> String {
+    let bytes = text.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        let hex = bytes
+            .get(i + 1..i + 3)
+            .and_then(|h| std::str::from_utf8(h).ok())
+            .and_then(|h| u8::from_str_radix(h, 16).ok());
+        match (bytes[i], hex) {
+            (b'%', Some(b)) => {
+                out.push(b);
+                i += 3;
+            }
+            (b, _) => {
+                out.push(b);
+                i += 1;
+            }
+        }
+    }
+    String::from_utf8_lossy(&out).into_owned()
 }
 
 /// The scene from what could be read, or the default preset when nothing could.
@@ -89,7 +150,10 @@ fn finish(value: Option<Value>, mut changes: Vec<String>) -> Decoded {
         }
         None => fallback(),
     };
-    Decoded { scene, changes }
+    Decoded {
+        scene,
+        changes: summarise(changes),
+    }
 }
 
 /// Checks a scene as a link or a file would be: what comes back is within limits, with the
@@ -131,10 +195,6 @@ pub fn from_json(text: &str) -> Result<Decoded, String> {
 
 fn read_payload(text: &str, changes: &mut Vec<String>) -> Option<Value> {
     let mut text = text.trim();
-    if let Some(i) = text.find("s=") {
-        text = &text[i + 2..];
-        text = text.split(['&', '#']).next().unwrap_or("");
-    }
     if text.len() > MAX_LINK_CHARS {
         changes.push(format!(
             "The link is longer than {MAX_LINK_CHARS} characters; only its start was read."
@@ -214,6 +274,7 @@ fn sanitize(value: Value, changes: &mut Vec<String>) -> Scene {
     let Value::Object(map) = value else {
         return scene;
     };
+    let mut unknown = Unknown::default();
     let mut ch = |m: String| changes.push(m);
     for (key, v) in map {
         match key.as_str() {
@@ -287,15 +348,13 @@ fn sanitize(value: Value, changes: &mut Vec<String>) -> Scene {
                     None => ch("Ignored the particle count: it is not a number.".into()),
                 },
             },
-            "params" => scene.params = params(v, &mut ch),
+            "params" => scene.params = params(v, &mut ch, &mut unknown),
             "camera" => scene.camera = camera(v, &mut ch),
-            "render" => scene.render = render(v, &mut ch),
-            other => ch(format!(
-                "Ignored \"{}\": this version does not know it.",
-                shown(other)
-            )),
+            "render" => scene.render = render(v, &mut ch, &mut unknown),
+            other => unknown.add(other),
         }
     }
+    changes.extend(unknown.lines());
     fit_budget(&mut scene, changes);
     scene
 }
@@ -476,7 +535,7 @@ fn clamp_setting(x: f64, s: &Setting, n: &Number, ch: &mut dyn FnMut(String)) ->
     SettingValue::Number(c)
 }
 
-fn params(v: Value, ch: &mut dyn FnMut(String)) -> Params {
+fn params(v: Value, ch: &mut dyn FnMut(String), unknown: &mut Unknown) -> Params {
     use crate::sim::params::setting;
     let mut p = Params::default();
     let Value::Object(map) = v else {
@@ -514,10 +573,7 @@ fn params(v: Value, ch: &mut dyn FnMut(String)) -> Params {
                     "Ignored {name}: it is not one of its named options."
                 )),
             },
-            (name, None) => ch(format!(
-                "Ignored the parameter \"{}\": this version does not know it.",
-                shown(name)
-            )),
+            (name, None) => unknown.add(&format!("params.{name}")),
         }
     }
     p
@@ -554,7 +610,7 @@ fn camera(v: Value, ch: &mut dyn FnMut(String)) -> Option<CameraSpec> {
     }
 }
 
-fn render(v: Value, ch: &mut dyn FnMut(String)) -> RenderSpec {
+fn render(v: Value, ch: &mut dyn FnMut(String), unknown: &mut Unknown) -> RenderSpec {
     use crate::render::settings::setting;
     let mut style = Style::default();
     let Value::Object(map) = v else {
@@ -567,10 +623,7 @@ fn render(v: Value, ch: &mut dyn FnMut(String)) -> RenderSpec {
             .find(|(field, _)| *field == k)
             .and_then(|(_, name)| Some((*name, setting(name)?)))
         else {
-            ch(format!(
-                "Ignored the render setting \"{}\": this version does not know it.",
-                shown(&k)
-            ));
+            unknown.add(&format!("render.{k}"));
             continue;
         };
         let value = match (name, &v, s.numeric()) {

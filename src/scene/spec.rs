@@ -12,8 +12,8 @@ use crate::render::settings::{
 use crate::render::Style;
 use crate::sim::emitter::Emitter;
 use crate::sim::{
-    check_container, check_obstacles, Aabb, InitialState, MovingWall, Obstacle, Params, Setup,
-    SimError, Solver, MAX_COORDINATE, MAX_PARTICLES,
+    check_container, check_obstacles, smoothing_range, Aabb, InitialState, MovingWall, Obstacle,
+    Params, Setup, SimError, Solver, MAX_COORDINATE, MAX_PARTICLES,
 };
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
@@ -274,7 +274,28 @@ impl Scene {
             .collect()
     }
 
-    /// The particle spacing and parameters after applying `particles`.
+    /// Most particles the scene may hold: the count it asks for, with emitters the budget
+    /// they fill up to (a default one where it names none).
+    pub fn budget(&self) -> Option<u32> {
+        match self.particles {
+            None if !self.emitters.is_empty() => Some(DEFAULT_BUDGET),
+            n => n,
+        }
+    }
+
+    /// The volume of the fluid bodies, m³ (overlaps counted twice).
+    fn fluid_volume(&self) -> Result<f32, SceneError> {
+        Ok(self.fluid_boxes()?.iter().map(Aabb::volume).sum::<f32>()
+            + self
+                .fluid_balls()?
+                .iter()
+                .map(|(_, r)| 4.0 / 3.0 * std::f32::consts::PI * r * r * r)
+                .sum::<f32>())
+    }
+
+    /// The particle spacing and parameters after applying the budget: without emitters the
+    /// fluid is filled with about `particles`; with them the spacing stays unless the fill
+    /// alone would take more than the budget.
     pub fn resolved(&self) -> Result<(f32, Params), SceneError> {
         if self.version > SCENE_VERSION {
             return Err(SceneError::Version(self.version));
@@ -284,22 +305,19 @@ impl Scene {
         if !SPACING.holds(spacing) {
             return Err(SceneError::Spacing(spacing));
         }
-        if let Some(n) = self.particles.filter(|_| self.emitters.is_empty()) {
+        if let Some(n) = self.budget() {
             if n == 0 || n as usize > MAX_PARTICLES {
                 return Err(SceneError::Count(n));
             }
-            let volume: f32 = self.fluid_boxes()?.iter().map(Aabb::volume).sum::<f32>()
-                + self
-                    .fluid_balls()?
-                    .iter()
-                    .map(|(_, r)| 4.0 / 3.0 * std::f32::consts::PI * r * r * r)
-                    .sum::<f32>();
+            let volume = self.fluid_volume()?;
             if volume <= 0.0 {
                 return Err(SceneError::NoFluid);
             }
-            let ratio = params.smoothing_radius / spacing;
-            spacing = SPACING.clamp(f64::from((volume / n as f32).cbrt()));
-            params.smoothing_radius = ratio * spacing;
+            if self.emitters.is_empty() || volume / spacing.powi(3) > n as f32 {
+                let fitted = SPACING.clamp(f64::from((volume / n as f32).cbrt()));
+                params.smoothing_radius = keep_ratio(&params, spacing, fitted);
+                spacing = fitted;
+            }
         }
         Ok((spacing, params))
     }
@@ -307,17 +325,17 @@ impl Scene {
     /// How many particles the solver must hold: the budget with emitters, else what the
     /// scene starts with.
     pub fn capacity(&self, initial: usize) -> usize {
-        if self.emitters.is_empty() {
-            initial
-        } else {
-            (self.particles.unwrap_or(DEFAULT_BUDGET) as usize).clamp(initial, MAX_PARTICLES)
+        match self.budget() {
+            Some(n) if !self.emitters.is_empty() => (n as usize).clamp(initial, MAX_PARTICLES),
+            _ => initial,
         }
     }
 
-    /// The particles and parameters a solver starts from. Lattice points inside an obstacle
-    /// or outside the container are left empty.
+    /// The particles and parameters a solver starts from, never more than the budget (the
+    /// spacing grows until the lattice fits). Lattice points inside an obstacle or outside
+    /// the container are left empty.
     pub fn build(&self) -> Result<(InitialState, Params), SceneError> {
-        let (spacing, params) = self.resolved()?;
+        let (mut spacing, mut params) = self.resolved()?;
         let container = self.container.aabb();
         check_container(&container)?;
         check_obstacles(&self.obstacles)?;
@@ -337,6 +355,38 @@ impl Scene {
                 bodies.push((bound, Box::new(move |p| (p - c).length() <= r)));
             }
         }
+        let budget = self.budget().map(|n| n as usize);
+        let mut positions = self.fill(&bodies, spacing, budget)?;
+        for _ in 0..FIT_TRIES {
+            let Some(n) = budget.filter(|n| positions.len() > *n) else {
+                break;
+            };
+            // The lattice's count goes as the cube of its spacing; a hair more for rounding.
+            let grown = spacing * (positions.len() as f32 / n as f32).cbrt() * 1.001;
+            let fitted = SPACING.clamp(f64::from(grown));
+            params.smoothing_radius = keep_ratio(&params, spacing, fitted);
+            spacing = fitted;
+            positions = self.fill(&bodies, spacing, budget)?;
+        }
+        if let Some(n) = budget {
+            // Only a lattice that rounds against every try gets here; the budget still holds.
+            positions.truncate(n);
+        }
+        if positions.is_empty() {
+            return Err(SceneError::NoFluid);
+        }
+        Ok((InitialState::at_rest(positions, container, spacing), params))
+    }
+
+    /// The lattice points of `bodies` at `spacing`, refused before any is made when their
+    /// boxes span more points than the solver holds, or more than a few times the budget.
+    fn fill(
+        &self,
+        bodies: &[(Aabb, Membership)],
+        spacing: f32,
+        budget: Option<usize>,
+    ) -> Result<Vec<Vec3>, SceneError> {
+        let container = self.container.aabb();
         let cells = |b: &Aabb| (b.size() / spacing).floor().max(Vec3::ZERO);
         let estimate: f64 = bodies
             .iter()
@@ -345,10 +395,13 @@ impl Scene {
                 f64::from(c.x) * f64::from(c.y) * f64::from(c.z)
             })
             .sum();
-        if estimate > MAX_PARTICLES as f64 {
+        let most = budget.map_or(MAX_PARTICLES, |n| {
+            (n * VISITS_PER_PARTICLE + MIN_VISITS).min(MAX_PARTICLES)
+        });
+        if estimate > most as f64 {
             return Err(SimError::TooManyParticles {
                 requested: estimate as usize,
-                max: MAX_PARTICLES,
+                max: most,
             }
             .into());
         }
@@ -370,10 +423,7 @@ impl Scene {
                 }
             }
         }
-        if positions.is_empty() {
-            return Err(SceneError::NoFluid);
-        }
-        Ok((InitialState::at_rest(positions, container, spacing), params))
+        Ok(positions)
     }
 
     /// What a simulation of this scene starts from: its particles and parameters, room for
@@ -382,6 +432,7 @@ impl Scene {
         let (state, params) = self.build()?;
         Ok(Setup {
             capacity: self.capacity(state.len()),
+            room: 0,
             state,
             params,
             obstacles: self.obstacles.clone(),
@@ -390,6 +441,22 @@ impl Scene {
         })
     }
 }
+
+/// The smoothing radius at spacing `to` that keeps its ratio to the spacing `from`, within
+/// the ratio the solver accepts after rounding.
+fn keep_ratio(params: &Params, from: f32, to: f32) -> f32 {
+    let (min, max) = smoothing_range(to);
+    (params.smoothing_radius / from * to).clamp(min, max)
+}
+
+/// Refills at a coarser spacing a build tries before it cuts the lattice to the budget.
+const FIT_TRIES: usize = 4;
+/// Lattice points a build may visit per particle of its budget: a ball's bounding box holds
+/// 6/π times its points, and obstacles may empty more; beyond this the spacing cannot fit
+/// (it is at its largest) and the scene is refused before any point is made.
+const VISITS_PER_PARTICLE: usize = 8;
+/// Lattice points any budget may visit, however small.
+const MIN_VISITS: usize = 100_000;
 
 /// Particle budget of a scene with emitters that names none, and of a link whose lattice
 /// would need more than a scene may ask for.

@@ -7,6 +7,10 @@ use serde::{Deserialize, Serialize};
 
 /// Most emitters a scene may hold.
 pub const MAX_EMITTERS: usize = 8;
+/// Most points one layer of a nozzle holds. A disc of (2·radius/spacing)² lattice points
+/// runs to tens of millions at the radius and spacing a link may ask for; a wider nozzle
+/// shoots a layer of this many from its middle.
+pub const MAX_LAYER: usize = 4096;
 
 /// A nozzle: a disc of `radius` at `position` facing `direction`, shooting fluid at `speed`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -43,17 +47,23 @@ impl Emitter {
             && Self::RADIUS.holds(self.radius)
     }
 
-    /// Points of one layer: the nozzle's disc on a square lattice of `spacing`.
-    fn layer(&self, spacing: f32) -> Vec<Vec3> {
+    /// Points of one layer: the nozzle's disc on a square lattice of `spacing`, at most
+    /// `most` of them (and [`MAX_LAYER`]): past that the disc is narrowed, so the lattice
+    /// walked is never much larger than what is kept.
+    fn layer(&self, spacing: f32, most: usize) -> Vec<Vec3> {
+        let most = most.clamp(1, MAX_LAYER);
         let d = Vec3::from(self.direction).normalize_or(Vec3::NEG_Y);
         let u = d.any_orthonormal_vector();
         let w = d.cross(u);
-        let n = (self.radius / spacing).floor() as i32;
+        let radius = self
+            .radius
+            .min(spacing * (most as f32 / std::f32::consts::PI).sqrt());
+        let n = (radius / spacing).floor() as i32;
         let mut out = Vec::new();
         for i in -n..=n {
             for j in -n..=n {
                 let offset = Vec2::new(i as f32, j as f32) * spacing;
-                if offset.length() <= self.radius {
+                if offset.length() <= radius {
                     out.push(Vec3::from(self.position) + u * offset.x + w * offset.y);
                 }
             }
@@ -61,6 +71,7 @@ impl Emitter {
         if out.is_empty() {
             out.push(Vec3::from(self.position));
         }
+        out.truncate(most);
         out
     }
 }
@@ -76,9 +87,10 @@ pub struct Nozzle {
 }
 
 impl Nozzle {
-    pub fn new(emitter: Emitter, spacing: f32) -> Self {
+    /// A nozzle of a simulation holding at most `budget` particles: no layer is larger.
+    pub fn new(emitter: Emitter, spacing: f32, budget: usize) -> Self {
         Self {
-            layer: emitter.layer(spacing),
+            layer: emitter.layer(spacing, budget),
             emitter,
             owed: 0.0,
             since_layer: f64::INFINITY,
@@ -87,10 +99,11 @@ impl Nozzle {
 
     /// Positions and velocities to add after `dt` simulated seconds: whole layers, each a
     /// particle spacing downstream of the one before (so new fluid never lands on the last
-    /// layer), no faster than the emitter's rate.
-    pub fn spawn(&mut self, dt: f64, spacing: f32) -> (Vec<Vec3>, Vec<Vec3>) {
+    /// layer), no faster than the emitter's rate, and no more than `room` particles (the
+    /// last layer cut short).
+    pub fn spawn(&mut self, dt: f64, spacing: f32, room: usize) -> (Vec<Vec3>, Vec<Vec3>) {
         let (mut pos, mut vel) = (Vec::new(), Vec::new());
-        if !dt.is_finite() || dt <= 0.0 {
+        if !dt.is_finite() || dt <= 0.0 || room == 0 {
             return (pos, vel);
         }
         let e = &self.emitter;
@@ -101,12 +114,12 @@ impl Nozzle {
         let most = (dt / interval).ceil() + 1.0;
         self.owed = (self.owed + f64::from(e.rate) * dt).min(most * per_layer);
         self.since_layer = (self.since_layer + dt).min(dt + interval);
-        while self.since_layer >= interval && self.owed >= per_layer {
+        while self.since_layer >= interval && self.owed >= per_layer && pos.len() < room {
             self.since_layer -= interval;
             self.owed -= per_layer;
             // A layer made `since_layer` ago has travelled that far already.
             let travelled = d * (e.speed * self.since_layer as f32);
-            for p in &self.layer {
+            for p in self.layer.iter().take(room - pos.len()) {
                 pos.push(*p + travelled);
                 vel.push(d * e.speed);
             }
@@ -120,18 +133,25 @@ impl Nozzle {
 pub struct Nozzles(Vec<Nozzle>);
 
 impl Nozzles {
-    pub fn new(emitters: &[Emitter], spacing: f32) -> Self {
-        Self(emitters.iter().map(|e| Nozzle::new(*e, spacing)).collect())
+    /// The nozzles of a simulation holding at most `budget` particles.
+    pub fn new(emitters: &[Emitter], spacing: f32, budget: usize) -> Self {
+        Self(
+            emitters
+                .iter()
+                .map(|e| Nozzle::new(*e, spacing, budget))
+                .collect(),
+        )
     }
 
     pub fn is_empty(&self) -> bool {
         self.0.is_empty()
     }
 
-    pub fn spawn(&mut self, dt: f64, spacing: f32) -> (Vec<Vec3>, Vec<Vec3>) {
+    /// What every nozzle adds after `dt` simulated seconds, `room` particles at most in all.
+    pub fn spawn(&mut self, dt: f64, spacing: f32, room: usize) -> (Vec<Vec3>, Vec<Vec3>) {
         let (mut pos, mut vel) = (Vec::new(), Vec::new());
         for n in &mut self.0 {
-            let (p, v) = n.spawn(dt, spacing);
+            let (p, v) = n.spawn(dt, spacing, room - pos.len());
             pos.extend(p);
             vel.extend(v);
         }
@@ -156,12 +176,12 @@ mod tests {
     #[test]
     fn emits_at_its_rate_in_whole_layers_one_spacing_apart() {
         let spacing = 0.01;
-        let mut n = Nozzle::new(fountain(1000.0), spacing);
+        let mut n = Nozzle::new(fountain(1000.0), spacing, usize::MAX);
         let per_layer = n.layer.len();
         assert!(per_layer > 20, "{per_layer}");
         let mut total = 0;
         for _ in 0..120 {
-            let (p, v) = n.spawn(1.0 / 60.0, spacing);
+            let (p, v) = n.spawn(1.0 / 60.0, spacing, usize::MAX);
             assert_eq!(p.len() % per_layer, 0);
             assert!(v.iter().all(|v| (v.length() - 2.0).abs() < 1e-5));
             total += p.len();
@@ -173,11 +193,11 @@ mod tests {
     #[test]
     fn the_speed_limits_how_often_layers_come() {
         let spacing = 0.01;
-        let mut n = Nozzle::new(fountain(1e6), spacing);
+        let mut n = Nozzle::new(fountain(1e6), spacing, usize::MAX);
         let per_layer = n.layer.len();
         let mut total = 0;
         for _ in 0..60 {
-            total += n.spawn(1.0 / 60.0, spacing).0.len();
+            total += n.spawn(1.0 / 60.0, spacing, usize::MAX).0.len();
         }
         // 1 s at 2 m/s: 200 layers of one spacing each.
         let layers = total / per_layer;
@@ -186,8 +206,37 @@ mod tests {
 
     #[test]
     fn nonsense_time_steps_add_nothing() {
-        let mut n = Nozzle::new(fountain(1000.0), 0.01);
-        assert!(n.spawn(f64::NAN, 0.01).0.is_empty());
-        assert!(n.spawn(-1.0, 0.01).0.is_empty());
+        let mut n = Nozzle::new(fountain(1000.0), 0.01, usize::MAX);
+        assert!(n.spawn(f64::NAN, 0.01, usize::MAX).0.is_empty());
+        assert!(n.spawn(-1.0, 0.01, usize::MAX).0.is_empty());
+    }
+
+    #[test]
+    fn a_nozzle_wider_than_its_budget_builds_only_what_fits_and_spawns_only_into_room() {
+        // 5 m at 1 mm: a whole layer would be about 78 million points.
+        let wide = Emitter {
+            radius: Emitter::RADIUS.max as f32,
+            rate: Emitter::RATE.max as f32,
+            speed: Emitter::SPEED.max as f32,
+            ..fountain(0.0)
+        };
+        let spacing = 1e-3;
+        let n = Nozzle::new(wide, spacing, 12_000);
+        assert!(n.layer.len() <= MAX_LAYER, "{} points", n.layer.len());
+        assert!(n.layer.len() > MAX_LAYER / 2, "{} points", n.layer.len());
+        let small = Nozzle::new(wide, spacing, 300);
+        assert!(small.layer.len() <= 300 && small.layer.len() > 200);
+        let mut all = Nozzles::new(&[wide; MAX_EMITTERS], spacing, 12_000);
+        let mut added = 0;
+        for room in [5_000, 1, 0, 7_000] {
+            let (p, v) = all.spawn(1.0 / 60.0, spacing, room);
+            assert!(
+                p.len() <= room && v.len() == p.len(),
+                "{} into {room}",
+                p.len()
+            );
+            added += p.len();
+        }
+        assert!(added > 5_000, "{added}");
     }
 }

@@ -20,8 +20,12 @@ use glam::Vec3;
 pub struct Setup {
     pub state: InitialState,
     pub params: Params,
-    /// Room for particles the emitters add, at least the state's count.
+    /// Most particles the simulation holds: the emitters add up to it; at least the
+    /// state's count.
     pub capacity: usize,
+    /// Buffer room to allocate beyond `capacity`, so that later restarts up to it reuse
+    /// the buffers (the builder's drags); the emitters never fill it.
+    pub room: usize,
     pub obstacles: Vec<Obstacle>,
     pub wall: Option<MovingWall>,
     pub emitters: Vec<Emitter>,
@@ -32,6 +36,7 @@ impl Setup {
     pub fn new(state: InitialState, params: Params) -> Self {
         Self {
             capacity: state.len(),
+            room: 0,
             state,
             params,
             obstacles: Vec::new(),
@@ -43,14 +48,19 @@ impl Setup {
     fn check(&self) -> Result<(), SimError> {
         check_state(&self.state, &self.params)?;
         check_obstacles(&self.obstacles)?;
-        if self.capacity > MAX_PARTICLES {
+        if self.buffers() > MAX_PARTICLES {
             return Err(SimError::TooManyParticles {
-                requested: self.capacity,
+                requested: self.buffers(),
                 max: MAX_PARTICLES,
             });
         }
         check_wall(self.wall)?;
         check_emitters(&self.emitters)
+    }
+
+    /// Particles the buffers are sized for.
+    fn buffers(&self) -> usize {
+        self.capacity.max(self.room)
     }
 }
 
@@ -70,6 +80,9 @@ struct World {
     obstacles: Vec<Obstacle>,
     pointer: Option<Pointer>,
     nozzles: Nozzles,
+    /// Most particles the emitters fill up to: the setup's capacity, however large the
+    /// buffers the backend reused.
+    budget: usize,
     time: f64,
     last_plan: StepPlan,
 }
@@ -85,7 +98,8 @@ impl World {
             wall: setup.wall.map(|w| (w, setup.state.container)),
             obstacles: setup.obstacles.clone(),
             pointer: None,
-            nozzles: Nozzles::new(&setup.emitters, spacing),
+            nozzles: Nozzles::new(&setup.emitters, spacing, setup.capacity),
+            budget: setup.capacity,
             time: 0.0,
             last_plan: StepPlan::default(),
         }
@@ -96,14 +110,14 @@ impl Simulation {
     /// On the GPU solver.
     pub fn gpu(ctx: &GpuContext, setup: &Setup) -> Result<Self, SimError> {
         setup.check()?;
-        let backend = super::gpu::GpuBackend::new(ctx, &setup.state, setup.capacity)?;
+        let backend = super::gpu::GpuBackend::new(ctx, &setup.state, setup.buffers())?;
         Ok(Self::start(Box::new(backend), setup))
     }
 
     /// On the CPU twin.
     pub fn cpu(setup: &Setup) -> Result<Self, SimError> {
         setup.check()?;
-        let backend = super::cpu::CpuBackend::new(&setup.state, setup.capacity);
+        let backend = super::cpu::CpuBackend::new(&setup.state, setup.buffers());
         Ok(Self::start(Box::new(backend), setup))
     }
 
@@ -120,7 +134,7 @@ impl Simulation {
     /// particles fit; refused (nothing changed) if `setup` is unusable.
     pub fn restart(&mut self, setup: &Setup) -> Result<(), SimError> {
         setup.check()?;
-        self.backend.load(&setup.state, setup.capacity)?;
+        self.backend.load(&setup.state, setup.buffers())?;
         self.backend.configure(&setup.params);
         self.backend.set_obstacles(&setup.obstacles);
         self.world = World::new(setup);
@@ -227,7 +241,7 @@ impl Simulation {
 
     /// Adds particles (finite ones, up to the capacity); returns how many were added.
     pub fn emit(&mut self, positions: &[Vec3], velocities: &[Vec3]) -> usize {
-        let room = (self.backend.capacity() - self.backend.particle_count()) as usize;
+        let room = self.room();
         let (p, v): (Vec<Vec3>, Vec<Vec3>) = positions
             .iter()
             .zip(velocities)
@@ -241,6 +255,12 @@ impl Simulation {
         p.len()
     }
 
+    /// Particles the emitters may still add: up to the setup's capacity, within the buffers.
+    fn room(&self) -> usize {
+        let most = (self.backend.capacity() as usize).min(self.world.budget);
+        most.saturating_sub(self.backend.particle_count() as usize)
+    }
+
     /// Advances one frame of `frame_seconds` wall time, split into substeps by the CFL plan;
     /// then the wall moves and the emitters add what they owe for the time simulated.
     pub fn step(&mut self, frame_seconds: f32) -> StepPlan {
@@ -252,7 +272,11 @@ impl Simulation {
         self.world.last_plan = plan;
         if !self.world.nozzles.is_empty() {
             let simulated = f64::from(plan.dt) * f64::from(plan.substeps);
-            let (p, v) = self.world.nozzles.spawn(simulated, self.world.spacing);
+            let room = self.room();
+            let (p, v) = self
+                .world
+                .nozzles
+                .spawn(simulated, self.world.spacing, room);
             self.emit(&p, &v);
         }
         plan

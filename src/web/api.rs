@@ -399,12 +399,12 @@ impl Tidepool {
         crate::scene::share::encode(&self.app().scene())
     }
 
-    /// Loads a scene from a share string (or a whole share URL). Anything unreadable or out
-    /// of range is replaced or clamped; returns the list of what was changed, in words.
+    /// Loads a scene from a share string or a URL with one in its `s` parameter (a URL
+    /// without one is refused). Anything unreadable or out of range is replaced or clamped;
+    /// returns the list of what was changed, in words.
     #[wasm_bindgen(js_name = loadShare)]
     pub fn load_share(&self, text: &str) -> Result<JsValue, JsValue> {
-        let decoded = crate::scene::share::decode(text);
-        let changes = self.app_mut().load(decoded).map_err(error)?;
+        let changes = self.app_mut().load_link(text).map_err(error)?;
         Ok(to_js(&changes))
     }
 
