@@ -1,0 +1,221 @@
+//! Links and scene files fuzzed at scale: random text, mutated links, hostile payloads and
+//! mangled files are decoded, checked within limits, and built as the app builds them on a
+//! software adapter, within its particle cap. A few thousand cases run by default; a million
+//! with `cargo test --release --locked --test fuzz -- --ignored --nocapture`.
+
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+use rayon::prelude::*;
+use std::time::{Duration, Instant};
+use tidepool::app::settings::Settings;
+use tidepool::app::startup::{scene_budget, Device};
+use tidepool::scene::share::{decode, encode, fallback, from_json, within_limits, Decoded};
+use tidepool::scene::{preset, PRESETS, SCENE_VERSION};
+use tidepool::sim::emitter::Emitter;
+use tidepool::sim::Simulation;
+
+fn software() -> Device {
+    Device {
+        adapter: "SwiftShader".into(),
+        software: true,
+        phone: false,
+        max_particles: 684_000,
+    }
+}
+
+/// A number a hostile file might hold: range ends, zero, huge, tiny, negative, not a number.
+fn hostile_number(rng: &mut StdRng) -> String {
+    const FIXED: [&str; 14] = [
+        "0",
+        "-1",
+        "1e30",
+        "-1e30",
+        "1e999",
+        "1e-30",
+        "0.005",
+        "0.001",
+        "5",
+        "1000000000",
+        "\"NaN\"",
+        "null",
+        "[]",
+        "{}",
+    ];
+    if rng.random_bool(0.5) {
+        FIXED[rng.random_range(0..FIXED.len())].into()
+    } else {
+        format!("{:e}", f64::from_bits(rng.random()))
+    }
+}
+
+/// A scene's JSON with some of its numbers swapped for hostile ones.
+fn hostile_json(rng: &mut StdRng) -> String {
+    let mut scene = preset(PRESETS[rng.random_range(0..PRESETS.len())]).unwrap();
+    // Nozzles as wide and fine as a link may ask for: a layer of millions of points.
+    if rng.random_bool(0.3) {
+        let n = rng.random_range(1..=8);
+        scene.emitters = vec![
+            Emitter {
+                position: [0.5, 0.5, 0.2],
+                direction: [0.0, -1.0, 0.0],
+                rate: 1e6,
+                speed: 50.0,
+                radius: 5.0,
+            };
+            n
+        ];
+        scene.spacing = 0.001;
+        scene.params.smoothing_radius = 0.002;
+    }
+    let mut text = serde_json::to_string(&scene).unwrap();
+    let numbers = number_spans(&text);
+    let swaps = if numbers.is_empty() {
+        0
+    } else {
+        rng.random_range(1..6)
+    };
+    let mut chosen: Vec<(usize, usize)> = (0..swaps)
+        .map(|_| numbers[rng.random_range(0..numbers.len())])
+        .collect();
+    // From the last, so the spans before stay where they were.
+    chosen.sort_unstable();
+    chosen.dedup();
+    for (a, b) in chosen.into_iter().rev() {
+        let n = hostile_number(rng);
+        text.replace_range(a..b, &n);
+    }
+    if rng.random_bool(0.2) {
+        let keys: String = (0..rng.random_range(1..3000))
+            .map(|k| format!(",\"k{k}\":1"))
+            .collect();
+        text.insert_str(text.len() - 1, &keys);
+    }
+    text
+}
+
+/// Where the numbers of a JSON text are.
+fn number_spans(text: &str) -> Vec<(usize, usize)> {
+    let bytes = text.as_bytes();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < bytes.len() {
+        let numeric = |b: u8| b.is_ascii_digit() || b"-+.eE".contains(&b);
+        if numeric(bytes[i]) && (i == 0 || b":,[".contains(&bytes[i - 1])) {
+            let start = i;
+            while i < bytes.len() && numeric(bytes[i]) {
+                i += 1;
+            }
+            out.push((start, i));
+        } else {
+            i += 1;
+        }
+    }
+    out
+}
+
+fn raw_link(json: &str) -> String {
+    use base64::Engine;
+    let packed = miniz_oxide::deflate::compress_to_vec(json.as_bytes(), 1);
+    format!(
+        "{SCENE_VERSION}.{}",
+        base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(packed)
+    )
+}
+
+/// `text` with a few characters changed and maybe cut short.
+fn mutate(text: &str, rng: &mut StdRng, alphabet: &[u8]) -> String {
+    let mut bytes = text.as_bytes().to_vec();
+    for _ in 0..rng.random_range(0..4) {
+        if !bytes.is_empty() {
+            let i = rng.random_range(0..bytes.len());
+            bytes[i] = alphabet[rng.random_range(0..alphabet.len())];
+        }
+    }
+    if rng.random_bool(0.3) {
+        bytes.truncate(rng.random_range(0..=bytes.len()));
+    }
+    String::from_utf8_lossy(&bytes).into_owned()
+}
+
+/// Case `i`, decoded: one of random text, a mutated link, a hostile payload, a mangled file
+/// or a hostile file.
+fn case(i: u64) -> Decoded {
+    let mut rng = StdRng::seed_from_u64(i);
+    match i % 5 {
+        0 => {
+            let len = rng.random_range(0..200);
+            let text: String = (0..len)
+                .map(|_| char::from_u32(rng.random_range(0..0x3000)).unwrap_or('?'))
+                .collect();
+            decode(&text)
+        }
+        1 => {
+            let link = encode(&preset(PRESETS[rng.random_range(0..PRESETS.len())]).unwrap());
+            decode(&mutate(&link, &mut rng, b"ABCxyz019-_.=+/%&#"))
+        }
+        2 => decode(&raw_link(&hostile_json(&mut rng))),
+        3 => {
+            let file = preset(PRESETS[rng.random_range(0..PRESETS.len())])
+                .unwrap()
+                .to_json();
+            from_json(&mutate(&file, &mut rng, b"{}[]\":,-0123456789.eE tfn"))
+        }
+        _ => from_json(&hostile_json(&mut rng)),
+    }
+}
+
+/// Builds a decoded case as the app does on `device`; returns how long the build took.
+fn build(d: Decoded, device: &Device, i: u64) -> Duration {
+    assert!(within_limits(&d.scene), "case {i}: {:?}", d.scene);
+    let t = Instant::now();
+    let cap = device.budget_cap() as usize;
+    let (n, _) = scene_budget(d.scene.particles, device.default_particles(), device);
+    let spacing = d.scene.spacing;
+    let setup = Settings::from_scene(d.scene, n, 1.0).scene(spacing).setup();
+    // A scene that cannot be built is refused in words and the app shows the dam break.
+    let setup = setup.unwrap_or_else(|_| {
+        let dam = fallback();
+        let spacing = dam.spacing;
+        Settings::from_scene(dam, n, 1.0)
+            .scene(spacing)
+            .setup()
+            .unwrap()
+    });
+    assert!(
+        setup.capacity <= cap && setup.state.len() <= cap,
+        "case {i}: {} particles, room for {}, cap {cap}",
+        setup.state.len(),
+        setup.capacity
+    );
+    Simulation::cpu(&setup).unwrap_or_else(|e| panic!("case {i}: {e}"));
+    t.elapsed()
+}
+
+/// Cases `0..n` in parallel: the slowest build.
+fn run(n: u64) -> Duration {
+    let device = software();
+    (0..n)
+        .into_par_iter()
+        .map(|i| build(case(i), &device, i))
+        .max()
+        .unwrap_or_default()
+}
+
+#[test]
+fn a_few_thousand_fuzzed_links_and_files_build_within_the_cap() {
+    run(5_000);
+}
+
+#[test]
+#[ignore = "a million cases: minutes in release; run with --ignored"]
+fn a_million_fuzzed_links_and_files_build_within_the_cap() {
+    let cases = 1_000_000;
+    let t = Instant::now();
+    let slowest = run(cases);
+    println!(
+        "{cases} cases in {:.1} s on {} threads, no panics; slowest build {:.1} ms",
+        t.elapsed().as_secs_f64(),
+        rayon::current_num_threads(),
+        slowest.as_secs_f64() * 1000.0
+    );
+}
