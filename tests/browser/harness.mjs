@@ -37,7 +37,8 @@ export async function serve(dir = DIST, base = BASE) {
     throw new Error(`${dir}/index.html is missing: build the app first (trunk build --release --offline)`);
   }
   const policy = contentSecurityPolicy(dir);
-  const server = http.createServer((req, res) => {
+  // Room for a 20 KB link in the URL (Node's default stops request heads at 16 KiB).
+  const server = http.createServer({ maxHeaderSize: 64 * 1024 }, (req, res) => {
     const url = new URL(req.url, 'http://localhost');
     if (!url.pathname.startsWith(base)) {
       res.writeHead(404).end('not found');
