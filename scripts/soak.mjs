@@ -88,13 +88,21 @@ const choose = () => {
   return 'touch';
 };
 
-const sample = () => page.evaluate(async () => {
-  const s = window.tidepool.stats();
-  const p = await window.tidepool.readParticles();
-  let bad = 0;
-  for (const a of [p.positions, p.velocities]) for (const x of a) if (!Number.isFinite(x)) bad++;
-  return { fps: s.fps, particles: s.particles, bad, recovered: p.recovered, heap: performance.memory ? performance.memory.usedJSHeapSize : NaN };
-});
+// The heap is measured after a full collection, through the DevTools protocol, so that
+// garbage not yet collected does not read as growth.
+const cdp = await context.newCDPSession(page);
+const sample = async () => {
+  const s = await page.evaluate(async () => {
+    const stats = window.tidepool.stats();
+    const p = await window.tidepool.readParticles();
+    let bad = 0;
+    for (const a of [p.positions, p.velocities]) for (const x of a) if (!Number.isFinite(x)) bad++;
+    return { fps: stats.fps, particles: stats.particles, bad, recovered: p.recovered };
+  });
+  await cdp.send('HeapProfiler.collectGarbage');
+  const { usedSize } = await cdp.send('Runtime.getHeapUsage');
+  return { ...s, heap: usedSize };
+};
 
 console.log(`soak: ${minutes} min on ${await page.evaluate(() => window.tidepool.stats().adapter)}, seed ${arg('seed', 1)}`);
 console.log('| minute | actions | fps | particles | non-finite | recovered | JS heap MB | errors |');

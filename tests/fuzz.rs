@@ -158,10 +158,22 @@ fn case(i: u64) -> Decoded {
             let file = preset(PRESETS[rng.random_range(0..PRESETS.len())])
                 .unwrap()
                 .to_json();
-            from_json(&mutate(&file, &mut rng, b"{}[]\":,-0123456789.eE tfn"))
+            file_case(&mutate(&file, &mut rng, b"{}[]\":,-0123456789.eE tfn"))
         }
-        _ => from_json(&hostile_json(&mut rng)),
+        _ => file_case(&hostile_json(&mut rng)),
     }
+}
+
+/// A file as the importer reads it: one it refuses leaves the running scene in place, which
+/// the default scene stands for here.
+fn file_case(text: &str) -> Decoded {
+    from_json(text).unwrap_or_else(|why| {
+        assert!(!why.is_empty(), "a refusal says why");
+        Decoded {
+            scene: fallback(),
+            changes: vec![why],
+        }
+    })
 }
 
 /// Builds a decoded case as the app does on `device`; returns how long the build took.

@@ -706,7 +706,7 @@ fn a_link_or_file_at_or_past_any_range_end_starts_within_the_cap() {
         let text = json.to_string();
         let what = format!("{name} = {raw}");
         for d in [
-            tidepool::scene::share::from_json(&text),
+            tidepool::scene::share::from_json(&text).unwrap(),
             decode(&raw_link(&text)),
         ] {
             assert_eq!(starts_within_the_cap(d, &device, &what), None, "{what}");
@@ -776,7 +776,10 @@ fn thousands_of_unknown_keys_make_a_notice_of_a_few_short_lines() {
         "{}",
         link.len()
     );
-    for d in [decode(&link), tidepool::scene::share::from_json(&text)] {
+    for d in [
+        decode(&link),
+        tidepool::scene::share::from_json(&text).unwrap(),
+    ] {
         assert!(d.changes.len() <= MAX_NOTICES, "{:?}", d.changes);
         assert!(d
             .changes
@@ -787,7 +790,7 @@ fn thousands_of_unknown_keys_make_a_notice_of_a_few_short_lines() {
         assert!(all.contains("more"), "{all}");
         assert!(within_limits(&d.scene));
     }
-    let d = tidepool::scene::share::from_json(&json!({"a": 1, "b": 2}).to_string());
+    let d = tidepool::scene::share::from_json(&json!({"a": 1, "b": 2}).to_string()).unwrap();
     assert_eq!(
         d.changes,
         ["Ignored \"a\" and \"b\": this version does not know them."]
