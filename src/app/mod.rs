@@ -6,6 +6,7 @@
 pub mod benchmark;
 pub mod budget;
 mod error;
+mod fallback;
 pub mod input;
 pub mod settings;
 pub mod startup;
@@ -14,7 +15,7 @@ mod stats;
 pub use error::AppError;
 pub use stats::Stats;
 
-use crate::gpu::GpuContext;
+use crate::gpu::{scope, GpuContext};
 use crate::render::camera::{from_ndc, to_ndc, OrbitCamera};
 use crate::render::{Frame, Renderer};
 use crate::scene::edit::{drag_change, Builder, Handle, Item, List, NewItem};
@@ -24,6 +25,7 @@ use crate::settings::{Effect, Value};
 use crate::sim::{Aabb, PendingPick, Pointer, Simulation};
 use benchmark::Bench;
 use budget::SubstepBudget;
+use fallback::{Allocation, Pending};
 use glam::{Vec2, Vec3};
 use input::{Action, Gestures, PointerInput, Press};
 use settings::{Limits, Settings, Tool, MIN_PARTICLES};
@@ -63,6 +65,19 @@ pub struct App {
     /// The scene builder, while the user edits.
     builder: Option<Builder>,
     bench: Bench,
+    /// Allocations the GPU has not yet said it accepted; until it has, nothing steps or
+    /// draws, so a refused one is never used.
+    pending: Vec<Pending>,
+    /// The drawing-buffer size and style of the last watched draw: a draw that differs may
+    /// allocate, and is watched.
+    drawn: Option<((u32, u32), crate::render::Style)>,
+    /// Render targets' bytes per drawing-buffer pixel, and the most they may take.
+    target_bytes: u64,
+    render_budget: u64,
+    /// Notices the page has been handed ([`Self::take_new_notices`]).
+    delivered: usize,
+    /// The GPU refused even the smallest simulation: nothing steps or draws.
+    halted: bool,
 }
 
 /// One request of the scene builder.
@@ -133,7 +148,12 @@ impl App {
         let mut camera_spec = start.scene.camera;
         let spacing = start.scene.spacing;
         let mut settings = Settings::from_scene(start.scene, start.particles, render_scale);
-        let sim = match Self::build(&ctx, &settings, spacing) {
+        let (built, check) = scope::checked(&ctx.device, || Self::build(&ctx, &settings, spacing));
+        let mut pending = vec![Pending {
+            what: Allocation::Simulation(settings.particles),
+            check,
+        }];
+        let sim = match built {
             Ok(sim) => sim,
             Err(e) => {
                 notices.push(format!(
@@ -141,7 +161,14 @@ impl App {
                 ));
                 settings = Settings::from_scene(share::fallback(), start.particles, render_scale);
                 camera_spec = None;
-                Self::build(&ctx, &settings, share::fallback().spacing)?
+                let (built, check) = scope::checked(&ctx.device, || {
+                    Self::build(&ctx, &settings, share::fallback().spacing)
+                });
+                pending.push(Pending {
+                    what: Allocation::Simulation(settings.particles),
+                    check,
+                });
+                built?
             }
         };
         settings.params = sim.params().clone();
@@ -167,6 +194,8 @@ impl App {
             |c| camera_from(c, sim.container(), aspect),
         );
         let notices = summarise(notices);
+        let target_bytes = crate::render::target_bytes_per_pixel(format);
+        let render_budget = fallback::render_budget(&ctx.device.limits());
         let mut app = Self {
             ctx,
             sim,
@@ -192,8 +221,15 @@ impl App {
             device,
             builder: None,
             bench: Bench::Idle,
+            pending,
+            drawn: None,
+            target_bytes,
+            render_budget,
+            delivered: 0,
+            halted: false,
         };
         app.sim.set_profiling(true);
+        app.settle();
         Ok(app)
     }
 
@@ -242,10 +278,22 @@ impl App {
             1.0
         } * self.settings.render_scale;
         let max = self.ctx.device.limits().max_texture_dimension_2d;
-        let size = (
+        let asked = (
             ((css.x * ratio).round() as u32).clamp(1, max),
             ((css.y * ratio).round() as u32).clamp(1, max),
         );
+        let size = fallback::within_budget(asked, self.target_bytes, self.render_budget);
+        if size != asked && size != self.drawing {
+            self.notify(format!(
+                "The canvas needs {}×{} pixels, more than this GPU's {} MiB for drawing holds; \
+                 drawing {}×{} and stretching it.",
+                asked.0,
+                asked.1,
+                self.render_budget >> 20,
+                size.0,
+                size.1
+            ));
+        }
         let reshaped = css != self.viewport;
         self.viewport = css;
         if reshaped && self.auto_framed {
@@ -265,6 +313,9 @@ impl App {
     /// the substep budget.
     pub fn frame(&mut self, now: f64) {
         let elapsed = self.clock.tick(now);
+        if !self.settle() {
+            return;
+        }
         self.poll_pick();
         self.aim_tool();
         if let Some(t) = self.sim.timings() {
@@ -285,6 +336,125 @@ impl App {
 
     /// Draws the current state into `target`, the drawing buffer's size, and submits it.
     pub fn draw(&mut self, target: &wgpu::TextureView) {
+        if !self.settle() {
+            return;
+        }
+        let now = (self.drawing, self.settings.style);
+        if self.drawn == Some(now) {
+            self.encode_draw(target);
+            return;
+        }
+        let ((), check) = scope::checked(&self.ctx.device.clone(), || self.encode_draw(target));
+        self.drawn = Some(now);
+        self.pending.push(Pending {
+            what: Allocation::Render(self.drawing),
+            check,
+        });
+        self.settle();
+    }
+
+    /// Whether every allocation so far was accepted; each the GPU refused is replaced by a
+    /// smaller one, with a notice.
+    fn settle(&mut self) -> bool {
+        loop {
+            let mut refused = Vec::new();
+            self.pending.retain_mut(|p| match p.check.poll() {
+                None => true,
+                Some(Ok(())) => false,
+                Some(Err(e)) => {
+                    refused.push((p.what, e));
+                    false
+                }
+            });
+            if refused.is_empty() {
+                return self.pending.is_empty() && !self.halted;
+            }
+            // A fallback is watched too; natively its answer is already there.
+            for (what, e) in refused {
+                self.fall_back(what, &e);
+            }
+        }
+    }
+
+    fn fall_back(&mut self, what: Allocation, error: &str) {
+        match what {
+            Allocation::Simulation(particles) => {
+                let Some(fewer) = fallback::fewer_particles(particles) else {
+                    self.notify(format!(
+                        "The GPU could not hold even {particles} particles ({error}); \
+                         the simulation stopped."
+                    ));
+                    self.halted = true;
+                    return;
+                };
+                self.notify(format!(
+                    "The GPU could not hold {particles} particles ({error}); running {fewer}."
+                ));
+                self.settings.particles = fewer;
+                let spacing = self.sim.spacing();
+                let (built, check) = scope::checked(&self.ctx.device, || {
+                    Self::build(&self.ctx, &self.settings, spacing)
+                });
+                match built {
+                    Ok(mut sim) => {
+                        sim.set_profiling(true);
+                        self.sim = sim;
+                        self.settings.params = self.sim.params().clone();
+                        self.limits.spacing = self.sim.spacing();
+                        self.pending.push(Pending {
+                            what: Allocation::Simulation(fewer),
+                            check,
+                        });
+                    }
+                    Err(e) => {
+                        self.notify(format!("The simulation stopped: {e}."));
+                        self.halted = true;
+                    }
+                }
+            }
+            Allocation::Render(size) => {
+                let min = settings::render_scale_range().min as f32;
+                let scale = self.settings.render_scale;
+                if let Some(smaller) = fallback::smaller_scale(scale, min) {
+                    self.notify(format!(
+                        "The GPU could not draw at {}×{} ({error}); the render scale is now {smaller}.",
+                        size.0, size.1
+                    ));
+                    self.settings.render_scale = smaller;
+                } else if self.settings.style.mode != crate::render::method::RenderMode::default() {
+                    let fallback = crate::render::method::RenderMode::default();
+                    self.notify(format!(
+                        "The GPU could not draw the water as {} ({error}); showing {}.",
+                        self.settings.style.mode.name(),
+                        fallback.name()
+                    ));
+                    self.settings.style.mode = fallback;
+                } else {
+                    self.notify(format!("The GPU could not draw at all ({error})."));
+                    self.halted = true;
+                }
+                self.drawn = None;
+            }
+        }
+    }
+
+    /// Adds a notice for the user; the page shows it ([`Self::take_new_notices`]).
+    fn notify(&mut self, notice: String) {
+        self.notices.push(notice);
+    }
+
+    /// Notices added since the last call, for the page to show as they happen.
+    pub fn take_new_notices(&mut self) -> Vec<String> {
+        let fresh = self
+            .notices
+            .get(self.delivered..)
+            .unwrap_or_default()
+            .to_vec();
+        self.delivered = self.notices.len();
+        fresh
+    }
+
+    fn encode_draw(&mut self, target: &wgpu::TextureView) {
         let Some(particles) = self.sim.gpu_buffers() else {
             return;
         };
@@ -416,7 +586,13 @@ impl App {
     fn rebuild(&mut self, spacing: f32, room: usize) -> Result<(), AppError> {
         let mut setup = self.settings.scene(spacing).setup()?;
         setup.room = room;
-        self.sim.restart(&setup)?;
+        let (restarted, check) = scope::checked(&self.ctx.device, || self.sim.restart(&setup));
+        self.pending.push(Pending {
+            what: Allocation::Simulation(self.settings.particles),
+            check,
+        });
+        restarted?;
+        self.settle();
         self.settings.params = self.sim.params().clone();
         self.limits.spacing = self.sim.spacing();
         self.tool = None;
@@ -723,6 +899,8 @@ impl App {
             volume: self.renderer.method().and_then(|m| m.volume_samples()),
             timestamps: self.sim.has_timestamps(),
             adapter: self.device.adapter.clone(),
+            gpu_buffers: crate::gpu::track::live().buffers,
+            gpu_textures: crate::gpu::track::live().textures,
             first_frame_ms: self.clock.first(),
         }
     }

@@ -347,6 +347,11 @@ impl Settings {
     }
 }
 
+/// The render scale's valid range.
+pub fn render_scale_range() -> Range {
+    RENDER_SCALE.valid().unwrap_or(Range::new(1.0, 1.0))
+}
+
 /// The render scale a device starts with: its full resolution up to
 /// [`DEFAULT_MAX_PIXEL_RATIO`] device pixels per CSS pixel.
 pub fn default_render_scale(device_pixel_ratio: f64) -> f32 {
@@ -355,7 +360,7 @@ pub fn default_render_scale(device_pixel_ratio: f64) -> f32 {
     } else {
         1.0
     };
-    let range = RENDER_SCALE.valid().unwrap_or(Range::new(1.0, 1.0));
+    let range = render_scale_range();
     (DEFAULT_MAX_PIXEL_RATIO / dpr).clamp(range.min, range.max) as f32
 }
 

@@ -85,6 +85,9 @@ pub struct Stats {
     /// Whether this adapter can time passes at all.
     pub timestamps: bool,
     pub adapter: String,
+    /// GPU buffers and textures alive in this page (or process): flat while nothing leaks.
+    pub gpu_buffers: usize,
+    pub gpu_textures: usize,
     /// When the first frame ran, ms after the page started loading.
     pub first_frame_ms: Option<f64>,
 }

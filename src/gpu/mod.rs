@@ -5,12 +5,15 @@
 mod cache;
 pub mod layout;
 mod readback;
+pub mod scope;
 pub mod shader;
 mod timer;
+pub mod track;
 mod util;
 
 pub use readback::{read_buffer, read_texture, Readback};
 pub use timer::{GpuTimer, PassTimings};
+pub use track::{Buffer, Texture};
 pub use util::{
     bind_buffers, bind_group, buffers, compute_pipeline, dispatch, groups, storage, texture,
     uniform,
@@ -90,22 +93,30 @@ pub fn shortfall(offered: &wgpu::Limits) -> Vec<Shortfall> {
 impl GpuContext {
     /// Creates the device on a chosen adapter.
     pub async fn from_adapter(adapter: wgpu::Adapter) -> Result<Self, GpuError> {
+        let offered = adapter.limits();
+        let short = shortfall(&offered);
+        if !short.is_empty() {
+            return Err(GpuError::Limits(short));
+        }
+        Self::with_limits(adapter, required_limits(&offered)).await
+    }
+
+    /// Creates the device with exactly `limits`: what a smaller GPU than this one offers.
+    pub async fn with_limits(
+        adapter: wgpu::Adapter,
+        limits: wgpu::Limits,
+    ) -> Result<Self, GpuError> {
         let timestamps = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
         let features = if timestamps {
             wgpu::Features::TIMESTAMP_QUERY
         } else {
             wgpu::Features::empty()
         };
-        let offered = adapter.limits();
-        let short = shortfall(&offered);
-        if !short.is_empty() {
-            return Err(GpuError::Limits(short));
-        }
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("tidepool"),
                 required_features: features,
-                required_limits: required_limits(&offered),
+                required_limits: limits,
                 experimental_features: wgpu::ExperimentalFeatures::disabled(),
                 memory_hints: wgpu::MemoryHints::Performance,
                 trace: wgpu::Trace::Off,

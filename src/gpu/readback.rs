@@ -7,7 +7,7 @@ type MapSender = futures_channel::oneshot::Sender<Result<(), wgpu::BufferAsyncEr
 /// A copy of a buffer on its way back to the CPU. It never blocks: a frame loop checks
 /// [`Self::try_take`] each frame, and tests or the CLI [`Self::wait`] for it.
 pub struct Readback<T> {
-    staging: Option<wgpu::Buffer>,
+    staging: Option<crate::gpu::Buffer>,
     /// Held from [`Self::encode`] until [`Self::map`] hands it to the mapping callback.
     tx: Option<MapSender>,
     rx: futures_channel::oneshot::Receiver<Result<(), wgpu::BufferAsyncError>>,
@@ -37,12 +37,15 @@ impl<T: Pod> Readback<T> {
     ) -> Self {
         let bytes = (len * std::mem::size_of::<T>()) as u64;
         let staging = (bytes > 0).then(|| {
-            let staging = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("readback"),
-                size: bytes,
-                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            });
+            let staging = crate::gpu::Buffer::new(
+                device,
+                &wgpu::BufferDescriptor {
+                    label: Some("readback"),
+                    size: bytes,
+                    usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                },
+            );
             encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, bytes);
             staging
         });
@@ -87,11 +90,11 @@ impl<T: Pod> Readback<T> {
         let _ = _device.poll(wgpu::PollType::wait_indefinitely());
         let Self { staging, rx, .. } = self;
         rx.await.unwrap_or(Err(wgpu::BufferAsyncError))?;
-        mapped_data(staging.as_ref())
+        mapped_data(staging.as_deref())
     }
 
     fn data(&self) -> Result<Vec<T>, wgpu::BufferAsyncError> {
-        mapped_data(self.staging.as_ref())
+        mapped_data(self.staging.as_deref())
     }
 }
 

@@ -30,8 +30,8 @@ const FAILED: u8 = 3;
 pub struct GpuTimer {
     names: Vec<&'static str>,
     queries: wgpu::QuerySet,
-    resolve: wgpu::Buffer,
-    readback: wgpu::Buffer,
+    resolve: crate::gpu::Buffer,
+    readback: crate::gpu::Buffer,
     capacity: u32,
     period_ns: f64,
     state: Arc<AtomicU8>,
@@ -40,6 +40,12 @@ pub struct GpuTimer {
     latest: Option<PassTimings>,
     /// Readbacks completed so far.
     readbacks: u64,
+}
+
+impl Drop for GpuTimer {
+    fn drop(&mut self) {
+        self.queries.destroy();
+    }
 }
 
 impl GpuTimer {
@@ -59,18 +65,24 @@ impl GpuTimer {
                 ty: wgpu::QueryType::Timestamp,
                 count: capacity,
             }),
-            resolve: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("timestamp resolve"),
-                size: bytes,
-                usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-                mapped_at_creation: false,
-            }),
-            readback: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("timestamp readback"),
-                size: bytes,
-                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            }),
+            resolve: crate::gpu::Buffer::new(
+                device,
+                &wgpu::BufferDescriptor {
+                    label: Some("timestamp resolve"),
+                    size: bytes,
+                    usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+                    mapped_at_creation: false,
+                },
+            ),
+            readback: crate::gpu::Buffer::new(
+                device,
+                &wgpu::BufferDescriptor {
+                    label: Some("timestamp readback"),
+                    size: bytes,
+                    usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                },
+            ),
             capacity,
             period_ns: f64::from(queue.get_timestamp_period()),
             state: Arc::new(AtomicU8::new(IDLE)),

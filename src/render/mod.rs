@@ -29,6 +29,23 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 pub use settings::Style;
 
+fn pixel_bytes(format: wgpu::TextureFormat) -> u64 {
+    u64::from(format.block_copy_size(None).unwrap_or(16))
+}
+
+/// Bytes of render targets per drawing-buffer pixel at most: the canvas's own, the scene
+/// pass's and the largest method's (the screen-space surface, thickness at full resolution).
+pub fn target_bytes_per_pixel(canvas: wgpu::TextureFormat) -> u64 {
+    use fluid::targets;
+    pixel_bytes(canvas)
+        + pixel_bytes(scene_pass::SCENE_FORMAT)
+        + pixel_bytes(DEPTH_FORMAT)
+        + 3 * pixel_bytes(targets::DEPTH)
+        + pixel_bytes(targets::NORMALS)
+        + 2 * pixel_bytes(targets::THICKNESS)
+        + pixel_bytes(DEPTH_FORMAT)
+}
+
 /// What one frame draws.
 pub struct Frame<'a> {
     pub camera: &'a OrbitCamera,

@@ -39,7 +39,7 @@ impl Pipelines {
 
 pub struct ParticleView {
     pipelines: Arc<Pipelines>,
-    view: wgpu::Buffer,
+    view: crate::gpu::Buffer,
     /// Over the scene colour target, re-made when a resize replaces it.
     composite: Cached<wgpu::TextureView, wgpu::BindGroup>,
     /// Over each of the solver's two buffer sets, re-made when it allocates new ones.

@@ -92,7 +92,7 @@ impl RenderMethod for RayMarch {
 
     fn intermediates(&self) -> Vec<(&'static str, &wgpu::Texture)> {
         self.surface.volume().map_or_else(Vec::new, |v| {
-            vec![("volume", &v.texture), ("occupancy", &v.occupancy)]
+            vec![("volume", &*v.texture), ("occupancy", &*v.occupancy)]
         })
     }
 }

@@ -18,9 +18,9 @@ pub const SCENE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 /// The surroundings as drawn this frame, at the output's size.
 pub struct SceneTargets {
     pub size: (u32, u32),
-    pub colour: wgpu::Texture,
+    pub colour: crate::gpu::Texture,
     pub colour_view: wgpu::TextureView,
-    pub depth: wgpu::Texture,
+    pub depth: crate::gpu::Texture,
     pub depth_view: wgpu::TextureView,
 }
 
@@ -72,8 +72,8 @@ impl Pipelines {
 pub struct ScenePass {
     pipelines: Arc<Pipelines>,
     /// Never sRGB-encoded: the scene target is linear.
-    view: wgpu::Buffer,
-    obstacle_block: wgpu::Buffer,
+    view: crate::gpu::Buffer,
+    obstacle_block: crate::gpu::Buffer,
     /// What `obstacle_block` holds.
     drawn: Vec<Obstacle>,
     floor: wgpu::BindGroup,

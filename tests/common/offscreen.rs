@@ -9,7 +9,7 @@ pub fn target(
     ctx: &GpuContext,
     size: (u32, u32),
     format: wgpu::TextureFormat,
-) -> (wgpu::Texture, wgpu::TextureView) {
+) -> (tidepool::gpu::Texture, wgpu::TextureView) {
     let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
     tidepool::gpu::texture(&ctx.device, "offscreen", size, format, usage)
 }

@@ -107,11 +107,11 @@ pub struct FluidSurface {
 struct Bindings {
     /// View uniforms of the linear offscreen passes (never sRGB-encoded), with the splat
     /// radius.
-    linear_view: wgpu::Buffer,
+    linear_view: crate::gpu::Buffer,
     /// View uniforms of the shade pass, encoding for the output's format.
-    out_view: wgpu::Buffer,
-    fluid: wgpu::Buffer,
-    steps: [wgpu::Buffer; 2],
+    out_view: crate::gpu::Buffer,
+    fluid: crate::gpu::Buffer,
+    steps: [crate::gpu::Buffer; 2],
     sampler: wgpu::Sampler,
 }
 
@@ -363,7 +363,7 @@ impl RenderMethod for FluidSurface {
                 "fluid depth",
                 &t.raw.view,
                 zero,
-                Some(DepthOps::Clear(&t.splat_depth, false)),
+                Some(DepthOps::Clear(&t.splat_depth.view, false)),
             ),
             (0, true, true),
             (&p.depth, depth_group, 6, count),
@@ -415,10 +415,10 @@ impl RenderMethod for FluidSurface {
     fn intermediates(&self) -> Vec<(&'static str, &wgpu::Texture)> {
         self.targets.as_ref().map_or_else(Vec::new, |t| {
             vec![
-                ("fluid depth", &t.raw.texture),
-                ("smoothed depth", &t.smoothed.texture),
-                ("normals", &t.normals.texture),
-                ("thickness", &t.thickness.texture),
+                ("fluid depth", &*t.raw.texture),
+                ("smoothed depth", &*t.smoothed.texture),
+                ("normals", &*t.normals.texture),
+                ("thickness", &*t.thickness.texture),
             ]
         })
     }

@@ -1,12 +1,12 @@
 //! The screen-space passes' render targets, sized from the colour target and re-created
-//! (old ones dropped) only when that size or the thickness scale changes.
+//! (old ones destroyed) only when that size or the thickness scale changes.
 
 pub const DEPTH: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
 pub const THICKNESS: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
 pub const NORMALS: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
 pub struct Target {
-    pub texture: wgpu::Texture,
+    pub texture: crate::gpu::Texture,
     pub view: wgpu::TextureView,
 }
 
@@ -35,7 +35,7 @@ pub struct Targets {
     pub thickness: Target,
     pub thickness_temp: Target,
     /// Hardware depth for the splats: the nearest surface wins.
-    pub splat_depth: wgpu::TextureView,
+    pub splat_depth: Target,
 }
 
 /// The thickness target's size for a colour target of `size`.
@@ -56,7 +56,7 @@ impl Targets {
             normals: target(device, "fluid normals", size, NORMALS),
             thickness: target(device, "fluid thickness", thickness_size, THICKNESS),
             thickness_temp: target(device, "fluid thickness temp", thickness_size, THICKNESS),
-            splat_depth: target(device, "splat depth", size, super::super::DEPTH_FORMAT).view,
+            splat_depth: target(device, "splat depth", size, super::super::DEPTH_FORMAT),
         }
     }
 

@@ -102,9 +102,9 @@ struct Mesh {
     /// The volume's texture the groups read.
     volume: wgpu::TextureView,
     cells: u32,
-    offsets: wgpu::Buffer,
-    vertices: wgpu::Buffer,
-    draw_args: wgpu::Buffer,
+    _offsets: crate::gpu::Buffer,
+    vertices: crate::gpu::Buffer,
+    draw_args: crate::gpu::Buffer,
     scan: Scan,
     /// classify, emit, finish.
     compute: [wgpu::BindGroup; 3],
@@ -113,36 +113,28 @@ struct Mesh {
     draws: Option<(wgpu::TextureView, [wgpu::BindGroup; 3])>,
 }
 
-impl Drop for Mesh {
-    fn drop(&mut self) {
-        self.offsets.destroy();
-        self.vertices.destroy();
-        self.draw_args.destroy();
-    }
-}
-
 pub struct MarchingCubes {
     pipelines: Arc<Pipelines>,
     surface: VolumeSurface,
-    table: wgpu::Buffer,
+    table: crate::gpu::Buffer,
     mesh: Option<Mesh>,
-    thickness: Option<(wgpu::Texture, wgpu::TextureView)>,
+    thickness: Option<(crate::gpu::Texture, wgpu::TextureView)>,
 }
 
 impl MarchingCubes {
     pub fn new(ctx: &GpuContext, format: wgpu::TextureFormat) -> Self {
-        use wgpu::util::DeviceExt;
         let words = table::CaseTable::new().words();
         Self {
             pipelines: ctx.shared(format, |d| Pipelines::new(d, format)),
             surface: VolumeSurface::new(ctx),
-            table: ctx
-                .device
-                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            table: crate::gpu::Buffer::init(
+                &ctx.device,
+                &wgpu::util::BufferInitDescriptor {
                     label: Some("marching cubes table"),
                     contents: bytemuck::cast_slice(&words),
                     usage: wgpu::BufferUsages::STORAGE,
-                }),
+                },
+            ),
             mesh: None,
             thickness: None,
         }
@@ -170,14 +162,17 @@ impl MarchingCubes {
             "mc vertices",
             u64::from(max_triangles) * 3 * VERTEX_BYTES,
         );
-        let draw_args = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("mc draw arguments"),
-            size: 32,
-            usage: wgpu::BufferUsages::STORAGE
-                | wgpu::BufferUsages::INDIRECT
-                | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
+        let draw_args = crate::gpu::Buffer::new(
+            device,
+            &wgpu::BufferDescriptor {
+                label: Some("mc draw arguments"),
+                size: 32,
+                usage: wgpu::BufferUsages::STORAGE
+                    | wgpu::BufferUsages::INDIRECT
+                    | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            },
+        );
         let p = &self.pipelines;
         let resource = |b: u32| match b {
             10 => volume.uniforms.as_entire_binding(),
@@ -200,7 +195,7 @@ impl MarchingCubes {
         self.mesh = Some(Mesh {
             volume: volume.view.clone(),
             cells,
-            offsets,
+            _offsets: offsets,
             vertices,
             draw_args,
             scan,
@@ -217,9 +212,7 @@ impl RenderMethod for MarchingCubes {
             .as_ref()
             .is_some_and(|(t, _)| (t.width(), t.height()) == (size.0.max(1), size.1.max(1)));
         if !fits {
-            if let Some((old, _)) = self.thickness.take() {
-                old.destroy();
-            }
+            self.thickness = None;
             let usage =
                 wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
             self.thickness = Some(crate::gpu::texture(
@@ -340,7 +333,10 @@ impl RenderMethod for MarchingCubes {
     /// first instance, then the triangles the field asked for.
     fn buffers(&self) -> Vec<(&'static str, &wgpu::Buffer)> {
         self.mesh.as_ref().map_or_else(Vec::new, |m| {
-            vec![("vertices", &m.vertices), ("draw arguments", &m.draw_args)]
+            vec![
+                ("vertices", &*m.vertices),
+                ("draw arguments", &*m.draw_args),
+            ]
         })
     }
 
@@ -351,10 +347,10 @@ impl RenderMethod for MarchingCubes {
     fn intermediates(&self) -> Vec<(&'static str, &wgpu::Texture)> {
         let mut out = Vec::new();
         if let Some(v) = self.surface.volume() {
-            out.push(("volume", &v.texture));
+            out.push(("volume", &*v.texture));
         }
         if let Some((t, _)) = &self.thickness {
-            out.push(("thickness", t));
+            out.push(("thickness", &**t));
         }
         out
     }

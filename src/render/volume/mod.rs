@@ -80,11 +80,11 @@ struct Pipelines {
 pub struct DensityVolume {
     pipelines: Arc<Pipelines>,
     pub grid: VolumeGrid,
-    pub uniforms: wgpu::Buffer,
-    field: wgpu::Buffer,
-    pub texture: wgpu::Texture,
+    pub uniforms: crate::gpu::Buffer,
+    field: crate::gpu::Buffer,
+    pub texture: crate::gpu::Texture,
     pub view: wgpu::TextureView,
-    pub occupancy: wgpu::Texture,
+    pub occupancy: crate::gpu::Texture,
     pub occupancy_view: wgpu::TextureView,
     resolve_group: wgpu::BindGroup,
     occupancy_group: wgpu::BindGroup,
@@ -97,23 +97,26 @@ fn texture_3d(
     label: &str,
     size: glam::UVec3,
     format: wgpu::TextureFormat,
-) -> (wgpu::Texture, wgpu::TextureView) {
-    let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some(label),
-        size: wgpu::Extent3d {
-            width: size.x.max(1),
-            height: size.y.max(1),
-            depth_or_array_layers: size.z.max(1),
+) -> (crate::gpu::Texture, wgpu::TextureView) {
+    let texture = crate::gpu::Texture::new(
+        device,
+        &wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d {
+                width: size.x.max(1),
+                height: size.y.max(1),
+                depth_or_array_layers: size.z.max(1),
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D3,
+            format,
+            usage: wgpu::TextureUsages::STORAGE_BINDING
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
         },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D3,
-        format,
-        usage: wgpu::TextureUsages::STORAGE_BINDING
-            | wgpu::TextureUsages::TEXTURE_BINDING
-            | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
+    );
     let view = texture.create_view(&Default::default());
     (texture, view)
 }
@@ -247,22 +250,11 @@ impl DensityVolume {
     }
 }
 
-impl Drop for DensityVolume {
-    // wgpu's WebGPU backend frees a dropped buffer or texture only at garbage collection;
-    // a volume is re-made whenever its resolution changes.
-    fn drop(&mut self) {
-        self.field.destroy();
-        self.uniforms.destroy();
-        self.texture.destroy();
-        self.occupancy.destroy();
-    }
-}
-
 /// What the methods that draw from the volume share: their uniforms, the sampler and the
 /// volume, re-made when the tank, the kernel or the resolution changes its lattice.
 pub struct VolumeSurface {
-    pub view: wgpu::Buffer,
-    pub fluid: wgpu::Buffer,
+    pub view: crate::gpu::Buffer,
+    pub fluid: crate::gpu::Buffer,
     pub sampler: wgpu::Sampler,
     volume: Option<DensityVolume>,
 }

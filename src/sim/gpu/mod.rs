@@ -43,8 +43,8 @@ pub struct GpuBackend {
     /// Most particles one buffer binding holds on this device.
     max_particles: usize,
     particles: Particles,
-    uniforms: wgpu::Buffer,
-    obstacle_block: wgpu::Buffer,
+    uniforms: crate::gpu::Buffer,
+    obstacle_block: crate::gpu::Buffer,
     picker: GpuPicker,
     count: u32,
     /// Which ping-pong set holds the current state.
@@ -58,13 +58,13 @@ pub struct GpuBackend {
 /// The per-particle buffers, sized for a capacity, and the bind groups over them.
 struct Particles {
     capacity: u32,
-    pos: [wgpu::Buffer; 2],
-    vel: [wgpu::Buffer; 2],
+    pos: [crate::gpu::Buffer; 2],
+    vel: [crate::gpu::Buffer; 2],
     /// PBF's third position buffer, then its vorticity; only the bind groups use it.
-    _scratch: wgpu::Buffer,
-    _list: wgpu::Buffer,
-    density: wgpu::Buffer,
-    recovered: wgpu::Buffer,
+    _scratch: crate::gpu::Buffer,
+    _list: crate::gpu::Buffer,
+    density: crate::gpu::Buffer,
+    recovered: crate::gpu::Buffer,
     sort: GpuSort,
     groups: [Groups; 2],
 }
@@ -131,12 +131,15 @@ impl GpuBackend {
         let pipelines = ctx.shared((), Pipelines::new);
         let max_particles = max_particles(&device.limits());
         let capacity = fit(capacity.max(state.len()), max_particles)?;
-        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("sim params"),
-            size: std::mem::size_of::<SimParams>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let uniforms = crate::gpu::Buffer::new(
+            &device,
+            &wgpu::BufferDescriptor {
+                label: Some("sim params"),
+                size: std::mem::size_of::<SimParams>() as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            },
+        );
         let obstacle_block = crate::gpu::uniform(&device, "obstacles", &Obstacles::new(&[]));
         let particles = Particles::new(&device, &pipelines, &uniforms, &obstacle_block, capacity);
         let picker = GpuPicker::new(

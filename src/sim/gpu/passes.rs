@@ -94,8 +94,8 @@ impl PbfGroups {
 pub struct Buffers<'a> {
     pub uniforms: &'a wgpu::Buffer,
     pub obstacles: &'a wgpu::Buffer,
-    pub pos: &'a [wgpu::Buffer; 2],
-    pub vel: &'a [wgpu::Buffer; 2],
+    pub pos: &'a [crate::gpu::Buffer; 2],
+    pub vel: &'a [crate::gpu::Buffer; 2],
     pub scratch: &'a wgpu::Buffer,
     pub density: &'a wgpu::Buffer,
     /// Each particle's neighbours, `(MAX_NEIGHBOURS + 1) × capacity` entries.

@@ -8,8 +8,8 @@ use crate::sim::pick::{PendingPick, Ray};
 pub struct GpuPicker {
     pipeline: wgpu::ComputePipeline,
     groups: [wgpu::BindGroup; 2],
-    uniforms: wgpu::Buffer,
-    nearest: wgpu::Buffer,
+    uniforms: crate::gpu::Buffer,
+    nearest: crate::gpu::Buffer,
 }
 
 impl GpuPicker {

@@ -25,13 +25,13 @@ impl ScanPipelines {
 pub struct Scan {
     /// Per level: element count, scan bind group, add bind group.
     levels: Vec<(u32, wgpu::BindGroup, wgpu::BindGroup)>,
-    _buffers: Vec<wgpu::Buffer>,
+    _buffers: Vec<crate::gpu::Buffer>,
 }
 
 impl Scan {
     pub fn new(device: &wgpu::Device, p: &ScanPipelines, data: &wgpu::Buffer, len: u32) -> Self {
         let mut levels = Vec::new();
-        let mut buffers: Vec<wgpu::Buffer> = Vec::new();
+        let mut buffers: Vec<crate::gpu::Buffer> = Vec::new();
         let mut level_len = len;
         loop {
             let blocks = level_len.div_ceil(SCAN_BLOCK);
@@ -44,7 +44,7 @@ impl Scan {
                     ..Default::default()
                 },
             );
-            let level_data = buffers.last().unwrap_or(data);
+            let level_data = buffers.last().map_or(data, |b| b);
             let scan_bg = bind_buffers(
                 device,
                 &p.scan_blocks,

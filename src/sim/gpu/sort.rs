@@ -49,11 +49,11 @@ pub struct GpuSort {
     pub capacity: u32,
     pub table_size: u32,
     /// One key per item, `< table_size`; written by the caller (the predict pass).
-    pub keys: wgpu::Buffer,
-    pub order: wgpu::Buffer,
+    pub keys: crate::gpu::Buffer,
+    pub order: crate::gpu::Buffer,
     /// `table_size + 1` start indices.
-    pub offsets: wgpu::Buffer,
-    params: wgpu::Buffer,
+    pub offsets: crate::gpu::Buffer,
+    params: crate::gpu::Buffer,
     pipelines: Arc<SortPipelines>,
     counting: CountingSort,
     bitonic: Option<BitonicSort>,
@@ -64,7 +64,7 @@ struct CountingSort {
     histogram: wgpu::BindGroup,
     scatter: wgpu::BindGroup,
     scan: Scan,
-    _rank: wgpu::Buffer,
+    _rank: crate::gpu::Buffer,
 }
 
 struct BitonicSort {
@@ -72,7 +72,7 @@ struct BitonicSort {
     stages: Vec<wgpu::BindGroup>,
     finish: wgpu::BindGroup,
     padded: u32,
-    _buffers: [wgpu::Buffer; 2],
+    _buffers: [crate::gpu::Buffer; 2],
 }
 
 impl GpuSort {
@@ -266,7 +266,7 @@ impl BitonicSort {
             let at = s * stride as usize;
             bytes[at..at + 16].copy_from_slice(bytemuck::bytes_of(step));
         }
-        let stage_buffer = wgpu::util::DeviceExt::create_buffer_init(
+        let stage_buffer = crate::gpu::Buffer::init(
             device,
             &wgpu::util::BufferInitDescriptor {
                 label: Some("bitonic stages"),
