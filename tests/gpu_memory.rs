@@ -81,7 +81,10 @@ fn a_simulation_the_gpu_refuses_runs_with_fewer_particles_and_says_so() {
         draw(&mut app);
     }
     assert!(app.simulation().time() > 0.0);
-    assert_eq!(app.take_new_notices().len(), app.notices().len());
+    assert!(
+        app.take_new_notices().is_empty(),
+        "start-up's notices are the page's"
+    );
     // A later rebuild the GPU refuses falls back the same way.
     app.set("particles", &Value::Number(50_000.0)).unwrap();
     assert!(app.simulation().particle_count() <= 21_400);
@@ -162,4 +165,35 @@ fn a_huge_canvas_draws_within_the_devices_memory_budget() {
         "{:?}",
         app.notices()
     );
+}
+
+#[test]
+fn a_new_device_restores_the_scene_parameters_camera_and_render_settings() {
+    use tidepool::app::recovery::Restore;
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let ctx = common::gpu();
+    let max = max_particles(&ctx);
+    let dev = device(&ctx, max);
+    let mut app = App::new(ctx, FORMAT, dev.clone(), &options(1_500), 1.0, CSS).unwrap();
+    app.resize(CSS, 1.0);
+    for (name, v) in [
+        ("viscosity", Value::Number(7.0)),
+        ("render_mode", Value::Text("particles".into())),
+        ("render_scale", Value::Number(0.5)),
+        ("tool", Value::Text("pull".into())),
+    ] {
+        app.set(name, &v).unwrap();
+    }
+    app.paused = true;
+    app.pointer(tidepool::app::input::PointerInput::Wheel(120.0));
+    let restore = Restore::capture(&app);
+    let mut again = App::new(common::gpu(), FORMAT, dev, &restore.options(), 1.0, CSS).unwrap();
+    restore.apply(&mut again);
+    assert_eq!(again.settings().all(), app.settings().all());
+    assert_eq!(again.camera(), app.camera());
+    assert_eq!(
+        again.simulation().particle_count(),
+        app.simulation().particle_count()
+    );
+    assert!(again.paused);
 }

@@ -23,6 +23,10 @@ function toast(text) {
   toastTimer = setTimeout(() => { el.hidden = true; }, 6000);
 }
 
+// The page's own listeners on document and its timers end with the simulation's destroy().
+const page = new AbortController();
+const { signal } = page;
+
 const query = new URLSearchParams(location.search);
 const embedded = query.has('embed');
 // A page that only runs the benchmark, with its options from the query.
@@ -316,12 +320,12 @@ function wirePanel(sim, refresh) {
     e.target.value = '';
     if (file) importFile(file);
   });
-  document.addEventListener('dragover', (e) => e.preventDefault());
+  document.addEventListener('dragover', (e) => e.preventDefault(), { signal });
   document.addEventListener('drop', (e) => {
     e.preventDefault();
     const file = e.dataTransfer && e.dataTransfer.files[0];
     if (file) importFile(file);
-  });
+  }, { signal });
   $('tp-defaults').addEventListener('click', () => {
     try { sim.resetDefaults(); message('Every control is back to its default.'); } catch (e) { message(e.message, true); }
     refresh();
@@ -337,9 +341,10 @@ function wirePanel(sim, refresh) {
       case 'h': case 'H': panel.hidden = !panel.hidden; break;
       default: return;
     }
-  });
+  }, { signal });
   panel.hidden = false;
-  setInterval(() => showStats(sim), 500);
+  const stats = setInterval(() => showStats(sim), 500);
+  signal.addEventListener('abort', () => clearInterval(stats));
   showStats(sim);
 }
 
@@ -521,7 +526,7 @@ function wireBuilder(sim, refresh) {
     if (e.target.closest && e.target.closest('input')) return;
     e.preventDefault();
     run(() => (e.shiftKey ? sim.redo() : sim.undo()));
-  });
+  }, { signal });
   return {
     sync() {
       if (!editing) return;
@@ -677,7 +682,7 @@ function wireEmbed(sim) {
     visible = entries.some((e) => e.isIntersecting);
     sync();
   }).observe($('tp-canvas'));
-  document.addEventListener('visibilitychange', sync);
+  document.addEventListener('visibilitychange', sync, { signal });
   sync();
 }
 
@@ -716,6 +721,8 @@ async function start(bindings) {
     return;
   }
   window.tidepool = sim;
+  const destroy = sim.destroy.bind(sim);
+  sim.destroy = () => { page.abort(); destroy(); };
   $('tp-loading').hidden = true;
   if (embedded) {
     wireEmbed(sim);
@@ -736,6 +743,7 @@ async function start(bindings) {
 }
 
 addEventListener('tidepool:fatal', (e) => showFatal(e.detail));
+addEventListener('tidepool:notice', (e) => toast(e.detail));
 window.addEventListener('error', (e) => showFatal(`Tidepool stopped: ${e.message}`));
 window.addEventListener('unhandledrejection', (e) => showFatal(`Tidepool stopped: ${e.reason && e.reason.message ? e.reason.message : e.reason}`));
 

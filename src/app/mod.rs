@@ -8,6 +8,7 @@ pub mod budget;
 mod error;
 mod fallback;
 pub mod input;
+pub mod recovery;
 pub mod settings;
 pub mod startup;
 mod stats;
@@ -230,6 +231,8 @@ impl App {
         };
         app.sim.set_profiling(true);
         app.settle();
+        // The page shows start-up's notices itself.
+        app.delivered = app.notices.len();
         Ok(app)
     }
 

@@ -5,13 +5,14 @@ use super::dom;
 use super::shell::Shell;
 use crate::app::benchmark::{chart, report::Report};
 use crate::app::input::{PointerInput, PointerKind, Press};
+use crate::app::recovery::Losses;
 use crate::app::settings::specs;
 use crate::app::startup::Options;
-use crate::app::{AppError, Edit};
+use crate::app::{App, AppError, Edit};
 use crate::scene::edit::{Handle, List, NewItem};
 use crate::settings::Value;
 use glam::{Vec2, Vec3};
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::rc::{Rc, Weak};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
@@ -21,10 +22,14 @@ type Listener = Closure<dyn FnMut(web_sys::Event)>;
 type FrameCallback = Closure<dyn FnMut(f64)>;
 type BenchOutcome = Result<Report, AppError>;
 
-struct Inner {
-    shell: RefCell<Shell>,
-    canvas: HtmlCanvasElement,
+pub(super) struct Inner {
+    /// `None` once destroyed.
+    pub(super) shell: RefCell<Option<Shell>>,
+    pub(super) canvas: HtmlCanvasElement,
     frame: RefCell<Option<FrameCallback>>,
+    /// The animation frame requested and not yet run.
+    frame_id: Cell<Option<i32>>,
+    pub(super) losses: RefCell<Losses>,
     listeners: RefCell<Vec<(&'static str, Listener)>>,
     /// Where the running benchmark's outcome goes: the promise `benchmark()` returned.
     bench: RefCell<Option<futures_channel::oneshot::Sender<BenchOutcome>>>,
@@ -48,6 +53,11 @@ fn error(e: AppError) -> JsValue {
     let js = js_sys::Error::new(&e.to_string());
     js.set_name(e.js_name());
     js.into()
+}
+
+/// What every call on a destroyed `Tidepool` throws.
+fn destroyed() -> JsValue {
+    js_sys::Error::new("this Tidepool was destroyed").into()
 }
 
 fn refused(message: impl Into<String>) -> JsValue {
@@ -121,8 +131,13 @@ fn bench_result(report: &Report) -> JsValue {
 }
 
 /// Hands a finished benchmark's outcome to the promise waiting for it.
-fn deliver_benchmark(inner: &Inner) {
-    let Some(outcome) = inner.shell.borrow_mut().app.take_benchmark() else {
+pub(super) fn deliver_benchmark(inner: &Inner) {
+    let Some(outcome) = inner
+        .shell
+        .borrow_mut()
+        .as_mut()
+        .and_then(|s| s.app.take_benchmark())
+    else {
         return;
     };
     if let Some(tx) = inner.bench.borrow_mut().take() {
@@ -133,6 +148,9 @@ fn deliver_benchmark(inner: &Inner) {
 fn handle(inner: &Inner, event: &web_sys::Event) {
     let canvas = &inner.canvas;
     let mut shell = inner.shell.borrow_mut();
+    let Some(shell) = shell.as_mut() else {
+        return;
+    };
     let local = |e: &web_sys::MouseEvent| shell.local(e);
     let input = match event.type_().as_str() {
         "pointerdown" => {
@@ -223,17 +241,43 @@ fn listen(inner: &Rc<Inner>) -> Result<(), JsValue> {
 
 fn request_frame(inner: &Inner) {
     if let (Some(w), Some(f)) = (web_sys::window(), inner.frame.borrow().as_ref()) {
-        let _ = w.request_animation_frame(f.as_ref().unchecked_ref());
+        inner
+            .frame_id
+            .set(w.request_animation_frame(f.as_ref().unchecked_ref()).ok());
     }
 }
 
-fn start_loop(inner: &Rc<Inner>) {
+/// Runs one animation frame; the loop stops when the device is lost, and recovery starts.
+fn run_frame(inner: &Rc<Inner>, now: f64) {
+    inner.frame_id.set(None);
+    let lost = {
+        let mut shell = inner.shell.borrow_mut();
+        let Some(shell) = shell.as_mut() else {
+            return;
+        };
+        match shell.lost() {
+            Some(why) => Some(why),
+            None => {
+                shell.frame(now);
+                for notice in shell.app.take_new_notices() {
+                    dom::report_notice(&notice);
+                }
+                None
+            }
+        }
+    };
+    deliver_benchmark(inner);
+    match lost {
+        Some(why) => super::recover::recover(inner.clone(), why, now),
+        None => request_frame(inner),
+    }
+}
+
+pub(super) fn start_loop(inner: &Rc<Inner>) {
     let weak = Rc::downgrade(inner);
     let f = Closure::new(move |now: f64| {
         if let Some(inner) = weak.upgrade() {
-            inner.shell.borrow_mut().frame(now);
-            deliver_benchmark(&inner);
-            request_frame(&inner);
+            run_frame(&inner, now);
         }
     });
     *inner.frame.borrow_mut() = Some(f);
@@ -256,9 +300,11 @@ impl Tidepool {
             .await
             .map_err(error)?;
         let inner = Rc::new(Inner {
-            shell: RefCell::new(shell),
+            shell: RefCell::new(Some(shell)),
             canvas,
             frame: RefCell::new(None),
+            frame_id: Cell::new(None),
+            losses: RefCell::new(Losses::default()),
             listeners: RefCell::new(Vec::new()),
             bench: RefCell::new(None),
         });
@@ -272,78 +318,82 @@ impl Tidepool {
     #[wasm_bindgen(js_name = setParam)]
     pub fn set_param(&self, name: &str, value: JsValue) -> Result<(), JsValue> {
         let v = value_of(&value)?;
-        self.app_mut().set(name, &v).map_err(error)
+        self.app_mut()?.set(name, &v).map_err(error)
     }
 
     /// Every parameter's current value, by name.
-    pub fn params(&self) -> JsValue {
+    pub fn params(&self) -> Result<JsValue, JsValue> {
         let map: serde_json::Map<String, serde_json::Value> = self
-            .app()
+            .app()?
             .settings()
             .all()
             .iter()
             .map(|(k, v)| (k.to_string(), v.to_json()))
             .collect();
-        to_js(&map)
+        Ok(to_js(&map))
     }
 
     /// Every parameter's label, group, unit, help, valid range, slider range and options.
     #[wasm_bindgen(js_name = paramSpecs)]
-    pub fn param_specs(&self) -> JsValue {
-        to_js(&specs(self.app().limits()))
+    pub fn param_specs(&self) -> Result<JsValue, JsValue> {
+        Ok(to_js(&specs(self.app()?.limits())))
     }
 
-    pub fn pause(&self) {
-        self.app_mut().paused = true;
+    pub fn pause(&self) -> Result<(), JsValue> {
+        self.app_mut()?.paused = true;
+        Ok(())
     }
 
-    pub fn resume(&self) {
-        self.app_mut().paused = false;
+    pub fn resume(&self) -> Result<(), JsValue> {
+        self.app_mut()?.paused = false;
+        Ok(())
     }
 
     #[wasm_bindgen(js_name = isPaused)]
-    pub fn is_paused(&self) -> bool {
-        self.app().paused
+    pub fn is_paused(&self) -> Result<bool, JsValue> {
+        Ok(self.app()?.paused)
     }
 
     /// Advances one frame (1/60 s of simulated time at time scale 1) while paused.
-    pub fn step(&self) {
-        self.app_mut().step_once();
+    pub fn step(&self) -> Result<(), JsValue> {
+        self.app_mut()?.step_once();
+        Ok(())
     }
 
     /// Restarts the scene with the current parameters.
     pub fn reset(&self) -> Result<(), JsValue> {
-        self.app_mut().reset().map_err(error)
+        self.app_mut()?.reset().map_err(error)
     }
 
     /// Returns every parameter to the scene's defaults and restarts it.
     #[wasm_bindgen(js_name = resetDefaults)]
     pub fn reset_defaults(&self) -> Result<(), JsValue> {
-        self.app_mut().reset_defaults().map_err(error)
+        self.app_mut()?.reset_defaults().map_err(error)
     }
 
     #[wasm_bindgen(js_name = resetView)]
-    pub fn reset_view(&self) {
-        self.app_mut().reset_view();
+    pub fn reset_view(&self) -> Result<(), JsValue> {
+        self.app_mut()?.reset_view();
+        Ok(())
     }
 
     /// fps, ms per frame, particle count, substeps, per-pass GPU ms (where the adapter has
     /// timestamp queries) and the adapter's name.
-    pub fn stats(&self) -> JsValue {
-        to_js(&self.app().stats())
+    pub fn stats(&self) -> Result<JsValue, JsValue> {
+        Ok(to_js(&self.app()?.stats()))
     }
 
     #[wasm_bindgen(js_name = particleCount)]
-    pub fn particle_count(&self) -> u32 {
-        self.app().simulation().particle_count()
+    pub fn particle_count(&self) -> Result<u32, JsValue> {
+        Ok(self.app()?.simulation().particle_count())
     }
 
     /// Copies the particles back from the GPU: resolves to `{positions, velocities}`, each a
     /// `Float32Array` of xyz triples. For tests and exports, not for every frame.
     #[wasm_bindgen(js_name = readParticles)]
-    pub fn read_particles(&self) -> js_sys::Promise {
-        let pending = self.app().simulation().start_read();
-        wasm_bindgen_futures::future_to_promise(async move {
+    pub fn read_particles(&self) -> Result<js_sys::Promise, JsValue> {
+        let pending = self.app()?.simulation().start_read();
+        Ok(wasm_bindgen_futures::future_to_promise(async move {
             let state = pending.finish().await.map_err(|e| error(e.into()))?;
             let flat = |f: &dyn Fn(&crate::sim::Particle) -> Vec3| {
                 let v: Vec<f32> = state
@@ -358,45 +408,47 @@ impl Tidepool {
             js_sys::Reflect::set(&out, &"velocities".into(), &flat(&|p| p.velocity))?;
             js_sys::Reflect::set(&out, &"recovered".into(), &state.recovered.into())?;
             Ok(out.into())
-        })
+        }))
     }
 
     /// The camera: `{distance, yaw, pitch, target}` (metres and radians).
-    pub fn camera(&self) -> JsValue {
-        let app = self.app();
+    pub fn camera(&self) -> Result<JsValue, JsValue> {
+        let app = self.app()?;
         let c = app.camera();
-        to_js(&serde_json::json!({
+        Ok(to_js(&serde_json::json!({
             "distance": c.distance,
             "yaw": c.yaw,
             "pitch": c.pitch,
             "target": c.target.to_array(),
-        }))
+        })))
     }
 
     /// Where the world point (x, y, z) shows on the canvas, as `[x, y]` CSS pixels from its
     /// top left, or `null` if it is behind the camera.
-    pub fn project(&self, x: f32, y: f32, z: f32) -> JsValue {
-        let p = self.app().project(Vec3::new(x, y, z));
-        p.map_or(JsValue::NULL, |p| to_js(&p.to_array()))
+    pub fn project(&self, x: f32, y: f32, z: f32) -> Result<JsValue, JsValue> {
+        let p = self.app()?.project(Vec3::new(x, y, z));
+        Ok(p.map_or(JsValue::NULL, |p| to_js(&p.to_array())))
     }
 
     /// The tank's corners, `{min, max}`, metres.
-    pub fn container(&self) -> JsValue {
-        let c = self.app().simulation().container();
-        to_js(&serde_json::json!({ "min": c.min.to_array(), "max": c.max.to_array() }))
+    pub fn container(&self) -> Result<JsValue, JsValue> {
+        let c = self.app()?.simulation().container();
+        Ok(to_js(
+            &serde_json::json!({ "min": c.min.to_array(), "max": c.max.to_array() }),
+        ))
     }
 
     /// The running scene (tank, bodies, obstacles, parameters, camera, render settings) as
     /// pretty JSON, for export.
     #[wasm_bindgen(js_name = exportScene)]
-    pub fn export_scene(&self) -> String {
-        self.app().scene().to_json()
+    pub fn export_scene(&self) -> Result<String, JsValue> {
+        Ok(self.app()?.scene().to_json())
     }
 
     /// The share string of the running scene: put it in a URL as `?s=<string>`.
     #[wasm_bindgen(js_name = shareString)]
-    pub fn share_string(&self) -> String {
-        crate::scene::share::encode(&self.app().scene())
+    pub fn share_string(&self) -> Result<String, JsValue> {
+        Ok(crate::scene::share::encode(&self.app()?.scene()))
     }
 
     /// Loads a scene from a share string or a URL with one in its `s` parameter (a URL
@@ -404,7 +456,7 @@ impl Tidepool {
     /// returns the list of what was changed, in words.
     #[wasm_bindgen(js_name = loadShare)]
     pub fn load_share(&self, text: &str) -> Result<JsValue, JsValue> {
-        let changes = self.app_mut().load_link(text).map_err(error)?;
+        let changes = self.app_mut()?.load_link(text).map_err(error)?;
         Ok(to_js(&changes))
     }
 
@@ -413,32 +465,33 @@ impl Tidepool {
     pub fn import_scene(&self, json: &str) -> Result<JsValue, JsValue> {
         let decoded = crate::scene::share::from_json(json)
             .map_err(|why| refused(format!("Kept the current scene: {why}.")))?;
-        let changes = self.app_mut().load(decoded).map_err(error)?;
+        let changes = self.app_mut()?.load(decoded).map_err(error)?;
         Ok(to_js(&changes))
     }
 
     /// What was changed from the start-up options, in words.
-    pub fn notices(&self) -> JsValue {
-        to_js(&self.app().notices())
+    pub fn notices(&self) -> Result<JsValue, JsValue> {
+        Ok(to_js(&self.app()?.notices()))
     }
 
     /// Opens the scene builder on the scene's starting layout (the simulation pauses);
     /// returns its state, as `editState()` does.
     #[wasm_bindgen(js_name = beginEdit)]
     pub fn begin_edit(&self) -> Result<JsValue, JsValue> {
-        self.app_mut().begin_edit().map_err(error)?;
-        Ok(self.edit_state())
+        self.app_mut()?.begin_edit().map_err(error)?;
+        self.edit_state()
     }
 
     /// The builder's items (`{list, index, name, centre, fields: [{label, key, axis, value,
     /// min, max}]}`) and `canUndo` / `canRedo`; `null` when it is closed.
     #[wasm_bindgen(js_name = editState)]
-    pub fn edit_state(&self) -> JsValue {
-        self.app()
+    pub fn edit_state(&self) -> Result<JsValue, JsValue> {
+        Ok(self
+            .app()?
             .edit_state()
             .map_or(JsValue::NULL, |(items, undo, redo)| {
                 to_js(&serde_json::json!({ "items": items, "canUndo": undo, "canRedo": redo }))
-            })
+            }))
     }
 
     /// Adds an item: `fluid`, `fluid_spheres`, `box`, `sphere` or `emitters`. Returns what
@@ -520,8 +573,9 @@ impl Tidepool {
 
     /// Closes the builder; with `play` the edited scene runs.
     #[wasm_bindgen(js_name = endEdit)]
-    pub fn end_edit(&self, play: bool) {
-        self.app_mut().end_edit(play);
+    pub fn end_edit(&self, play: bool) -> Result<(), JsValue> {
+        self.app_mut()?.end_edit(play);
+        Ok(())
     }
 
     /// Runs every render method and solver at a few particle counts and render scales for a
@@ -532,7 +586,7 @@ impl Tidepool {
     /// `Error` saying why for bad options, and one named `AbortError` when cancelled.
     pub fn benchmark(&self, options: JsValue) -> js_sys::Promise {
         let started = bench_options(&options)
-            .and_then(|json| self.app_mut().start_benchmark(&json).map_err(error));
+            .and_then(|json| self.app_mut()?.start_benchmark(&json).map_err(error));
         if let Err(e) = started {
             return js_sys::Promise::reject(&e);
         }
@@ -551,45 +605,67 @@ impl Tidepool {
     /// Where the running benchmark is: `{run, runs, mode, solver, particles, scale, frame,
     /// frames, warmingUp, text}`, or `null` when none runs.
     #[wasm_bindgen(js_name = benchmarkProgress)]
-    pub fn benchmark_progress(&self) -> JsValue {
-        self.app()
+    pub fn benchmark_progress(&self) -> Result<JsValue, JsValue> {
+        Ok(self
+            .app()?
             .benchmark_progress()
-            .map_or(JsValue::NULL, |p| to_js(&p))
+            .map_or(JsValue::NULL, |p| to_js(&p)))
     }
 
     /// Stops a running benchmark and gives the scene back; its promise rejects with an
     /// `AbortError`. Returns whether one was running.
     #[wasm_bindgen(js_name = cancelBenchmark)]
-    pub fn cancel_benchmark(&self) -> bool {
-        let cancelled = self.app_mut().cancel_benchmark();
+    pub fn cancel_benchmark(&self) -> Result<bool, JsValue> {
+        let cancelled = self.app_mut()?.cancel_benchmark();
         deliver_benchmark(&self.inner);
-        cancelled
+        Ok(cancelled)
     }
 
-    /// Stops the simulation (and a running benchmark) and removes its input listeners.
-    pub fn destroy(&self) {
-        self.cancel_benchmark();
-        self.inner.frame.borrow_mut().take();
-        for (name, f) in self.inner.listeners.borrow_mut().drain(..) {
-            let _ = self
-                .inner
+    /// Stops the simulation (and a running benchmark), cancels its pending animation frame,
+    /// removes its listeners and destroys its GPU device and memory; every later call throws
+    /// "this Tidepool was destroyed".
+    pub fn destroy(&self) -> Result<(), JsValue> {
+        self.cancel_benchmark()?;
+        let inner = &self.inner;
+        if let (Some(w), Some(id)) = (web_sys::window(), inner.frame_id.take()) {
+            let _ = w.cancel_animation_frame(id);
+        }
+        inner.frame.borrow_mut().take();
+        for (name, f) in inner.listeners.borrow_mut().drain(..) {
+            let _ = inner
                 .canvas
                 .remove_event_listener_with_callback(name, f.as_ref().unchecked_ref());
         }
+        if let Some(shell) = inner.shell.borrow_mut().take() {
+            shell.destroy();
+        }
+        Ok(())
+    }
+
+    /// For tests: loses the GPU device as a driver reset would, by `GPUDevice.destroy()` on
+    /// the live device; the app recovers as from any loss it did not cause itself.
+    #[wasm_bindgen(js_name = testLoseDevice)]
+    pub fn test_lose_device(&self) -> Result<(), JsValue> {
+        self.app()?.context().device.destroy();
+        Ok(())
     }
 }
 
 impl Tidepool {
-    fn app(&self) -> std::cell::Ref<'_, crate::app::App> {
-        std::cell::Ref::map(self.inner.shell.borrow(), |s| &s.app)
+    fn app(&self) -> Result<std::cell::Ref<'_, App>, JsValue> {
+        std::cell::Ref::filter_map(self.inner.shell.borrow(), |s| s.as_ref().map(|s| &s.app))
+            .map_err(|_| destroyed())
     }
 
-    fn app_mut(&self) -> std::cell::RefMut<'_, crate::app::App> {
-        std::cell::RefMut::map(self.inner.shell.borrow_mut(), |s| &mut s.app)
+    fn app_mut(&self) -> Result<std::cell::RefMut<'_, App>, JsValue> {
+        std::cell::RefMut::filter_map(self.inner.shell.borrow_mut(), |s| {
+            s.as_mut().map(|s| &mut s.app)
+        })
+        .map_err(|_| destroyed())
     }
 
     fn edit(&self, edit: Edit) -> Result<JsValue, JsValue> {
-        let changes = self.app_mut().edit(edit).map_err(error)?;
+        let changes = self.app_mut()?.edit(edit).map_err(error)?;
         Ok(to_js(&changes))
     }
 }

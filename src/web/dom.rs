@@ -24,6 +24,19 @@ pub fn report_fatal(message: &str) {
     }
 }
 
+/// Tells the page something changed while the app ran (a smaller budget after the GPU
+/// refused an allocation, a recovered device), as a `tidepool:notice` event on `window`.
+pub fn report_notice(message: &str) {
+    let Some(w) = window() else {
+        return;
+    };
+    let init = web_sys::CustomEventInit::new();
+    init.set_detail(&message.into());
+    if let Ok(event) = web_sys::CustomEvent::new_with_event_init_dict("tidepool:notice", &init) {
+        let _ = w.dispatch_event(&event);
+    }
+}
+
 /// Sends panics to the console (with `console_error_panic_hook`) and to the page.
 pub fn install_panic_hook() {
     static ONCE: std::sync::Once = std::sync::Once::new();

@@ -5,6 +5,7 @@ use super::dom;
 use crate::app::startup::{is_software, Device, Options};
 use crate::app::{max_particles, App, AppError};
 use crate::gpu::GpuContext;
+use std::sync::{Arc, Mutex};
 use web_sys::HtmlCanvasElement;
 
 pub struct Shell {
@@ -12,6 +13,8 @@ pub struct Shell {
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
     canvas: HtmlCanvasElement,
+    /// Why the device was lost, once it was: set by the browser's `GPUDevice.lost`.
+    lost: Arc<Mutex<Option<String>>>,
 }
 
 impl Shell {
@@ -36,17 +39,23 @@ impl Shell {
             .await
             .unwrap_or_else(|| (String::new(), false));
         let ctx = GpuContext::from_adapter(adapter.clone()).await?;
-        ctx.device.on_uncaptured_error(std::sync::Arc::new(|e| {
+        ctx.device.on_uncaptured_error(Arc::new(|e| {
             dom::console_error(&format!("GPU error: {e}"));
         }));
-        ctx.device.set_device_lost_callback(|reason, message| {
-            if reason == wgpu::DeviceLostReason::Destroyed {
-                return;
-            }
-            dom::report_fatal(&format!(
-                "The GPU device was lost ({message}). Reload the page to start again."
-            ));
-        });
+        // Every loss is recorded, "destroyed" included (a test's `GPUDevice.destroy()`);
+        // after the page's own `destroy()` nobody reads it.
+        let lost = Arc::new(Mutex::new(None));
+        let record = lost.clone();
+        ctx.device
+            .set_device_lost_callback(move |_reason, message| {
+                if let Ok(mut l) = record.lock() {
+                    *l = Some(if message.is_empty() {
+                        "no reason given".into()
+                    } else {
+                        message
+                    });
+                }
+            });
         let caps = surface.get_capabilities(&adapter);
         let format = caps
             .formats
@@ -83,7 +92,20 @@ impl Shell {
             surface,
             config,
             canvas,
+            lost,
         })
+    }
+
+    /// Why the device was lost, if it was.
+    pub fn lost(&self) -> Option<String> {
+        self.lost.lock().ok()?.clone()
+    }
+
+    /// Frees the app's GPU memory and the device with it.
+    pub fn destroy(self) {
+        let device = self.app.context().device.clone();
+        drop(self);
+        device.destroy();
     }
 
     /// One animation frame at `now` ms: size the drawing buffer, step, draw, present.
