@@ -69,9 +69,9 @@ pub struct App {
     /// Allocations the GPU has not yet said it accepted; until it has, nothing steps or
     /// draws, so a refused one is never used.
     pending: Vec<Pending>,
-    /// The drawing-buffer size and style of the last watched draw: a draw that differs may
-    /// allocate, and is watched.
-    drawn: Option<((u32, u32), crate::render::Style)>,
+    /// The drawing-buffer size and the resources of the last watched draw: a draw that
+    /// differs may allocate, and is watched; a change of colour or filter allocates nothing.
+    drawn: Option<((u32, u32), crate::render::settings::Resources)>,
     /// Render targets' bytes per drawing-buffer pixel, and the most they may take.
     target_bytes: u64,
     render_budget: u64,
@@ -342,7 +342,7 @@ impl App {
         if !self.settle() {
             return;
         }
-        let now = (self.drawing, self.settings.style);
+        let now = (self.drawing, self.settings.style.resources());
         if self.drawn == Some(now) {
             self.encode_draw(target);
             return;

@@ -249,7 +249,15 @@ impl Default for Style {
     }
 }
 
+/// The settings that decide which GPU resources a frame allocates (the method, its targets'
+/// scale, the density volume), as opposed to how the water looks.
+pub type Resources = (RenderMode, ThicknessResolution, u32);
+
 impl Style {
+    pub fn resources(&self) -> Resources {
+        (self.mode, self.fluid.thickness, self.volume.resolution)
+    }
+
     /// The value of the render setting called `name`.
     pub fn get(&self, name: &str) -> Option<Value> {
         let f = &self.fluid;

@@ -93,6 +93,8 @@ test('a panel slider sets the parameter; bad API values throw and the app runs o
   assert.match(refused[6], /^Error: iterations: 0 is outside the valid range 1\.\.=20/);
   assert.match(refused[7], /^Error: scorr: -1 is outside the valid range/);
   // The solver switches live, in the panel and the API, and the stats say which one runs.
+  // (A frame runs once the GPU has accepted what the last change allocated.)
+  await page.waitForFunction(() => window.tidepool.stats().dt > 0, null, { timeout: 60_000 });
   let s = await page.evaluate(() => window.tidepool.stats());
   assert.equal(s.solver, 'pbf');
   assert.equal(s.iterations, 6);
