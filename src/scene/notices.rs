@@ -2,6 +2,7 @@
 //! thousands of unknown keys or clamp hundreds of fields, and its notice must still fit a
 //! toast.
 
+use crate::settings::grouped;
 use crate::settings::shorten;
 
 /// Most lines a list of changes is summarised to.
@@ -22,7 +23,10 @@ pub fn summarise(changes: Vec<String>) -> Vec<String> {
     };
     let mut out: Vec<String> = changes.into_iter().take(kept).map(cut).collect();
     if total > kept {
-        out.push(format!("…and {} more changes.", grouped(total - kept)));
+        out.push(format!(
+            "…and {} more changes.",
+            grouped((total - kept) as u64)
+        ));
     }
     out
 }
@@ -58,7 +62,7 @@ impl Unknown {
         match self.more {
             0 => {}
             1 => out.push("Ignored 1 more unknown key.".into()),
-            n => out.push(format!("Ignored {} more unknown keys.", grouped(n))),
+            n => out.push(format!("Ignored {} more unknown keys.", grouped(n as u64))),
         }
         out
     }
@@ -71,19 +75,6 @@ fn cut(line: String) -> String {
     let mut short: String = line.chars().take(MAX_NOTICE_CHARS - 1).collect();
     short.push('…');
     short
-}
-
-/// `n` with its thousands apart, as the README writes them: 5 166, 40 000.
-pub fn grouped(n: usize) -> String {
-    let digits = n.to_string();
-    let mut out = String::new();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i).is_multiple_of(3) {
-            out.push(' ');
-        }
-        out.push(c);
-    }
-    out
 }
 
 #[cfg(test)]
@@ -115,8 +106,5 @@ mod tests {
         assert_eq!(long[0].chars().count(), MAX_NOTICE_CHARS);
         assert!(long[0].ends_with('…'));
         assert_eq!(summarise(vec!["a".into(), "b".into()]), ["a", "b"]);
-        assert_eq!(grouped(40_000), "40 000");
-        assert_eq!(grouped(999), "999");
-        assert_eq!(grouped(1_234_567), "1 234 567");
     }
 }

@@ -10,6 +10,6 @@ mod setting;
 mod value;
 
 pub use setting::{choice, colour, number, Effect, Kind, Number, Range, Setting};
-pub use value::{clamp_notice, either, shorten, shortest, SettingError, Value};
+pub use value::{clamp_notice, either, grouped, shorten, shortest, SettingError, Value};
 
 pub(crate) use named::named;

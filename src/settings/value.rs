@@ -44,6 +44,19 @@ impl Value {
     }
 }
 
+/// `n` with its thousands apart, as the panel and the README write counts: 5 166, 40 000.
+pub fn grouped(n: u64) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(' ');
+        }
+        out.push(c);
+    }
+    out
+}
+
 /// The `f64` nearest the shortest decimal that reads back as `x`: a damping of 0.3 reads as
 /// 0.3 in JS, not 0.30000001192092896.
 pub fn shortest(x: f32) -> f64 {

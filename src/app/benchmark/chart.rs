@@ -3,7 +3,8 @@
 //! by render method, then fps on the same rows. Sized for a phone: 585 units wide, text
 //! large enough to read when it is shown at that width or a little less.
 
-use super::report::{gpu_unavailable, grouped, Report, RunResult};
+use super::report::{gpu_unavailable, Report, RunResult};
+use crate::settings::grouped;
 use std::fmt::Write;
 
 pub const WIDTH: f64 = 585.0;
@@ -80,7 +81,7 @@ fn run_label(r: &RunResult) -> String {
     format!(
         "{} · {} · ×{}",
         r.solver.to_uppercase(),
-        grouped(r.particles),
+        grouped(u64::from(r.particles)),
         crate::settings::shortest(r.scale)
     )
 }

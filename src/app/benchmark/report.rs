@@ -1,6 +1,7 @@
 //! What a benchmark measured: one result per run, the whole as CSV, and a short summary a
 //! user can paste.
 
+use crate::settings::grouped;
 use serde::Serialize;
 
 /// GPU milliseconds per pass, in pipeline order.
@@ -56,22 +57,9 @@ pub fn describe(mode: &str, solver: &str, particles: u32, scale: f32) -> String 
     format!(
         "{mode}, {}, {} particles, scale {}",
         solver.to_uppercase(),
-        grouped(particles),
+        grouped(u64::from(particles)),
         crate::settings::shortest(scale)
     )
-}
-
-/// `12 000`: thousands apart, as the panel and README write counts.
-pub fn grouped(n: u32) -> String {
-    let digits = n.to_string();
-    let mut out = String::new();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i).is_multiple_of(3) {
-            out.push(' ');
-        }
-        out.push(c);
-    }
-    out
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
