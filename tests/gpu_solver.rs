@@ -102,19 +102,33 @@ fn pbf_density_matches_brute_force() {
     assert!(worst < 1e-4, "worst relative density error {worst:e}");
 }
 
+/// A 2 000-particle `preset_name` as it starts, and on the GPU once with each solver.
+fn each_solver(
+    ctx: &tidepool::gpu::GpuContext,
+    preset_name: &str,
+) -> (InitialState, Vec<(Solver, tidepool::sim::Simulation)>) {
+    let mut scene = preset(preset_name).unwrap();
+    scene.particles = Some(2000);
+    let (state, params) = scene.build().unwrap();
+    let sims = [Solver::Pbf, Solver::Wcsph]
+        .into_iter()
+        .map(|solver| {
+            let params = Params {
+                solver,
+                ..params.clone()
+            };
+            (solver, on_gpu(ctx, &state, &params))
+        })
+        .collect();
+    (state, sims)
+}
+
 /// A zero-length step (time frozen, `time_scale` 0) moves no particle, whichever solver runs.
 #[test]
 fn a_zero_length_step_moves_nothing() {
     let ctx = common::gpu();
-    let mut scene = preset("dam-break").unwrap();
-    scene.particles = Some(2000);
-    let (state, params) = scene.build().unwrap();
-    for solver in [Solver::Pbf, Solver::Wcsph] {
-        let params = Params {
-            solver,
-            ..params.clone()
-        };
-        let mut sim = on_gpu(&ctx, &state, &params);
+    let (state, sims) = each_solver(&ctx, "dam-break");
+    for (solver, mut sim) in sims {
         sim.substep(0.0);
         sim.substep(0.0);
         for p in read(&sim).particles {
@@ -293,15 +307,8 @@ fn live_changes_container_params_sort_and_timings() {
 #[test]
 fn an_injected_nan_is_recovered_by_both_solvers() {
     let ctx = common::gpu();
-    let mut scene = preset("pool").unwrap();
-    scene.particles = Some(2000);
-    let (state, params) = scene.build().unwrap();
-    for solver in [Solver::Pbf, Solver::Wcsph] {
-        let params = Params {
-            solver,
-            ..params.clone()
-        };
-        let mut sim = on_gpu(&ctx, &state, &params);
+    let (_, sims) = each_solver(&ctx, "pool");
+    for (solver, mut sim) in sims {
         sim.step(1.0 / 60.0);
         let b = sim.gpu_buffers().unwrap();
         let nan = [f32::NAN, 0.0, 0.0, 0.0];
