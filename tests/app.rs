@@ -22,6 +22,7 @@ fn app(options: Options) -> App {
         adapter: ctx.adapter_name(),
         software: true,
         phone: false,
+        host: false,
         max_particles: max_particles(&ctx),
     };
     let mut app = App::new(ctx, FORMAT, device, &options, 1.0, CSS).unwrap();
@@ -67,10 +68,10 @@ fn with_link(json: &str) -> Options {
 /// Draws a frame offscreen at the app's drawing size and reads it back.
 fn draw(app: &mut App) -> Vec<[u8; 4]> {
     let (w, h) = (CSS.x as u32, CSS.y as u32);
-    let (target, view) = offscreen::target(app.context(), (w, h), FORMAT);
+    let (target, view) = offscreen::target(app.context().expect("a GPU app"), (w, h), FORMAT);
     app.draw(&view);
-    app.context().wait_idle();
-    offscreen::read_texture(app.context(), &target, 4)
+    app.context().expect("a GPU app").wait_idle();
+    offscreen::read_texture(app.context().expect("a GPU app"), &target, 4)
 }
 
 #[test]
@@ -139,14 +140,18 @@ fn a_scene_switch_builds_no_pipelines_and_reuses_buffers_that_fit() {
     a.set("render_mode", &Value::Text("particles".into()))
         .unwrap();
     draw(&mut a);
-    let built = a.context().built();
+    let built = a.context().expect("a GPU app").built();
     let allocations = a.simulation().allocations();
     for scene in ["pool", "drop", "obstacle-course", "dam-break"] {
         a.set("scene", &Value::Text(scene.into())).unwrap();
         a.frame(16.0);
         draw(&mut a);
     }
-    assert_eq!(a.context().built(), built, "a scene switch built pipelines");
+    assert_eq!(
+        a.context().expect("a GPU app").built(),
+        built,
+        "a scene switch built pipelines"
+    );
     // A scene that fits reuses the buffers; one far smaller returns them.
     let fits = a.simulation().allocations();
     a.set("particles", &Value::Number(2000.0)).unwrap();
@@ -155,7 +160,7 @@ fn a_scene_switch_builds_no_pipelines_and_reuses_buffers_that_fit() {
     assert_eq!(a.simulation().allocations(), fits + 1);
     assert!(a.simulation().capacity() < 1000);
     assert!(fits - allocations <= 4);
-    assert_eq!(a.context().built(), built);
+    assert_eq!(a.context().expect("a GPU app").built(), built);
 }
 
 #[test]
@@ -167,7 +172,7 @@ fn dragging_builder_handles_moves_items_in_place_without_rebuilding() {
     a.edit(Edit::Add(NewItem::Rock)).unwrap();
     a.edit(Edit::Add(NewItem::Nozzle)).unwrap();
     draw(&mut a);
-    let built = a.context().built();
+    let built = a.context().expect("a GPU app").built();
     let allocations = a.simulation().allocations();
     let count = a.simulation().particle_count();
     for (list, handle) in [
@@ -193,7 +198,11 @@ fn dragging_builder_handles_moves_items_in_place_without_rebuilding() {
         allocations,
         "a drag reallocated"
     );
-    assert_eq!(a.context().built(), built, "a drag built pipelines");
+    assert_eq!(
+        a.context().expect("a GPU app").built(),
+        built,
+        "a drag built pipelines"
+    );
     let moved = a.scene();
     assert_ne!(moved.obstacles, preset("pool").unwrap().obstacles);
     // The simulation shows the edited scene: its obstacles and its refilled water.
@@ -305,7 +314,7 @@ fn a_press_on_the_water_pulls_when_the_pull_tool_is_chosen_even_after_a_load() {
     while a.simulation().pointer().is_none() && now < 2000.0 {
         now += 16.0;
         a.frame(now);
-        a.context().wait_idle();
+        a.context().expect("a GPU app").wait_idle();
     }
     let tool = a
         .simulation()
@@ -328,10 +337,10 @@ fn bench_frames(
         a.resize(CSS, 1.0);
         a.frame(now);
         let [w, h] = a.stats().canvas;
-        let (_target, view) = offscreen::target(a.context(), (w, h), FORMAT);
+        let (_target, view) = offscreen::target(a.context().expect("a GPU app"), (w, h), FORMAT);
         a.draw(&view);
         // Timestamp readbacks resolve only when the device is polled.
-        a.context().wait_idle();
+        a.context().expect("a GPU app").wait_idle();
         if let Some(outcome) = a.take_benchmark() {
             return Some(outcome);
         }
@@ -390,7 +399,7 @@ fn the_benchmark_runs_every_mode_and_solver_then_gives_the_scene_back() {
         assert_eq!(r.canvas, [160, 120], "scale 0.5 of 320×240");
         assert!(r.count > 300 && r.count < 1200, "{r:?}");
     }
-    if a.context().timestamps {
+    if a.context().expect("a GPU app").timestamps {
         // Each run's render timings name its own method's passes.
         for r in &report.runs {
             if let Some(gpu) = &r.render_gpu_ms {
@@ -443,7 +452,8 @@ fn the_device_cap_holds_for_the_page_the_panel_and_links_and_a_url_needs_its_s()
         adapter: String::new(),
         software: true,
         phone: false,
-        max_particles: max_particles(a.context()),
+        host: false,
+        max_particles: max_particles(a.context().expect("a GPU app")),
     };
     let cap = device.budget_cap();
     assert!(

@@ -19,6 +19,7 @@ fn software() -> Device {
         adapter: "SwiftShader".into(),
         software: true,
         phone: false,
+        host: false,
         max_particles: 684_000,
     }
 }

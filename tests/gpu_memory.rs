@@ -23,6 +23,7 @@ fn device(ctx: &GpuContext, max: u32) -> Device {
         adapter: ctx.adapter_name(),
         software: false,
         phone: false,
+        host: false,
         max_particles: max,
     }
 }
@@ -37,9 +38,9 @@ fn options(particles: u32) -> Options {
 
 fn draw(app: &mut App) {
     let (w, h) = app.stats().canvas.into();
-    let (_target, view) = offscreen::target(app.context(), (w, h), FORMAT);
+    let (_target, view) = offscreen::target(app.context().expect("a GPU app"), (w, h), FORMAT);
     app.draw(&view);
-    app.context().wait_idle();
+    app.context().expect("a GPU app").wait_idle();
 }
 
 /// A device whose buffers hold at most `bytes` while its bindings claim the usual 128 MiB:
@@ -99,6 +100,7 @@ fn device_for_small() -> Device {
         adapter: "small".into(),
         software: false,
         phone: false,
+        host: false,
         max_particles: 100_000,
     }
 }

@@ -617,6 +617,7 @@ fn small_device() -> tidepool::app::startup::Device {
         adapter: "test".into(),
         software: true,
         phone: false,
+        host: false,
         max_particles: 1_000,
     }
 }

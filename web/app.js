@@ -211,6 +211,8 @@ function showStats(sim) {
     const total = s.gpuMs.reduce((sum, [, ms]) => sum + ms, 0);
     rows.push(['GPU solver', `${total.toFixed(2)} ms`]);
     for (const [pass, ms] of s.gpuMs) rows.push([`· ${pass}`, `${ms.toFixed(2)} ms`]);
+  } else if (s.path === 'cpu') {
+    rows.push(['CPU step', s.cpuStepMs == null ? 'measuring…' : `${s.cpuStepMs.toFixed(1)} ms in the worker`]);
   } else {
     rows.push(['GPU passes', s.timestamps ? 'measuring…' : 'no timestamp queries on this adapter']);
   }
@@ -724,6 +726,12 @@ async function start(bindings) {
   const destroy = sim.destroy.bind(sim);
   sim.destroy = () => { page.abort(); destroy(); };
   $('tp-loading').hidden = true;
+  const stats = sim.stats();
+  if (stats.path === 'cpu') {
+    const badge = $('tp-path');
+    badge.title = `${stats.backend}; ${stats.adapter}. The browser gave no WebGPU, so fewer particles run, drawn as spheres.`;
+    badge.hidden = false;
+  }
   if (embedded) {
     wireEmbed(sim);
   } else if (benchOnly) {

@@ -18,6 +18,7 @@ pub use stats::Stats;
 
 use crate::gpu::{scope, GpuContext};
 use crate::render::camera::{from_ndc, to_ndc, OrbitCamera};
+use crate::render::method::RenderMode;
 use crate::render::{Frame, Renderer};
 use crate::scene::edit::{drag_change, Builder, Handle, Item, List, NewItem};
 use crate::scene::notices::summarise;
@@ -33,10 +34,46 @@ use settings::{Limits, Settings, Tool, MIN_PARTICLES};
 use startup::{Device, Options};
 use stats::FrameClock;
 
-pub struct App {
+/// What runs the solver and draws the frames.
+enum Engine {
+    /// A wgpu device: the GPU solver and every render method.
+    Gpu(Box<OnGpu>),
+    /// No WebGPU: the solver's CPU twin behind the backend the page gave (a worker), and the
+    /// page draws [`App::sprites`] itself (WebGL2).
+    Host {
+        /// The largest drawing buffer side the page's context takes.
+        max_texture: u32,
+    },
+}
+
+struct OnGpu {
     ctx: GpuContext,
-    sim: Simulation,
     renderer: Renderer,
+    /// Render targets' bytes per drawing-buffer pixel, and the most they may take.
+    target_bytes: u64,
+    render_budget: u64,
+}
+
+/// What a page without WebGPU draws each frame: the particles as they stand, the camera,
+/// the tank and obstacles.
+pub struct Sprites<'a> {
+    pub positions: &'a [Vec3],
+    pub radius: f32,
+    pub view: glam::Mat4,
+    /// Clip space as WebGL has it (depth −1…1).
+    pub projection: glam::Mat4,
+    pub container: Aabb,
+    pub obstacles: &'a [crate::sim::Obstacle],
+}
+
+/// Drawing-buffer bytes per pixel a page without WebGPU is assumed to hold (colour and
+/// depth, double-buffered), and the most it may take.
+const HOST_TARGET_BYTES: u64 = 16;
+const HOST_RENDER_BUDGET: u64 = 256 << 20;
+
+pub struct App {
+    engine: Engine,
+    sim: Simulation,
     camera: OrbitCamera,
     /// The camera is still the automatic framing (the user has not moved it), so it is
     /// re-framed when the canvas changes shape.
@@ -58,6 +95,8 @@ pub struct App {
     /// The canvas's size in CSS pixels and the drawing buffer's in device pixels.
     viewport: Vec2,
     drawing: (u32, u32),
+    /// Wall time gathered over frames that waited for a backend elsewhere, s.
+    waited: f64,
     timings: Option<crate::gpu::PassTimings>,
     render_timings: Option<crate::gpu::PassTimings>,
     /// What was changed from the options the page asked for, in words.
@@ -72,13 +111,19 @@ pub struct App {
     /// The drawing-buffer size and the resources of the last watched draw: a draw that
     /// differs may allocate, and is watched; a change of colour or filter allocates nothing.
     drawn: Option<((u32, u32), crate::render::settings::Resources)>,
-    /// Render targets' bytes per drawing-buffer pixel, and the most they may take.
-    target_bytes: u64,
-    render_budget: u64,
     /// Notices the page has been handed ([`Self::take_new_notices`]).
     delivered: usize,
     /// The GPU refused even the smallest simulation: nothing steps or draws.
     halted: bool,
+}
+
+/// A simulation and what start-up decided around it, before the app is put together.
+struct Begin {
+    sim: Simulation,
+    settings: Settings,
+    camera: Option<CameraSpec>,
+    notices: Vec<String>,
+    pending: Vec<Pending>,
 }
 
 /// One request of the scene builder.
@@ -123,6 +168,21 @@ fn camera_from(c: CameraSpec, tank: Aabb, aspect: f32) -> OrbitCamera {
         distance: c.distance.clamp(framing.min_distance, framing.max_distance),
         ..framing
     }
+}
+
+/// The settings' render mode where this device draws it, else its first that it does; says
+/// so unless the mode was only the default (a page without WebGPU draws particles silently).
+fn fit_mode(settings: &mut Settings, caps: &crate::render::method::RenderCaps) -> Option<String> {
+    let why = settings.style.mode.unsupported(caps)?;
+    let asked = settings.style.mode;
+    settings.style.mode = RenderMode::first_supported(caps);
+    (asked != RenderMode::default()).then(|| {
+        format!(
+            "This device cannot draw the water as {} ({why}); showing {} instead.",
+            asked.name(),
+            settings.style.mode.name()
+        )
+    })
 }
 
 /// Most particles a simulation on this device holds.
@@ -172,22 +232,95 @@ impl App {
                 built?
             }
         };
-        settings.params = sim.params().clone();
         let mut renderer = Renderer::new(&ctx, format);
         renderer.set_profiling(true);
+        let render = crate::render::method::RenderCaps::of(&ctx.device.limits());
+        let engine = Engine::Gpu(Box::new(OnGpu {
+            target_bytes: crate::render::target_bytes_per_pixel(format),
+            render_budget: fallback::render_budget(&ctx.device.limits()),
+            ctx,
+            renderer,
+        }));
+        let start = Begin {
+            sim,
+            settings,
+            camera: camera_spec,
+            notices,
+            pending,
+        };
+        Ok(Self::assemble(engine, start, device, render, css))
+    }
+
+    /// Starts the app without a GPU: the solver's CPU twin runs behind `backend` (a worker,
+    /// or a thread natively) and the page draws [`Self::sprites`] into a drawing buffer of
+    /// at most `max_texture` pixels a side.
+    pub fn on_host(
+        backend: Box<dyn crate::sim::Backend>,
+        device: Device,
+        options: &Options,
+        pixel_ratio: f64,
+        css: Vec2,
+        max_texture: u32,
+    ) -> Result<Self, AppError> {
+        let start = startup::plan(options, &device);
+        let mut notices = start.notices;
+        let render_scale = settings::default_render_scale(pixel_ratio);
+        let mut camera = start.scene.camera;
+        let spacing = start.scene.spacing;
+        let mut settings = Settings::from_scene(start.scene, start.particles, render_scale);
+        let setup = match settings.scene(spacing).setup() {
+            Ok(setup) => setup,
+            Err(e) => {
+                notices.push(format!(
+                    "The scene could not be built ({e}); showing the dam break."
+                ));
+                settings = Settings::from_scene(share::fallback(), start.particles, render_scale);
+                camera = None;
+                settings.scene(share::fallback().spacing).setup()?
+            }
+        };
+        let mut sim = Simulation::on(backend, &setup)?;
+        sim.set_profiling(true);
+        let start = Begin {
+            sim,
+            settings,
+            camera,
+            notices,
+            pending: Vec::new(),
+        };
+        let engine = Engine::Host {
+            max_texture: max_texture.max(1),
+        };
+        Ok(Self::assemble(
+            engine,
+            start,
+            device,
+            crate::render::method::RenderCaps::HOST,
+            css,
+        ))
+    }
+
+    fn assemble(
+        engine: Engine,
+        start: Begin,
+        device: Device,
+        render: crate::render::method::RenderCaps,
+        css: Vec2,
+    ) -> Self {
+        let Begin {
+            sim,
+            mut settings,
+            camera: camera_spec,
+            mut notices,
+            pending,
+        } = start;
+        settings.params = sim.params().clone();
         let limits = Limits {
             spacing: sim.spacing(),
             max_particles: device.budget_cap(),
-            render: crate::render::method::RenderCaps::of(&ctx.device.limits()),
+            render,
         };
-        if let Some(why) = settings.style.mode.unsupported(&limits.render) {
-            notices.push(format!(
-                "This device cannot draw the water as {} ({why}); showing {} instead.",
-                settings.style.mode.name(),
-                crate::render::method::RenderMode::default().name()
-            ));
-            settings.style.mode = crate::render::method::RenderMode::default();
-        }
+        notices.extend(fit_mode(&mut settings, &limits.render));
         let viewport = css.max(Vec2::ONE);
         let aspect = viewport.x / viewport.y;
         let camera = camera_spec.map_or_else(
@@ -195,12 +328,9 @@ impl App {
             |c| camera_from(c, sim.container(), aspect),
         );
         let notices = summarise(notices);
-        let target_bytes = crate::render::target_bytes_per_pixel(format);
-        let render_budget = fallback::render_budget(&ctx.device.limits());
         let mut app = Self {
-            ctx,
+            engine,
             sim,
-            renderer,
             camera,
             auto_framed: camera_spec.is_none(),
             gestures: Gestures::default(),
@@ -216,6 +346,7 @@ impl App {
             clock: FrameClock::default(),
             viewport,
             drawing: (1, 1),
+            waited: 0.0,
             timings: None,
             render_timings: None,
             notices,
@@ -224,8 +355,6 @@ impl App {
             bench: Bench::Idle,
             pending,
             drawn: None,
-            target_bytes,
-            render_budget,
             delivered: 0,
             halted: false,
         };
@@ -233,7 +362,7 @@ impl App {
         app.settle();
         // The page shows start-up's notices itself.
         app.delivered = app.notices.len();
-        Ok(app)
+        app
     }
 
     /// A simulation for `settings`, whose smoothing radius is relative to `spacing`.
@@ -254,6 +383,12 @@ impl App {
         &self.sim
     }
 
+    /// Whether the simulation can take the next frame (a backend elsewhere may still be on
+    /// the last).
+    pub fn simulation_ready(&mut self) -> bool {
+        self.sim.ready()
+    }
+
     pub fn camera(&self) -> &OrbitCamera {
         &self.camera
     }
@@ -262,8 +397,27 @@ impl App {
         &self.notices
     }
 
-    pub fn context(&self) -> &GpuContext {
-        &self.ctx
+    /// The GPU, where the app runs on one.
+    pub fn context(&self) -> Option<&GpuContext> {
+        match &self.engine {
+            Engine::Gpu(g) => Some(&g.ctx),
+            Engine::Host { .. } => None,
+        }
+    }
+
+    /// Whether the solver reports per-pass GPU time.
+    pub fn timestamps(&self) -> bool {
+        self.context().is_some_and(|c| c.timestamps)
+    }
+
+    /// Runs `f`, watching what it allocates on the GPU, if there is one.
+    fn watched<T>(&mut self, what: Allocation, f: impl FnOnce(&mut Self) -> T) -> T {
+        let Some(device) = self.context().map(|c| c.device.clone()) else {
+            return f(self);
+        };
+        let (out, check) = scope::checked(&device, || f(self));
+        self.pending.push(Pending { what, check });
+        out
     }
 
     /// The drawing-buffer size for a canvas of `css` pixels at `pixel_ratio` device pixels
@@ -280,19 +434,26 @@ impl App {
         } else {
             1.0
         } * self.settings.render_scale;
-        let max = self.ctx.device.limits().max_texture_dimension_2d;
+        let (max, target_bytes, render_budget) = match &self.engine {
+            Engine::Gpu(g) => (
+                g.ctx.device.limits().max_texture_dimension_2d,
+                g.target_bytes,
+                g.render_budget,
+            ),
+            Engine::Host { max_texture } => (*max_texture, HOST_TARGET_BYTES, HOST_RENDER_BUDGET),
+        };
         let asked = (
             ((css.x * ratio).round() as u32).clamp(1, max),
             ((css.y * ratio).round() as u32).clamp(1, max),
         );
-        let size = fallback::within_budget(asked, self.target_bytes, self.render_budget);
+        let size = fallback::within_budget(asked, target_bytes, render_budget);
         if size != asked && size != self.drawing {
             self.notify(format!(
                 "The canvas needs {}×{} pixels, more than this GPU's {} MiB for drawing holds; \
                  drawing {}×{} and stretching it.",
                 asked.0,
                 asked.1,
-                self.render_budget >> 20,
+                render_budget >> 20,
                 size.0,
                 size.1
             ));
@@ -316,6 +477,12 @@ impl App {
     /// the substep budget.
     pub fn frame(&mut self, now: f64) {
         let elapsed = self.clock.tick(now);
+        if let Some(why) = self.sim.failure().filter(|_| !self.halted) {
+            self.notify(format!(
+                "The simulation stopped: {why}. Reloading the page starts it again."
+            ));
+            self.halted = true;
+        }
         if !self.settle() {
             return;
         }
@@ -324,8 +491,16 @@ impl App {
         if let Some(t) = self.sim.timings() {
             self.timings = Some(t);
         }
-        self.render_timings = self.renderer.timings();
+        if let Engine::Gpu(g) = &mut self.engine {
+            self.render_timings = g.renderer.timings();
+        }
         self.benchmark_frame(now);
+        // A backend elsewhere still on the last frame: this frame's time goes to the next.
+        if !self.sim.ready() {
+            self.waited += elapsed;
+            return;
+        }
+        let elapsed = std::mem::take(&mut self.waited) + elapsed;
         // A benchmark measures the simulation running; the user's pause comes back after it.
         if !self.paused || self.benchmarking() {
             let seconds = self.budget.allow(elapsed, self.sim.params());
@@ -347,13 +522,28 @@ impl App {
             self.encode_draw(target);
             return;
         }
-        let ((), check) = scope::checked(&self.ctx.device.clone(), || self.encode_draw(target));
-        self.drawn = Some(now);
-        self.pending.push(Pending {
-            what: Allocation::Render(self.drawing),
-            check,
+        self.watched(Allocation::Render(self.drawing), |app| {
+            app.encode_draw(target)
         });
+        self.drawn = Some(now);
         self.settle();
+    }
+
+    /// What a page without WebGPU draws this frame; `None` on a GPU, where [`Self::draw`]
+    /// does it, or while nothing may be drawn.
+    pub fn sprites(&mut self) -> Option<Sprites<'_>> {
+        if !matches!(self.engine, Engine::Host { .. }) || !self.settle() {
+            return None;
+        }
+        let aspect = self.aspect();
+        Some(Sprites {
+            positions: self.sim.host_positions()?,
+            radius: 0.5 * self.sim.spacing(),
+            view: self.camera.view(),
+            projection: self.camera.gl_projection(aspect),
+            container: self.sim.container(),
+            obstacles: self.sim.obstacles(),
+        })
     }
 
     /// Whether every allocation so far was accepted; each the GPU refused is replaced by a
@@ -395,9 +585,13 @@ impl App {
                 ));
                 self.settings.particles = fewer;
                 let spacing = self.sim.spacing();
-                let (built, check) = scope::checked(&self.ctx.device, || {
-                    Self::build(&self.ctx, &self.settings, spacing)
-                });
+                // Only a GPU refuses an allocation.
+                let Engine::Gpu(g) = &self.engine else {
+                    return;
+                };
+                let ctx = &g.ctx;
+                let (built, check) =
+                    scope::checked(&ctx.device, || Self::build(ctx, &self.settings, spacing));
                 match built {
                     Ok(mut sim) => {
                         sim.set_profiling(true);
@@ -424,8 +618,10 @@ impl App {
                         size.0, size.1
                     ));
                     self.settings.render_scale = smaller;
-                } else if self.settings.style.mode != crate::render::method::RenderMode::default() {
-                    let fallback = crate::render::method::RenderMode::default();
+                } else if self.settings.style.mode
+                    != RenderMode::first_supported(&self.limits.render)
+                {
+                    let fallback = RenderMode::first_supported(&self.limits.render);
                     self.notify(format!(
                         "The GPU could not draw the water as {} ({error}); showing {}.",
                         self.settings.style.mode.name(),
@@ -458,13 +654,17 @@ impl App {
     }
 
     fn encode_draw(&mut self, target: &wgpu::TextureView) {
+        let Engine::Gpu(g) = &mut self.engine else {
+            return;
+        };
+        let OnGpu { ctx, renderer, .. } = &mut **g;
         let Some(particles) = self.sim.gpu_buffers() else {
             return;
         };
-        self.renderer.style = self.settings.style;
-        let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
-        self.renderer.render(
-            &self.ctx,
+        renderer.style = self.settings.style;
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        renderer.render(
+            ctx,
             &mut encoder,
             target,
             self.drawing,
@@ -478,8 +678,8 @@ impl App {
                 obstacles: self.sim.obstacles(),
             },
         );
-        self.ctx.queue.submit([encoder.finish()]);
-        self.renderer.after_submit();
+        ctx.queue.submit([encoder.finish()]);
+        renderer.after_submit();
     }
 
     /// A pointer event on the canvas: a gesture for the camera, the picker or the tool. A
@@ -589,10 +789,8 @@ impl App {
     fn rebuild(&mut self, spacing: f32, room: usize) -> Result<(), AppError> {
         let mut setup = self.settings.scene(spacing).setup()?;
         setup.room = room;
-        let (restarted, check) = scope::checked(&self.ctx.device, || self.sim.restart(&setup));
-        self.pending.push(Pending {
-            what: Allocation::Simulation(self.settings.particles),
-            check,
+        let restarted = self.watched(Allocation::Simulation(self.settings.particles), |app| {
+            app.sim.restart(&setup)
         });
         restarted?;
         self.settle();
@@ -718,6 +916,7 @@ impl App {
             camera = None;
             self.adopt(share::fallback(), particles, 0)?;
         }
+        changes.extend(fit_mode(&mut self.settings, &self.limits.render));
         self.rebase_builder();
         match camera {
             Some(c) => {
@@ -899,8 +1098,17 @@ impl App {
             canvas: [self.drawing.0, self.drawing.1],
             gpu_ms: named(&self.timings),
             render_gpu_ms: named(&self.render_timings),
-            volume: self.renderer.method().and_then(|m| m.volume_samples()),
+            volume: match &self.engine {
+                Engine::Gpu(g) => g.renderer.method().and_then(|m| m.volume_samples()),
+                Engine::Host { .. } => None,
+            },
             timestamps: self.sim.has_timestamps(),
+            path: match self.engine {
+                Engine::Gpu(_) => "webgpu",
+                Engine::Host { .. } => "cpu",
+            },
+            backend: self.sim.describe(),
+            cpu_step_ms: self.sim.step_ms(),
             adapter: self.device.adapter.clone(),
             gpu_buffers: crate::gpu::track::live().buffers,
             gpu_textures: crate::gpu::track::live().textures,

@@ -9,6 +9,9 @@ use crate::settings::shorten;
 pub const PARTICLES_SOFTWARE: u32 = 3_000;
 pub const PARTICLES_PHONE: u32 = 12_000;
 pub const PARTICLES_DESKTOP: u32 = 40_000;
+/// Without WebGPU the CPU twin runs in one worker: a few simulated seconds per wall second
+/// at this count on a phone's core.
+pub const PARTICLES_HOST: u32 = 1_500;
 /// How many times its default particle count a device accepts from a scene.
 pub const BUDGET_CAP_FACTOR: u32 = 4;
 
@@ -30,6 +33,8 @@ pub struct Device {
     pub software: bool,
     /// A touch-first device with a small screen.
     pub phone: bool,
+    /// No WebGPU: the solver's CPU twin runs on the page's processor.
+    pub host: bool,
     /// Most particles its buffers hold.
     pub max_particles: u32,
 }
@@ -37,7 +42,9 @@ pub struct Device {
 impl Device {
     /// The particles a scene gets here when nobody asks for a number.
     pub fn default_particles(&self) -> u32 {
-        if self.software {
+        if self.host {
+            PARTICLES_HOST
+        } else if self.software {
             PARTICLES_SOFTWARE
         } else if self.phone {
             PARTICLES_PHONE
@@ -147,6 +154,7 @@ mod tests {
             adapter: "Mali-G78".into(),
             software: false,
             phone: true,
+            host: false,
             max_particles: 4_000_000,
         }
     }

@@ -90,6 +90,12 @@ pub struct Stats {
     pub gpu_textures: usize,
     /// When the first frame ran, ms after the page started loading.
     pub first_frame_ms: Option<f64>,
+    /// `webgpu`, or `cpu` where the solver's CPU twin runs (in a worker) and WebGL2 draws.
+    pub path: &'static str,
+    /// What runs the substeps, in words.
+    pub backend: String,
+    /// Wall ms the CPU twin took for the last frame's substeps, on the CPU path.
+    pub cpu_step_ms: Option<f32>,
 }
 
 #[cfg(test)]

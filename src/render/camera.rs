@@ -98,6 +98,12 @@ impl OrbitCamera {
         Mat4::perspective_rh(FOV_Y, aspect.max(1e-3), near, far)
     }
 
+    /// The same projection into OpenGL's clip space (depth −1…1), for WebGL.
+    pub fn gl_projection(&self, aspect: f32) -> Mat4 {
+        let (near, far) = self.clip();
+        Mat4::perspective_rh_gl(FOV_Y, aspect.max(1e-3), near, far)
+    }
+
     pub fn view_projection(&self, aspect: f32) -> Mat4 {
         self.projection(aspect) * self.view()
     }

@@ -43,6 +43,8 @@ pub struct Method {
 /// The device limits the render methods depend on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct RenderCaps {
+    /// False where the page draws without WebGPU (WebGL2): particles only.
+    pub webgpu: bool,
     pub max_texture_dimension_3d: u32,
     pub max_storage_textures_per_shader_stage: u32,
     pub max_storage_buffer_binding_size: u64,
@@ -51,13 +53,23 @@ pub struct RenderCaps {
 impl RenderCaps {
     /// What WebGPU guarantees every device: its default limits.
     pub const WEBGPU: Self = Self {
+        webgpu: true,
         max_texture_dimension_3d: 2048,
         max_storage_textures_per_shader_stage: 4,
         max_storage_buffer_binding_size: 128 << 20,
     };
 
+    /// A page without WebGPU, which draws the particles as sprites through WebGL2.
+    pub const HOST: Self = Self {
+        webgpu: false,
+        max_texture_dimension_3d: 0,
+        max_storage_textures_per_shader_stage: 0,
+        max_storage_buffer_binding_size: 0,
+    };
+
     pub fn of(limits: &wgpu::Limits) -> Self {
         Self {
+            webgpu: true,
             max_texture_dimension_3d: limits.max_texture_dimension_3d,
             max_storage_textures_per_shader_stage: limits.max_storage_textures_per_shader_stage,
             max_storage_buffer_binding_size: limits.max_storage_buffer_binding_size,
@@ -112,7 +124,23 @@ impl RenderMode {
 
     /// Why a device with `caps` cannot draw this way, or `None` where it can.
     pub fn unsupported(self, caps: &RenderCaps) -> Option<String> {
+        if !caps.webgpu && self != Self::HOST_DRAWN {
+            return Some(format!(
+                "without WebGPU this page draws the water as {} only",
+                Self::HOST_DRAWN.name()
+            ));
+        }
         (METHODS[self.0].unsupported)(caps)
+    }
+
+    /// What a page without WebGPU draws: its WebGL2 sprites are this method's look.
+    pub const HOST_DRAWN: Self = Self(1);
+
+    /// The first method in [`METHODS`] a device with `caps` can run.
+    pub fn first_supported(caps: &RenderCaps) -> Self {
+        Self::all()
+            .find(|m| m.unsupported(caps).is_none())
+            .unwrap_or_default()
     }
 
     pub fn index(self) -> usize {

@@ -5,6 +5,7 @@
 pub mod camera;
 pub mod colormap;
 pub mod fluid;
+pub mod host;
 pub mod marching_cubes;
 pub mod method;
 mod particles;

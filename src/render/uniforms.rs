@@ -29,7 +29,7 @@ gpu_struct! {
 }
 
 /// Direction toward the sun: high, from the front left.
-const LIGHT: Vec3 = Vec3::new(-0.4, 1.0, 0.6);
+pub const LIGHT: Vec3 = Vec3::new(-0.4, 1.0, 0.6);
 
 impl ViewUniforms {
     pub fn new(

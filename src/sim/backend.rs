@@ -61,6 +61,22 @@ pub trait Backend {
     }
     /// Blocks until submitted work is done (native GPU).
     fn wait_idle(&self) {}
+    /// Whether it can take the next frame: a backend elsewhere is still running the last.
+    fn ready(&mut self) -> bool {
+        true
+    }
+    /// The particles' positions in memory here, for a renderer without this GPU.
+    fn host_positions(&self) -> Option<&[Vec3]> {
+        None
+    }
+    /// Wall milliseconds the last frame's substeps took, where it measures them itself.
+    fn step_ms(&self) -> Option<f32> {
+        None
+    }
+    /// Why it stopped working, once it has (a worker that failed).
+    fn failure(&self) -> Option<String> {
+        None
+    }
 }
 
 /// The GPU solver's two ping-pong sets of positions (`vec4<f32>`, id in `w`) and velocities,

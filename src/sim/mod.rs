@@ -12,6 +12,7 @@ pub mod kernels;
 pub mod layout;
 pub mod params;
 pub mod pick;
+pub mod remote;
 mod setup;
 pub mod shaders;
 mod simulation;

@@ -121,6 +121,14 @@ impl Simulation {
         Ok(Self::start(Box::new(backend), setup))
     }
 
+    /// On any backend, such as the CPU twin behind a worker; it is handed the setup's
+    /// particles.
+    pub fn on(mut backend: Box<dyn Backend>, setup: &Setup) -> Result<Self, SimError> {
+        setup.check()?;
+        backend.load(&setup.state, setup.buffers())?;
+        Ok(Self::start(backend, setup))
+    }
+
     fn start(mut backend: Box<dyn Backend>, setup: &Setup) -> Self {
         backend.configure(&setup.params);
         backend.set_obstacles(&setup.obstacles);
@@ -355,6 +363,27 @@ impl Simulation {
     /// The latest per-pass GPU timings, where the backend has them.
     pub fn timings(&mut self) -> Option<PassTimings> {
         self.backend.timings()
+    }
+
+    /// Whether the backend can take the next frame: a caller that steps before it is
+    /// queues frames behind a slow one.
+    pub fn ready(&mut self) -> bool {
+        self.backend.ready()
+    }
+
+    /// The particles' positions in host memory, on a backend that keeps them there.
+    pub fn host_positions(&self) -> Option<&[Vec3]> {
+        self.backend.host_positions()
+    }
+
+    /// Wall milliseconds the last frame's substeps took, where the backend measures them.
+    pub fn step_ms(&self) -> Option<f32> {
+        self.backend.step_ms()
+    }
+
+    /// Why the backend stopped working, once it has.
+    pub fn failure(&self) -> Option<String> {
+        self.backend.failure()
     }
 
     /// Blocks until the backend has finished all submitted work.

@@ -291,11 +291,6 @@ impl Tidepool {
     /// named `NoWebGpu` when the browser has no WebGPU adapter.
     pub async fn create(canvas: HtmlCanvasElement, options: JsValue) -> Result<Tidepool, JsValue> {
         dom::install_panic_hook();
-        if !dom::has_webgpu() {
-            return Err(error(AppError::NoWebGpu(
-                "this browser does not expose WebGPU (navigator.gpu is missing)".into(),
-            )));
-        }
         let shell = Shell::new(canvas.clone(), read_options(&options))
             .await
             .map_err(error)?;
@@ -646,7 +641,11 @@ impl Tidepool {
     /// the live device; the app recovers as from any loss it did not cause itself.
     #[wasm_bindgen(js_name = testLoseDevice)]
     pub fn test_lose_device(&self) -> Result<(), JsValue> {
-        self.app()?.context().device.destroy();
+        let app = self.app()?;
+        let ctx = app.context().ok_or_else(|| {
+            refused("this page runs without WebGPU: there is no GPU device to lose")
+        })?;
+        ctx.device.destroy();
         Ok(())
     }
 }

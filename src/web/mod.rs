@@ -10,3 +10,7 @@ mod dom;
 mod recover;
 #[cfg(target_arch = "wasm32")]
 mod shell;
+#[cfg(target_arch = "wasm32")]
+mod webgl;
+#[cfg(target_arch = "wasm32")]
+mod worker;

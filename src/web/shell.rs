@@ -1,40 +1,99 @@
-//! The app on one canvas: the WebGPU device and surface around [`App`], sized to the canvas
+//! The app on one canvas: the WebGPU device and surface around [`App`], or, where the
+//! browser has no WebGPU, the CPU twin in a worker drawn through WebGL2; sized to the canvas
 //! every animation frame.
 
 use super::dom;
+use super::webgl::SpriteRenderer;
+use super::worker::WorkerLink;
 use crate::app::startup::{is_software, Device, Options};
 use crate::app::{max_particles, App, AppError};
 use crate::gpu::GpuContext;
+use crate::sim::remote::RemoteBackend;
 use std::sync::{Arc, Mutex};
 use web_sys::HtmlCanvasElement;
 
 pub struct Shell {
     pub app: App,
-    surface: wgpu::Surface<'static>,
-    config: wgpu::SurfaceConfiguration,
+    output: Output,
     canvas: HtmlCanvasElement,
     /// Why the device was lost, once it was: set by the browser's `GPUDevice.lost`.
     lost: Arc<Mutex<Option<String>>>,
 }
 
+/// Where frames go.
+enum Output {
+    WebGpu {
+        surface: wgpu::Surface<'static>,
+        config: wgpu::SurfaceConfiguration,
+    },
+    WebGl(SpriteRenderer),
+}
+
 impl Shell {
+    /// The app on WebGPU where the browser gives an adapter, else on the CPU path; refused
+    /// in words (`NoWebGpu`) where it has neither WebGPU nor WebGL2.
     pub async fn new(canvas: HtmlCanvasElement, options: Options) -> Result<Self, AppError> {
+        let why = match Self::on_webgpu(canvas.clone(), &options).await {
+            Err(AppError::NoWebGpu(why)) => why,
+            other => return other,
+        };
+        Self::on_cpu(canvas, &options)
+            .map_err(|e| AppError::NoWebGpu(format!("{why}, and the CPU path cannot start: {e}")))
+    }
+
+    /// The CPU twin in a worker, drawn with WebGL2; at a particle count for a CPU.
+    fn on_cpu(canvas: HtmlCanvasElement, options: &Options) -> Result<Self, String> {
+        let renderer = SpriteRenderer::new(&canvas)?;
+        let link = WorkerLink::start()?;
+        let backend = RemoteBackend::new(Box::new(link), "CPU twin in a Web Worker");
+        let device = Device {
+            adapter: "CPU (no WebGPU), drawn with WebGL2".into(),
+            software: true,
+            phone: dom::is_phone(),
+            host: true,
+            max_particles: crate::sim::MAX_PARTICLES as u32,
+        };
+        let app = App::on_host(
+            Box::new(backend),
+            device,
+            options,
+            dom::device_pixel_ratio(),
+            dom::css_size(&canvas),
+            renderer.max_texture(),
+        )
+        .map_err(|e| e.to_string())?;
+        Ok(Self {
+            app,
+            output: Output::WebGl(renderer),
+            canvas,
+            lost: Arc::new(Mutex::new(None)),
+        })
+    }
+
+    async fn on_webgpu(canvas: HtmlCanvasElement, options: &Options) -> Result<Self, AppError> {
+        if !dom::has_webgpu() {
+            return Err(AppError::NoWebGpu(
+                "this browser does not expose WebGPU (navigator.gpu is missing)".into(),
+            ));
+        }
         let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
             backends: wgpu::Backends::BROWSER_WEBGPU,
             ..wgpu::InstanceDescriptor::new_without_display_handle()
         });
-        let surface = instance
-            .create_surface(wgpu::SurfaceTarget::Canvas(canvas.clone()))
-            .map_err(|e| AppError::Canvas(format!("the canvas cannot show WebGPU output ({e})")))?;
+        // The adapter first: a canvas that once gave a WebGPU context gives no WebGL2 one,
+        // and the CPU path needs that.
         let adapter = instance
             .request_adapter(&wgpu::RequestAdapterOptions {
                 power_preference: wgpu::PowerPreference::HighPerformance,
                 force_fallback_adapter: false,
-                compatible_surface: Some(&surface),
+                compatible_surface: None,
                 apply_limit_buckets: false,
             })
             .await
             .map_err(|e| AppError::NoWebGpu(format!("no WebGPU adapter: {e}")))?;
+        let surface = instance
+            .create_surface(wgpu::SurfaceTarget::Canvas(canvas.clone()))
+            .map_err(|e| AppError::Canvas(format!("the canvas cannot show WebGPU output ({e})")))?;
         let (adapter_name, fallback) = dom::adapter_info()
             .await
             .unwrap_or_else(|| (String::new(), false));
@@ -72,6 +131,7 @@ impl Shell {
         let device = Device {
             software: is_software(&adapter_name, fallback),
             phone: dom::is_phone(),
+            host: false,
             max_particles: max_particles(&ctx),
             adapter: if adapter_name.is_empty() {
                 "WebGPU adapter".into()
@@ -83,14 +143,13 @@ impl Shell {
             ctx,
             format,
             device,
-            &options,
+            options,
             dom::device_pixel_ratio(),
             dom::css_size(&canvas),
         )?;
         Ok(Self {
             app,
-            surface,
-            config,
+            output: Output::WebGpu { surface, config },
             canvas,
             lost,
         })
@@ -101,40 +160,57 @@ impl Shell {
         self.lost.lock().ok()?.clone()
     }
 
-    /// Frees the app's GPU memory and the device with it.
+    /// Frees the app's GPU memory and the device with it (on the CPU path: the worker and
+    /// the WebGL2 objects).
     pub fn destroy(self) {
-        let device = self.app.context().device.clone();
+        let device = self.app.context().map(|c| c.device.clone());
         drop(self);
-        device.destroy();
+        if let Some(device) = device {
+            device.destroy();
+        }
     }
 
     /// One animation frame at `now` ms: size the drawing buffer, step, draw, present.
     pub fn frame(&mut self, now: f64) {
-        if let Some((w, h)) = self
+        let resized = self
             .app
-            .resize(dom::css_size(&self.canvas), dom::device_pixel_ratio())
-        {
-            self.config.width = w;
-            self.config.height = h;
+            .resize(dom::css_size(&self.canvas), dom::device_pixel_ratio());
+        if let Some((w, h)) = resized {
             self.canvas.set_width(w);
             self.canvas.set_height(h);
-            self.surface
-                .configure(&self.app.context().device, &self.config);
         }
         self.app.frame(now);
-        let frame = match self.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(f)
-            | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
-            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                self.surface
-                    .configure(&self.app.context().device, &self.config);
-                return;
+        match &mut self.output {
+            Output::WebGpu { surface, config } => {
+                let Some(ctx) = self.app.context() else {
+                    return;
+                };
+                if let Some((w, h)) = resized {
+                    config.width = w;
+                    config.height = h;
+                    surface.configure(&ctx.device, config);
+                }
+                let frame = match surface.get_current_texture() {
+                    wgpu::CurrentSurfaceTexture::Success(f)
+                    | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
+                    wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                        surface.configure(&ctx.device, config);
+                        return;
+                    }
+                    _ => return,
+                };
+                let view = frame.texture.create_view(&Default::default());
+                let queue = ctx.queue.clone();
+                self.app.draw(&view);
+                queue.present(frame);
             }
-            _ => return,
-        };
-        let view = frame.texture.create_view(&Default::default());
-        self.app.draw(&view);
-        self.app.context().queue.present(frame);
+            Output::WebGl(renderer) => {
+                let size = (self.canvas.width(), self.canvas.height());
+                if let Some(sprites) = self.app.sprites() {
+                    renderer.draw(size, &sprites);
+                }
+            }
+        }
     }
 
     /// The pointer's position in CSS pixels from the canvas's top left.

@@ -241,8 +241,8 @@ test('the keyboard pauses, steps and hides the panel', TIMEOUT, async (t) => {
   assert.equal(await page.evaluate(() => window.tidepool.isPaused()), false);
 });
 
-test('without WebGPU the page says so and names browsers that have it', TIMEOUT, async (t) => {
-  const plain = await launch({ webgpu: false });
+test('without WebGPU or WebGL2 the page says so and names browsers that have WebGPU', TIMEOUT, async (t) => {
+  const plain = await launch({ webgpu: false, webgl: false });
   t.after(() => plain.close());
   const page = await plain.newPage();
   const errors = watchErrors(page);
@@ -250,7 +250,7 @@ test('without WebGPU the page says so and names browsers that have it', TIMEOUT,
   const notice = page.locator('#tp-no-webgpu');
   assert.equal(await notice.isVisible(), true);
   const text = await notice.innerText();
-  for (const words of ['needs WebGPU', 'Chrome', 'Safari', 'Firefox', 'enable-unsafe-webgpu']) {
+  for (const words of ['needs WebGPU or WebGL2', 'no WebGL2', 'Chrome', 'Safari', 'Firefox', 'enable-unsafe-webgpu']) {
     assert.ok(text.includes(words), `the notice lacks "${words}": ${text}`);
   }
   assert.deepEqual(errors.filter((e) => e.startsWith('page:')), []);

@@ -78,12 +78,16 @@ const WEBGPU_FLAGS = [
   '--enable-unsafe-swiftshader',
 ];
 
-// A headless Chromium; playwright gives each launch a fresh, empty user-data dir.
-export async function launch({ webgpu = true } = {}) {
+// Without WebGPU, WebGL2 on SwiftShader still works; these flags take it away as well.
+const NO_WEBGL_FLAGS = ['--disable-webgl', '--disable-3d-apis'];
+
+// A headless Chromium; playwright gives each launch a fresh, empty user-data dir. Without
+// `webgpu` the page takes its CPU path (WebGL2); without `webgl` too it has neither.
+export async function launch({ webgpu = true, webgl = true } = {}) {
   return chromium.launch({
     executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
     headless: true,
-    args: [...COMMON_FLAGS, ...(webgpu ? WEBGPU_FLAGS : [])],
+    args: [...COMMON_FLAGS, ...(webgpu ? WEBGPU_FLAGS : []), ...(webgl ? [] : NO_WEBGL_FLAGS)],
   });
 }
 

@@ -143,7 +143,7 @@ impl App {
         };
         let report = session
             .runner
-            .report(&self.device.adapter, self.ctx.timestamps);
+            .report(&self.device.adapter, self.timestamps());
         let restored = self.restore(session.saved);
         self.bench = Bench::Ended(outcome.and(restored).map(|()| report));
     }

@@ -235,6 +235,17 @@ impl CpuBackend {
         self.recovered += out.recovered;
     }
 
+    /// Positions and velocities in the order of the particles' ids.
+    pub fn positions_velocities(&self) -> (Vec<Vec3>, Vec<Vec3>) {
+        let mut pos = vec![Vec3::ZERO; self.pos.len()];
+        let mut vel = pos.clone();
+        for (i, &id) in self.ids.iter().enumerate() {
+            pos[id as usize] = self.pos[i];
+            vel[id as usize] = self.vel[i];
+        }
+        (pos, vel)
+    }
+
     fn state(&self) -> ParticleState {
         ParticleState {
             particles: (0..self.pos.len())
@@ -306,6 +317,10 @@ impl Backend for CpuBackend {
 
     fn allocations(&self) -> u32 {
         self.allocations
+    }
+
+    fn host_positions(&self) -> Option<&[Vec3]> {
+        Some(&self.pos)
     }
 }
 

@@ -1,0 +1,700 @@
+//! The CPU twin running somewhere else: a [`RemoteBackend`] on the page's thread forwards
+//! every backend call as a [`Command`] over a [`Link`] to a [`Server`] that owns the
+//! [`CpuBackend`] (a Web Worker on the web, a thread natively), and draws and picks from the
+//! particles the last finished frame sent back. A frame is in flight at most once: until it
+//! returns the simulation does not step, so a slow CPU shows slow motion, never a queue.
+//!
+//! The wire is a JSON header plus one `f32` array for the particles, so a frame of
+//! particles crosses as one transferable `Float32Array`.
+
+use super::backend::{Backend, PendingState, Substeps};
+use super::cpu::CpuBackend;
+use super::error::SimError;
+use super::params::Params;
+use super::pick::{nearest_hit, PendingPick, Ray};
+use super::state::{Aabb, Fluid, InitialState, Obstacle, Particle, ParticleState, Pointer};
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+/// One backend call, as it crosses the link.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    Load {
+        state: InitialState,
+        capacity: usize,
+        /// Counts loads, so a frame that was in flight across one is dropped.
+        epoch: u32,
+    },
+    Append {
+        positions: Vec<Vec3>,
+        velocities: Vec<Vec3>,
+    },
+    Obstacles(Vec<Obstacle>),
+    Run {
+        dt: f32,
+        params: Params,
+        fluid: Fluid,
+        container: Aabb,
+        pointer: Option<Pointer>,
+        substeps: u32,
+        epoch: u32,
+    },
+}
+
+/// A command's JSON part; the particles travel in the `f32` part.
+#[derive(Serialize, Deserialize)]
+#[serde(tag = "op", rename_all = "lowercase")]
+enum Header {
+    Load {
+        count: usize,
+        container: Aabb,
+        spacing: f32,
+        capacity: usize,
+        epoch: u32,
+    },
+    Append {
+        count: usize,
+    },
+    Obstacles {
+        obstacles: Vec<Obstacle>,
+    },
+    Run {
+        dt: f32,
+        params: Params,
+        /// Mass, near rest density, rest constraint gradient.
+        fluid: [f32; 3],
+        container: Aabb,
+        pointer: Option<([f32; 3], bool)>,
+        substeps: u32,
+        epoch: u32,
+    },
+}
+
+/// What crosses the link.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Wire {
+    pub header: String,
+    pub bulk: Vec<f32>,
+}
+
+/// Most substeps one command may ask for, and most particles one may carry: a message from
+/// elsewhere is checked like any input.
+const MAX_SUBSTEPS: u32 = 4096;
+const MAX_COUNT: usize = super::setup::MAX_PARTICLES;
+
+fn flatten(positions: &[Vec3], velocities: &[Vec3]) -> Vec<f32> {
+    let mut bulk = Vec::with_capacity(6 * positions.len());
+    bulk.extend(positions.iter().flat_map(|p| p.to_array()));
+    bulk.extend(velocities.iter().flat_map(|v| v.to_array()));
+    bulk
+}
+
+/// The positions and velocities of `count` particles from `bulk`, if it holds exactly them.
+fn unflatten(bulk: &[f32], count: usize) -> Result<(Vec<Vec3>, Vec<Vec3>), String> {
+    if count > MAX_COUNT || bulk.len() != 6 * count {
+        return Err(format!(
+            "{} numbers do not hold {count} particles",
+            bulk.len()
+        ));
+    }
+    let vecs = |part: &[f32]| part.chunks_exact(3).map(Vec3::from_slice).collect();
+    let (p, v) = bulk.split_at(3 * count);
+    Ok((vecs(p), vecs(v)))
+}
+
+impl Command {
+    pub fn encode(&self) -> Wire {
+        let (header, bulk) = match self {
+            Command::Load {
+                state,
+                capacity,
+                epoch,
+            } => (
+                Header::Load {
+                    count: state.len(),
+                    container: state.container,
+                    spacing: state.spacing,
+                    capacity: *capacity,
+                    epoch: *epoch,
+                },
+                flatten(&state.positions, &state.velocities),
+            ),
+            Command::Append {
+                positions,
+                velocities,
+            } => (
+                Header::Append {
+                    count: positions.len(),
+                },
+                flatten(positions, velocities),
+            ),
+            Command::Obstacles(o) => (
+                Header::Obstacles {
+                    obstacles: o.clone(),
+                },
+                Vec::new(),
+            ),
+            Command::Run {
+                dt,
+                params,
+                fluid,
+                container,
+                pointer,
+                substeps,
+                epoch,
+            } => (
+                Header::Run {
+                    dt: *dt,
+                    params: params.clone(),
+                    fluid: [
+                        fluid.mass,
+                        fluid.near_rest_density,
+                        fluid.rest_constraint_gradient,
+                    ],
+                    container: *container,
+                    pointer: pointer.map(|p| (p.point.to_array(), p.pull)),
+                    substeps: *substeps,
+                    epoch: *epoch,
+                },
+                Vec::new(),
+            ),
+        };
+        Wire {
+            header: serde_json::to_string(&header).unwrap_or_default(),
+            bulk,
+        }
+    }
+
+    /// The command `wire` carries; refused in words when it is not one this side sent.
+    pub fn decode(wire: &Wire) -> Result<Self, String> {
+        let header: Header =
+            serde_json::from_str(&wire.header).map_err(|e| format!("not a command: {e}"))?;
+        let finite = |xs: &[f32]| xs.iter().all(|x| x.is_finite());
+        if !finite(&wire.bulk) {
+            return Err("the particles hold a number that is not finite".into());
+        }
+        Ok(match header {
+            Header::Load {
+                count,
+                container,
+                spacing,
+                capacity,
+                epoch,
+            } => {
+                let (positions, velocities) = unflatten(&wire.bulk, count)?;
+                if capacity > MAX_COUNT || !(spacing.is_finite() && spacing > 0.0) {
+                    return Err(format!("a load of {capacity} at spacing {spacing}"));
+                }
+                Command::Load {
+                    state: InitialState {
+                        positions,
+                        velocities,
+                        container,
+                        spacing,
+                    },
+                    capacity,
+                    epoch,
+                }
+            }
+            Header::Append { count } => {
+                let (positions, velocities) = unflatten(&wire.bulk, count)?;
+                Command::Append {
+                    positions,
+                    velocities,
+                }
+            }
+            Header::Obstacles { obstacles } => Command::Obstacles(obstacles),
+            Header::Run {
+                dt,
+                params,
+                fluid,
+                container,
+                pointer,
+                substeps,
+                epoch,
+            } => {
+                if !(finite(&[dt]) && finite(&fluid)) || substeps > MAX_SUBSTEPS {
+                    return Err(format!("a run of {substeps} substeps of {dt} s"));
+                }
+                Command::Run {
+                    dt,
+                    params,
+                    fluid: Fluid {
+                        mass: fluid[0],
+                        near_rest_density: fluid[1],
+                        rest_constraint_gradient: fluid[2],
+                    },
+                    container,
+                    pointer: pointer.map(|(p, pull)| Pointer {
+                        point: Vec3::from(p),
+                        pull,
+                    }),
+                    substeps,
+                    epoch,
+                }
+            }
+        })
+    }
+}
+
+/// A finished frame: the particles after it, and how long its substeps took.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reply {
+    pub epoch: u32,
+    pub positions: Vec<Vec3>,
+    pub velocities: Vec<Vec3>,
+    pub ms: f32,
+}
+
+impl Reply {
+    /// `[epoch, ms, count, positions…, velocities…]`: one array, so it can be transferred.
+    pub fn encode(&self) -> Vec<f32> {
+        let mut out = vec![self.epoch as f32, self.ms, self.positions.len() as f32];
+        out.extend(flatten(&self.positions, &self.velocities));
+        out
+    }
+
+    pub fn decode(data: &[f32]) -> Result<Self, String> {
+        let [epoch, ms, count, bulk @ ..] = data else {
+            return Err("a reply without its header".into());
+        };
+        if !(count.is_finite() && *count >= 0.0 && epoch.is_finite() && *epoch >= 0.0) {
+            return Err("a reply with a broken header".into());
+        }
+        let (positions, velocities) = unflatten(bulk, *count as usize)?;
+        Ok(Self {
+            epoch: *epoch as u32,
+            positions,
+            velocities,
+            ms: if ms.is_finite() { *ms } else { 0.0 },
+        })
+    }
+}
+
+/// The side that runs the substeps: the CPU twin and the commands it is sent.
+pub struct Server {
+    backend: CpuBackend,
+}
+
+impl Default for Server {
+    fn default() -> Self {
+        Self {
+            backend: CpuBackend::new(
+                &InitialState::at_rest(Vec::new(), Aabb::new(Vec3::ZERO, Vec3::ONE), 1.0),
+                0,
+            ),
+        }
+    }
+}
+
+impl Server {
+    /// Runs one command; a frame answers with its particles. `clock` gives milliseconds.
+    pub fn handle(&mut self, command: Command, clock: impl Fn() -> f64) -> Option<Reply> {
+        match command {
+            Command::Load {
+                state, capacity, ..
+            } => {
+                let _ = self.backend.load(&state, capacity);
+                None
+            }
+            Command::Append {
+                positions,
+                velocities,
+            } => {
+                self.backend.append(&positions, &velocities);
+                None
+            }
+            Command::Obstacles(o) => {
+                self.backend.set_obstacles(&o);
+                None
+            }
+            Command::Run {
+                dt,
+                params,
+                fluid,
+                container,
+                pointer,
+                substeps,
+                epoch,
+            } => {
+                let start = clock();
+                let frame = Substeps {
+                    dt,
+                    params: &params,
+                    fluid,
+                    container,
+                    pointer,
+                };
+                self.backend.run(&frame, substeps);
+                let ms = (clock() - start) as f32;
+                let (positions, velocities) = self.backend.positions_velocities();
+                Some(Reply {
+                    epoch,
+                    positions,
+                    velocities,
+                    ms,
+                })
+            }
+        }
+    }
+}
+
+/// How commands reach the server and frames come back.
+pub trait Link {
+    fn send(&mut self, wire: Wire);
+    /// A reply that has arrived, if any; never blocks.
+    fn receive(&mut self) -> Option<Vec<f32>>;
+    /// Waits for the next reply (native only; the web's worker answers between frames).
+    fn wait(&mut self) -> Option<Vec<f32>> {
+        self.receive()
+    }
+    /// Why the other side stopped, once it has.
+    fn failure(&self) -> Option<String> {
+        None
+    }
+}
+
+/// The backend on the page's side of a link.
+pub struct RemoteBackend {
+    link: Box<dyn Link>,
+    describe: String,
+    /// The particles as the last finished frame (or the last load) left them.
+    positions: Vec<Vec3>,
+    velocities: Vec<Vec3>,
+    count: usize,
+    capacity: usize,
+    allocations: u32,
+    epoch: u32,
+    in_flight: bool,
+    /// Wall milliseconds the last frame's substeps took over there.
+    last_ms: f32,
+}
+
+impl RemoteBackend {
+    pub fn new(link: Box<dyn Link>, describe: impl Into<String>) -> Self {
+        Self {
+            link,
+            describe: describe.into(),
+            positions: Vec::new(),
+            velocities: Vec::new(),
+            count: 0,
+            capacity: 0,
+            allocations: 0,
+            epoch: 0,
+            in_flight: false,
+            last_ms: 0.0,
+        }
+    }
+
+    fn send(&mut self, command: &Command) {
+        self.link.send(command.encode());
+    }
+
+    fn take(&mut self, data: Vec<f32>) {
+        match Reply::decode(&data) {
+            Ok(reply) if reply.epoch == self.epoch => {
+                self.in_flight = false;
+                self.last_ms = reply.ms;
+                // Particles appended while the frame ran stay until the next one holds them.
+                let fresh = reply.positions.len();
+                self.positions
+                    .splice(..fresh.min(self.positions.len()), reply.positions);
+                self.velocities
+                    .splice(..fresh.min(self.velocities.len()), reply.velocities);
+            }
+            // A frame from before the last load, or garbage: nothing to show.
+            Ok(_) | Err(_) => {}
+        }
+    }
+
+    fn poll(&mut self) {
+        while let Some(data) = self.link.receive() {
+            self.take(data);
+        }
+    }
+}
+
+impl Backend for RemoteBackend {
+    fn describe(&self) -> String {
+        self.describe.clone()
+    }
+
+    fn particle_count(&self) -> u32 {
+        self.count as u32
+    }
+
+    fn capacity(&self) -> u32 {
+        self.capacity as u32
+    }
+
+    fn load(&mut self, state: &InitialState, capacity: usize) -> Result<(), SimError> {
+        let capacity = capacity.max(state.len());
+        if capacity > self.capacity {
+            self.allocations += 1;
+            self.capacity = capacity;
+        }
+        self.epoch = self.epoch.wrapping_add(1);
+        self.in_flight = false;
+        self.count = state.len();
+        self.positions = state.positions.clone();
+        self.velocities = state.velocities.clone();
+        self.send(&Command::Load {
+            state: state.clone(),
+            capacity,
+            epoch: self.epoch,
+        });
+        Ok(())
+    }
+
+    fn append(&mut self, positions: &[Vec3], velocities: &[Vec3]) {
+        self.count += positions.len();
+        self.positions.extend_from_slice(positions);
+        self.velocities.extend_from_slice(velocities);
+        self.send(&Command::Append {
+            positions: positions.to_vec(),
+            velocities: velocities.to_vec(),
+        });
+    }
+
+    fn set_obstacles(&mut self, obstacles: &[Obstacle]) {
+        self.send(&Command::Obstacles(obstacles.to_vec()));
+    }
+
+    fn configure(&mut self, _params: &Params) {}
+
+    fn run(&mut self, frame: &Substeps<'_>, substeps: u32) {
+        self.in_flight = true;
+        let command = Command::Run {
+            dt: frame.dt,
+            params: frame.params.clone(),
+            fluid: frame.fluid,
+            container: frame.container,
+            pointer: frame.pointer,
+            substeps,
+            epoch: self.epoch,
+        };
+        self.send(&command);
+    }
+
+    fn ready(&mut self) -> bool {
+        self.poll();
+        !self.in_flight
+    }
+
+    fn read(&self) -> PendingState {
+        PendingState::Ready(ParticleState {
+            particles: self
+                .positions
+                .iter()
+                .zip(&self.velocities)
+                .enumerate()
+                .map(|(i, (p, v))| Particle {
+                    id: i as u32,
+                    position: *p,
+                    velocity: *v,
+                    density: 0.0,
+                    near_density: 0.0,
+                })
+                .collect(),
+            recovered: 0,
+        })
+    }
+
+    fn pick(&self, ray: Ray, radius: f32) -> PendingPick {
+        PendingPick::ready(
+            ray,
+            nearest_hit(self.positions.iter().copied(), ray, radius),
+        )
+    }
+
+    /// Positions and velocities kept here; the server holds its own.
+    fn bytes_per_particle(&self) -> f64 {
+        24.0
+    }
+
+    fn allocations(&self) -> u32 {
+        self.allocations
+    }
+
+    fn host_positions(&self) -> Option<&[Vec3]> {
+        Some(&self.positions)
+    }
+
+    fn step_ms(&self) -> Option<f32> {
+        Some(self.last_ms)
+    }
+
+    fn failure(&self) -> Option<String> {
+        self.link.failure()
+    }
+
+    fn wait_idle(&self) {}
+}
+
+impl RemoteBackend {
+    /// Blocks until the frame in flight is back (native tests and tools).
+    pub fn finish(&mut self) {
+        while self.in_flight {
+            match self.link.wait() {
+                Some(data) => self.take(data),
+                None => return,
+            }
+        }
+    }
+}
+
+/// A server on a thread of its own, over channels: the worker's protocol, natively.
+#[cfg(not(target_arch = "wasm32"))]
+pub mod thread {
+    use super::{Command, Link, Server, Wire};
+    use std::sync::mpsc::{channel, Receiver, Sender};
+    use std::time::Instant;
+
+    pub struct ThreadLink {
+        to: Sender<Wire>,
+        from: Receiver<Vec<f32>>,
+    }
+
+    impl ThreadLink {
+        pub fn spawn() -> Self {
+            let (to, inbox) = channel::<Wire>();
+            let (outbox, from) = channel();
+            std::thread::spawn(move || {
+                let start = Instant::now();
+                let mut server = Server::default();
+                for wire in inbox {
+                    let Ok(command) = Command::decode(&wire) else {
+                        continue;
+                    };
+                    let clock = || start.elapsed().as_secs_f64() * 1000.0;
+                    if let Some(reply) = server.handle(command, clock) {
+                        if outbox.send(reply.encode()).is_err() {
+                            return;
+                        }
+                    }
+                }
+            });
+            Self { to, from }
+        }
+    }
+
+    impl Link for ThreadLink {
+        fn send(&mut self, wire: Wire) {
+            let _ = self.to.send(wire);
+        }
+
+        fn receive(&mut self) -> Option<Vec<f32>> {
+            self.from.try_recv().ok()
+        }
+
+        fn wait(&mut self) -> Option<Vec<f32>> {
+            self.from.recv().ok()
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::VecDeque;
+
+    fn load() -> Command {
+        Command::Load {
+            state: InitialState {
+                positions: vec![Vec3::new(0.1, 0.2, 0.3), Vec3::ONE],
+                velocities: vec![Vec3::ZERO, Vec3::new(-1.0, 2.0, 0.5)],
+                container: Aabb::new(Vec3::ZERO, Vec3::splat(2.0)),
+                spacing: 0.02,
+            },
+            capacity: 10,
+            epoch: 3,
+        }
+    }
+
+    #[test]
+    fn every_command_crosses_the_wire_unchanged() {
+        let run = Command::Run {
+            dt: 1.0 / 240.0,
+            params: Params::default(),
+            fluid: Fluid::new(&Params::default(), 0.02),
+            container: Aabb::new(Vec3::ZERO, Vec3::ONE),
+            pointer: Some(Pointer {
+                point: Vec3::new(0.5, 0.25, 0.125),
+                pull: true,
+            }),
+            substeps: 3,
+            epoch: 7,
+        };
+        let obstacles = Command::Obstacles(vec![Obstacle::Sphere {
+            centre: Vec3::ONE,
+            radius: 0.1,
+        }]);
+        let append = Command::Append {
+            positions: vec![Vec3::X],
+            velocities: vec![Vec3::Y],
+        };
+        for c in [load(), run, obstacles, append] {
+            assert_eq!(Command::decode(&c.encode()).unwrap(), c);
+        }
+        let reply = Reply {
+            epoch: 9,
+            positions: vec![Vec3::X, Vec3::Z],
+            velocities: vec![Vec3::Y, Vec3::NEG_ONE],
+            ms: 4.5,
+        };
+        assert_eq!(Reply::decode(&reply.encode()).unwrap(), reply);
+    }
+
+    #[test]
+    fn a_message_this_side_did_not_send_is_refused() {
+        let mut wire = load().encode();
+        wire.bulk.pop();
+        assert!(Command::decode(&wire).is_err(), "a short load");
+        let mut wire = load().encode();
+        wire.bulk[0] = f32::NAN;
+        assert!(Command::decode(&wire).is_err(), "a NaN position");
+        for header in ["", "{}", r#"{"op":"run"}"#, r#"{"op":"load","count":1e12}"#] {
+            let wire = Wire {
+                header: header.into(),
+                bulk: Vec::new(),
+            };
+            assert!(Command::decode(&wire).is_err(), "{header}");
+        }
+        for data in [
+            &[][..],
+            &[1.0, 2.0],
+            &[0.0, 1.0, 5.0, 1.0],
+            &[f32::NAN, 0.0, 0.0],
+        ] {
+            assert!(Reply::decode(data).is_err(), "{data:?}");
+        }
+    }
+
+    /// A link whose replies the test hands in.
+    struct Scripted(VecDeque<Vec<f32>>);
+
+    impl Link for Scripted {
+        fn send(&mut self, _: Wire) {}
+        fn receive(&mut self) -> Option<Vec<f32>> {
+            self.0.pop_front()
+        }
+    }
+
+    #[test]
+    fn a_frame_from_before_a_load_is_dropped() {
+        let Command::Load { state, .. } = load() else {
+            unreachable!()
+        };
+        let stale = Reply {
+            epoch: 1,
+            positions: vec![Vec3::splat(9.0); 2],
+            velocities: vec![Vec3::ZERO; 2],
+            ms: 1.0,
+        };
+        let mut b = RemoteBackend::new(Box::new(Scripted(VecDeque::from([stale.encode()]))), "");
+        b.load(&state, 2).unwrap();
+        b.load(&state, 2).unwrap();
+        assert!(b.ready());
+        assert_eq!(b.host_positions().unwrap(), &state.positions[..]);
+    }
+}

@@ -1,0 +1,169 @@
+//! The CPU twin in a Web Worker: [`WorkerLink`] is the page's end of
+//! [`crate::sim::remote`], [`SimWorker`] the worker's (`web/sim-worker.js` loads this same
+//! wasm module in the worker and hands every message to it).
+
+use crate::sim::remote::{Command, Link, Server, Wire};
+use std::cell::RefCell;
+use std::collections::VecDeque;
+use std::rc::Rc;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+
+/// The worker's side: the CPU twin and the commands the page sends it.
+#[wasm_bindgen]
+pub struct SimWorker {
+    server: Server,
+}
+
+#[wasm_bindgen]
+impl SimWorker {
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> SimWorker {
+        super::dom::install_panic_hook();
+        SimWorker {
+            server: Server::default(),
+        }
+    }
+
+    /// Runs one command; a frame answers with `[epoch, ms, count, positions…, velocities…]`.
+    /// A message this module did not send is refused with the reason.
+    pub fn handle(
+        &mut self,
+        header: String,
+        bulk: js_sys::Float32Array,
+    ) -> Result<Option<js_sys::Float32Array>, JsValue> {
+        let wire = Wire {
+            header,
+            bulk: bulk.to_vec(),
+        };
+        let command = Command::decode(&wire).map_err(|e| js_sys::Error::new(&e))?;
+        let reply = self.server.handle(command, js_sys::Date::now);
+        Ok(reply.map(|r| js_sys::Float32Array::from(r.encode().as_slice())))
+    }
+}
+
+impl Default for SimWorker {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+type Handler = Closure<dyn FnMut(web_sys::MessageEvent)>;
+type ErrorHandler = Closure<dyn FnMut(web_sys::ErrorEvent)>;
+
+/// The page's side: a worker running `sim-worker.js` beside the page's loader.
+pub struct WorkerLink {
+    worker: web_sys::Worker,
+    inbox: Rc<RefCell<VecDeque<Vec<f32>>>>,
+    failed: Rc<RefCell<Option<String>>>,
+    _on_message: Handler,
+    _on_error: ErrorHandler,
+}
+
+/// The URLs of the loader script (the worker script sits beside it), of the wasm-bindgen
+/// module and of the wasm, as the page's loader tag names them.
+fn module_urls() -> Result<(String, String, String), String> {
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or("no document")?;
+    let tag = document
+        .query_selector("script[data-tidepool-js]")
+        .ok()
+        .flatten()
+        .ok_or("the page has no Tidepool loader script to start a worker from")?;
+    let base = document.base_uri().ok().flatten().unwrap_or_default();
+    let absolute = |attr: &str| -> Result<String, String> {
+        let value = tag
+            .get_attribute(attr)
+            .ok_or_else(|| format!("the loader script lacks {attr}"))?;
+        web_sys::Url::new_with_base(&value, &base)
+            .map(|u| u.href())
+            .map_err(|_| format!("{value} is not a URL"))
+    };
+    let loader = absolute("src")?;
+    let worker = web_sys::Url::new_with_base("sim-worker.js", &loader)
+        .map(|u| u.href())
+        .map_err(|_| "no URL for the worker script".to_string())?;
+    Ok((
+        worker,
+        absolute("data-tidepool-js")?,
+        absolute("data-tidepool-wasm")?,
+    ))
+}
+
+impl WorkerLink {
+    pub fn start() -> Result<Self, String> {
+        let (script, js, wasm) = module_urls()?;
+        let options = web_sys::WorkerOptions::new();
+        options.set_type(web_sys::WorkerType::Module);
+        let worker = web_sys::Worker::new_with_options(&script, &options)
+            .map_err(|_| "the browser refused to start the simulation's worker".to_string())?;
+        let inbox: Rc<RefCell<VecDeque<Vec<f32>>>> = Rc::default();
+        let failed: Rc<RefCell<Option<String>>> = Rc::default();
+        let (to, fail) = (inbox.clone(), failed.clone());
+        let on_message: Handler = Closure::new(move |e: web_sys::MessageEvent| {
+            let data = e.data();
+            if let Some(array) = data.dyn_ref::<js_sys::Float32Array>() {
+                to.borrow_mut().push_back(array.to_vec());
+            } else if let Some(why) = data.as_string() {
+                fail.borrow_mut().get_or_insert(why);
+            }
+        });
+        let fail = failed.clone();
+        let on_error: ErrorHandler = Closure::new(move |e: web_sys::ErrorEvent| {
+            e.prevent_default();
+            fail.borrow_mut().get_or_insert(e.message());
+        });
+        worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+        worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
+        let first = js_sys::Object::new();
+        let set = |k: &str, v: &str| js_sys::Reflect::set(&first, &k.into(), &v.into());
+        set("js", &js)
+            .and(set("wasm", &wasm))
+            .map_err(|_| "no message")?;
+        worker
+            .post_message(&first)
+            .map_err(|_| "the worker took no message".to_string())?;
+        Ok(Self {
+            worker,
+            inbox,
+            failed,
+            _on_message: on_message,
+            _on_error: on_error,
+        })
+    }
+}
+
+impl Link for WorkerLink {
+    fn send(&mut self, wire: Wire) {
+        let bulk = js_sys::Float32Array::from(wire.bulk.as_slice());
+        let message = js_sys::Object::new();
+        let sent = js_sys::Reflect::set(&message, &"header".into(), &wire.header.into())
+            .and_then(|_| js_sys::Reflect::set(&message, &"bulk".into(), &bulk))
+            .and_then(|_| {
+                self.worker
+                    .post_message_with_transfer(&message, &js_sys::Array::of1(&bulk.buffer()))
+            });
+        if sent.is_err() {
+            self.failed
+                .borrow_mut()
+                .get_or_insert("the worker took no message".into());
+        }
+    }
+
+    fn receive(&mut self) -> Option<Vec<f32>> {
+        self.inbox.borrow_mut().pop_front()
+    }
+
+    fn failure(&self) -> Option<String> {
+        self.failed.borrow().clone()
+    }
+}
+
+impl Drop for WorkerLink {
+    fn drop(&mut self) {
+        self.worker.set_onmessage(None);
+        self.worker.set_onerror(None);
+        self.worker.terminate();
+    }
+}
