@@ -1,0 +1,46 @@
+// Measures the CPU path (no WebGPU: the CPU twin in a Web Worker, WebGL2 sprites) in
+// headless Chromium: simulated seconds per wall second, fps and the worker's ms per frame at
+// several particle counts. Build dist/ first (trunk build --release --offline), then:
+//   node scripts/browser-cpu-bench.mjs [counts] [seconds] [scene]
+// Defaults: 500,1000,1500,3000 particles, 12 s each after a 4 s warm-up, the dam break, a
+// 390×844 phone viewport at device pixel ratio 2. Prints a Markdown table; nothing is
+// asserted.
+
+import { serve, launch, openApp } from '../tests/browser/harness.mjs';
+
+const counts = (process.argv[2] ?? '500,1000,1500,3000').split(',').map(Number);
+const seconds = Number(process.argv[3] ?? 12);
+const scene = process.argv[4] ?? 'dam-break';
+const warmup = 4;
+const server = await serve();
+const browser = await launch({ webgpu: false });
+const wait = (page, s) => page.evaluate((ms) => new Promise((done) => setTimeout(done, ms)), s * 1000);
+console.log('| particles | sim s per wall s | fps | worker ms per frame | substeps per frame |');
+console.log('|---:|---:|---:|---:|---:|');
+for (const particles of counts) {
+  const context = await browser.newContext({ viewport: { width: 390, height: 844 }, deviceScaleFactor: 2 });
+  const page = await context.newPage();
+  page.setDefaultTimeout((warmup + seconds + 300) * 1000);
+  if (await openApp(page, server.url, `?embed&scene=${scene}&particles=${particles}`) !== 'running') {
+    throw new Error('the app did not start');
+  }
+  await wait(page, warmup);
+  const first = await page.evaluate(() => ({ t: window.tidepool.stats().simTime, at: performance.now() }));
+  let ms = 0;
+  let fps = 0;
+  let substeps = 0;
+  const samples = Math.max(1, Math.round(seconds));
+  for (let i = 0; i < samples; i++) {
+    await wait(page, seconds / samples);
+    const s = await page.evaluate(() => window.tidepool.stats());
+    ms += s.cpuStepMs ?? 0;
+    fps += s.fps;
+    substeps += s.substeps;
+  }
+  const last = await page.evaluate(() => ({ t: window.tidepool.stats().simTime, at: performance.now(), n: window.tidepool.particleCount() }));
+  const realtime = (last.t - first.t) / ((last.at - first.at) / 1000);
+  console.log(`| ${last.n} | ${realtime.toFixed(2)} | ${(fps / samples).toFixed(1)} | ${(ms / samples).toFixed(1)} | ${(substeps / samples).toFixed(1)} |`);
+  await context.close();
+}
+await browser.close();
+await server.close();
