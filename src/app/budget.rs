@@ -9,6 +9,9 @@ pub const FRAME_TOO_SLOW: f64 = 0.045;
 pub const FRAME_HAS_ROOM: f64 = 0.025;
 /// Longest wall-clock frame the solver catches up on, s.
 pub const MAX_FRAME: f64 = 1.0 / 30.0;
+/// The same where the solver runs beside the page's frames (the CPU twin in a worker): a
+/// page drawing at 10 fps still shows real time when the worker keeps up.
+pub const MAX_FRAME_BESIDE: f64 = 0.1;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct SubstepBudget {
@@ -33,10 +36,28 @@ impl SubstepBudget {
     /// budget by a quarter after a slow frame, grows it by an eighth (at least one) after a
     /// quick one, never below the `substeps` parameter.
     pub fn allow(&mut self, elapsed: f64, params: &Params) -> f64 {
+        self.allow_beside(elapsed, elapsed, MAX_FRAME, params)
+    }
+
+    /// As [`Self::allow`], for a solver whose own time for the last frame's substeps,
+    /// `cost` seconds, is not the frame's (a worker beside the page): that time grows or
+    /// shrinks the budget, and a frame may integrate up to `max_frame`.
+    pub fn allow_beside(
+        &mut self,
+        elapsed: f64,
+        cost: f64,
+        max_frame: f64,
+        params: &Params,
+    ) -> f64 {
         let floor = params.substeps.max(1);
-        if elapsed > FRAME_TOO_SLOW {
+        let cost = if cost.is_finite() {
+            cost
+        } else {
+            f64::INFINITY
+        };
+        if cost > FRAME_TOO_SLOW {
             self.substeps = (self.substeps * 3 / 4).max(floor);
-        } else if elapsed < FRAME_HAS_ROOM {
+        } else if cost < FRAME_HAS_ROOM {
             let grown = self.substeps + (self.substeps / 8).max(1);
             self.substeps = grown.min(MAX_SUBSTEPS);
         }
@@ -47,7 +68,7 @@ impl SubstepBudget {
             0.0
         };
         elapsed
-            .min(MAX_FRAME)
+            .min(max_frame)
             .min(f64::from(self.substeps.max(floor)) * per_substep)
     }
 }
@@ -75,6 +96,33 @@ mod tests {
         let t = b.allow(0.5, &p);
         assert!(t <= f64::from(p.substeps) * per_substep + 1e-9, "{t}");
         assert!(t <= MAX_FRAME);
+    }
+
+    #[test]
+    fn a_worker_that_keeps_up_follows_slow_frames_in_real_time() {
+        let p = Params::default();
+        let mut b = SubstepBudget::default();
+        // Frames every 80 ms on the page, 20 ms of solver work each in the worker.
+        let mut t = 0.0;
+        for _ in 0..100 {
+            t = b.allow_beside(0.08, 0.02, MAX_FRAME_BESIDE, &p);
+        }
+        assert!((t - 0.08).abs() < 1e-9, "{t}");
+        // The worker falling behind shrinks the budget to the floor: slow motion.
+        for _ in 0..50 {
+            t = b.allow_beside(0.08, 0.2, MAX_FRAME_BESIDE, &p);
+        }
+        assert_eq!(b.substeps(), p.substeps);
+        assert!(t <= f64::from(p.substeps) * f64::from(p.max_dt()) + 1e-9);
+        // A long pause integrates at most the cap.
+        let mut b = SubstepBudget::default();
+        for _ in 0..100 {
+            b.allow_beside(0.01, 0.001, MAX_FRAME_BESIDE, &p);
+        }
+        assert!(b.allow_beside(5.0, 0.001, MAX_FRAME_BESIDE, &p) <= MAX_FRAME_BESIDE);
+        assert!(b
+            .allow_beside(0.05, f64::NAN, MAX_FRAME_BESIDE, &p)
+            .is_finite());
     }
 
     #[test]

@@ -503,7 +503,15 @@ impl App {
         let elapsed = std::mem::take(&mut self.waited) + elapsed;
         // A benchmark measures the simulation running; the user's pause comes back after it.
         if !self.paused || self.benchmarking() {
-            let seconds = self.budget.allow(elapsed, self.sim.params());
+            let seconds = match self.engine {
+                Engine::Gpu(_) => self.budget.allow(elapsed, self.sim.params()),
+                Engine::Host { .. } => {
+                    let cost = f64::from(self.sim.step_ms().unwrap_or(0.0)) / 1000.0;
+                    let cap = budget::MAX_FRAME_BESIDE;
+                    self.budget
+                        .allow_beside(elapsed, cost, cap, self.sim.params())
+                }
+            };
             self.sim.step(seconds as f32);
             self.realtime = seconds * f64::from(self.sim.params().time_scale) / elapsed.max(1e-6);
         } else if self.steps_queued > 0 {
