@@ -3,8 +3,9 @@
 
 use crate::sim::params::{Params, MAX_SUBSTEPS};
 
-/// Frame times that shrink or grow the budget, s: above the first the device is falling
-/// behind, below the second it has room.
+/// Frame times that shrink or grow the budget at a 60 fps target, s: above the first the
+/// device is falling behind, below the second it has room. Other targets scale them, so a
+/// 30 Hz display's 33 ms frames still have room.
 pub const FRAME_TOO_SLOW: f64 = 0.045;
 pub const FRAME_HAS_ROOM: f64 = 0.025;
 /// Longest wall-clock frame the solver catches up on, s.
@@ -17,19 +18,29 @@ pub const MAX_FRAME_BESIDE: f64 = 0.1;
 pub struct SubstepBudget {
     /// Most substeps a frame may run.
     substeps: u32,
+    /// The frame rate frames are judged against.
+    target_fps: u32,
 }
 
 impl Default for SubstepBudget {
     /// Starts low and grows while frames are quick, so a slow device never begins with a run
     /// of multi-second frames.
     fn default() -> Self {
-        Self { substeps: 1 }
+        Self {
+            substeps: 1,
+            target_fps: 60,
+        }
     }
 }
 
 impl SubstepBudget {
     pub fn substeps(&self) -> u32 {
         self.substeps
+    }
+
+    /// Judges frames against `fps` (adaptive quality's target) from now on.
+    pub fn set_target_fps(&mut self, fps: u32) {
+        self.target_fps = fps.max(1);
     }
 
     /// Wall time the frame after one that took `elapsed` seconds may integrate: shrinks the
@@ -55,9 +66,10 @@ impl SubstepBudget {
         } else {
             f64::INFINITY
         };
-        if cost > FRAME_TOO_SLOW {
+        let scale = 60.0 / f64::from(self.target_fps);
+        if cost > FRAME_TOO_SLOW * scale {
             self.substeps = (self.substeps * 3 / 4).max(floor);
-        } else if cost < FRAME_HAS_ROOM {
+        } else if cost < FRAME_HAS_ROOM * scale {
             let grown = self.substeps + (self.substeps / 8).max(1);
             self.substeps = grown.min(MAX_SUBSTEPS);
         }
@@ -123,6 +135,25 @@ mod tests {
         assert!(b
             .allow_beside(0.05, f64::NAN, MAX_FRAME_BESIDE, &p)
             .is_finite());
+    }
+
+    #[test]
+    fn at_a_30_fps_target_33_ms_frames_grow_the_budget_to_real_speed() {
+        let p = Params::default();
+        let mut b = SubstepBudget::default();
+        b.set_target_fps(30);
+        let mut t = 0.0;
+        for _ in 0..100 {
+            t = b.allow(1.0 / 30.0, &p);
+        }
+        assert!((t - 1.0 / 30.0).abs() < 1e-9, "{t}");
+        // At 60 the same frames are no room, and the budget stays where it started.
+        let mut b = SubstepBudget::default();
+        for _ in 0..100 {
+            t = b.allow(1.0 / 30.0, &p);
+        }
+        assert_eq!(b.substeps(), 1);
+        assert!(t < 1.0 / 30.0, "{t}");
     }
 
     #[test]

@@ -8,10 +8,12 @@ pub mod budget;
 mod error;
 mod fallback;
 pub mod input;
+pub mod quality;
 pub mod recovery;
 pub mod settings;
 pub mod startup;
 mod stats;
+pub mod tilt;
 
 pub use error::AppError;
 pub use stats::Stats;
@@ -30,9 +32,11 @@ use budget::SubstepBudget;
 use fallback::{Allocation, Pending};
 use glam::{Vec2, Vec3};
 use input::{Action, Gestures, PointerInput, Press};
+use quality::{Controller, Knob, Knobs};
 use settings::{Limits, Settings, Tool, MIN_PARTICLES};
 use startup::{Device, Options};
 use stats::FrameClock;
+use tilt::Tilt;
 
 /// What runs the solver and draws the frames.
 enum Engine {
@@ -115,6 +119,10 @@ pub struct App {
     delivered: usize,
     /// The GPU refused even the smallest simulation: nothing steps or draws.
     halted: bool,
+    tilt: Tilt,
+    /// The gravity the simulation runs with: the scene's, or tilt's.
+    gravity: Vec3,
+    quality: Controller,
 }
 
 /// A simulation and what start-up decided around it, before the app is put together.
@@ -328,6 +336,8 @@ impl App {
             |c| camera_from(c, sim.container(), aspect),
         );
         let notices = summarise(notices);
+        let quality = Controller::new(Knobs::of(&settings), settings.style.mode.uses_volume());
+        let gravity = Vec3::from(settings.params.gravity);
         let mut app = Self {
             engine,
             sim,
@@ -357,6 +367,9 @@ impl App {
             drawn: None,
             delivered: 0,
             halted: false,
+            tilt: Tilt::default(),
+            gravity,
+            quality,
         };
         app.sim.set_profiling(true);
         app.settle();
@@ -495,6 +508,7 @@ impl App {
             self.render_timings = g.renderer.timings();
         }
         self.benchmark_frame(now);
+        self.follow_tilt(elapsed);
         // A backend elsewhere still on the last frame: this frame's time goes to the next.
         if !self.sim.ready() {
             self.waited += elapsed;
@@ -502,7 +516,8 @@ impl App {
         }
         let elapsed = std::mem::take(&mut self.waited) + elapsed;
         // A benchmark measures the simulation running; the user's pause comes back after it.
-        if !self.paused || self.benchmarking() {
+        let running = !self.paused || self.benchmarking();
+        if running {
             let seconds = match self.engine {
                 Engine::Gpu(_) => self.budget.allow(elapsed, self.sim.params()),
                 Engine::Host { .. } => {
@@ -518,6 +533,111 @@ impl App {
             self.steps_queued -= 1;
             self.sim.step(1.0 / 60.0);
         }
+        if !self.benchmarking() {
+            self.adapt_quality(elapsed, running);
+        }
+    }
+
+    /// Gives the simulation the gravity of the moment: the scene's, or tilt's.
+    fn follow_tilt(&mut self, elapsed: f64) {
+        let scene = Vec3::from(self.settings.params.gravity);
+        // A benchmark's runs all fall the same way.
+        let g = if self.benchmarking() {
+            scene
+        } else {
+            self.tilt.gravity(elapsed, &self.camera, scene)
+        };
+        if g == Vec3::from(self.sim.params().gravity) {
+            self.gravity = g;
+            return;
+        }
+        let mut params = self.settings.params.clone();
+        params.gravity = g.to_array();
+        // Within the scene's |g| every component stays within its range, so this is only
+        // refused where the scene's own parameters are.
+        if self.sim.set_params(&params).is_ok() {
+            self.gravity = g;
+        }
+    }
+
+    /// One frame for adaptive quality; a step it takes applies at once (the particles at the
+    /// next reset), with a notice for the particles.
+    fn adapt_quality(&mut self, elapsed: f64, running: bool) {
+        let time_scale = f64::from(self.sim.params().time_scale);
+        let realtime = if running && time_scale > 0.0 {
+            self.realtime / time_scale
+        } else {
+            1.0
+        };
+        let gpu_ms = [&self.timings, &self.render_timings]
+            .iter()
+            .map(|t| {
+                t.as_ref()
+                    .map(|t| t.stages.iter().map(|(_, ms)| ms).sum::<f64>())
+            })
+            .sum::<Option<f64>>();
+        let sample = quality::Sample {
+            elapsed,
+            gpu_ms,
+            realtime,
+        };
+        self.budget.set_target_fps(self.quality.target_fps());
+        let Some(change) = self.quality.observe(sample) else {
+            return;
+        };
+        if let quality::Rung::Particles(_) = change.rung {
+            let fps = self.quality.target_fps();
+            let n = crate::settings::grouped(change.knobs.particles.into());
+            self.notify(if change.lowered {
+                format!("Lowered to {n} particles to keep {fps} fps; the next reset uses them.")
+            } else {
+                format!("Raised to {n} particles: there is room at {fps} fps; the next reset uses them.")
+            });
+        }
+        change.knobs.write(&mut self.settings);
+    }
+
+    /// Writes adaptive quality's current values into the settings.
+    fn apply_quality(&mut self) {
+        self.quality.knobs().write(&mut self.settings);
+    }
+
+    /// An orientation reading: `DeviceOrientationEvent`'s beta and gamma, degrees, and the
+    /// screen's angle (`screen.orientation.angle`). Nonsense is ignored; returns whether the
+    /// reading was used (tilt gravity is on and it made sense).
+    pub fn tilt_reading(
+        &mut self,
+        beta: Option<f64>,
+        gamma: Option<f64>,
+        screen_angle: f64,
+    ) -> bool {
+        self.tilt.reading(beta, gamma, screen_angle)
+    }
+
+    /// Turns tilt gravity on or off as the device starts: see [`Tilt::starts_on`].
+    pub fn start_tilt(&mut self, on: bool) {
+        self.settings.tilt = settings::Toggle::of(on);
+        self.tilt.set_on(on);
+    }
+
+    /// The gravity the simulation runs with, m/s²: the scene's, or tilt's.
+    pub fn gravity(&self) -> Vec3 {
+        self.gravity
+    }
+
+    /// What the device says about its display and battery, for the target frame rate.
+    pub fn set_power(&mut self, power: quality::Power) {
+        self.quality.set_power(power);
+    }
+
+    pub fn quality(&self) -> &Controller {
+        &self.quality
+    }
+
+    /// Puts back a controller captured from an app on a lost device, with its values.
+    pub fn restore_quality(&mut self, quality: Controller) {
+        self.quality = quality;
+        self.apply_quality();
     }
 
     /// Draws the current state into `target`, the drawing buffer's size, and submits it.
@@ -592,6 +712,8 @@ impl App {
                     "The GPU could not hold {particles} particles ({error}); running {fewer}."
                 ));
                 self.settings.particles = fewer;
+                self.quality
+                    .cap(Knob::Particles, &Knobs::of(&self.settings));
                 let spacing = self.sim.spacing();
                 // Only a GPU refuses an allocation.
                 let Engine::Gpu(g) = &self.engine else {
@@ -626,6 +748,8 @@ impl App {
                         size.0, size.1
                     ));
                     self.settings.render_scale = smaller;
+                    self.quality
+                        .cap(Knob::RenderScale, &Knobs::of(&self.settings));
                 } else if self.settings.style.mode
                     != RenderMode::first_supported(&self.limits.render)
                 {
@@ -845,7 +969,29 @@ impl App {
     /// Sets one setting; on refusal nothing changes and the error says why.
     pub fn set(&mut self, name: &str, value: &Value) -> Result<(), AppError> {
         self.idle()?;
-        self.apply_setting(name, value).map(|_| ())
+        self.apply_setting(name, value)?;
+        if let Some(knob) = Knob::of_setting(name) {
+            self.quality.user_set(knob, &Knobs::of(&self.settings));
+            self.apply_quality();
+        }
+        match name {
+            "render_mode" => {
+                let uses = self.settings.style.mode.uses_volume();
+                self.quality.set_uses_volume(uses);
+                self.apply_quality();
+            }
+            "adaptive_quality" => {
+                self.quality.set_adaptive(self.settings.adaptive.on());
+                self.apply_quality();
+            }
+            "target_fps" => self.quality.set_target(self.settings.target_fps),
+            "quality_window" => self
+                .quality
+                .set_window(f64::from(self.settings.quality_window)),
+            "tilt_gravity" => self.tilt.set_on(self.settings.tilt.on()),
+            _ => {}
+        }
+        Ok(())
     }
 
     /// Sets one setting as [`Self::set`] does, benchmark or not; returns what it took.
@@ -870,7 +1016,7 @@ impl App {
             }
             Effect::Preset => self.load_preset(),
             Effect::Rebuild => self.rebuild(self.sim.spacing(), 0),
-            Effect::Tool | Effect::Style => Ok(()),
+            Effect::Tool | Effect::Device | Effect::Style => Ok(()),
         };
         if result.is_err() {
             self.settings = before;
@@ -882,14 +1028,24 @@ impl App {
     /// and render scale.
     pub fn reset_defaults(&mut self) -> Result<(), AppError> {
         self.idle()?;
-        self.settings = self.preset_settings()?;
-        self.start_preset()
+        self.settings = self.preset_settings()?.keeping(&self.settings);
+        self.start_preset()?;
+        self.quality.rebase(&Knobs::of(&self.settings), false);
+        self.apply_quality();
+        Ok(())
     }
 
     /// The running scene as a description: what a share link or an export holds, camera
     /// included.
     pub fn scene(&self) -> Scene {
-        let mut scene = self.settings.scene(self.sim.spacing());
+        // A link made while adaptive quality has lowered the detail carries the detail asked
+        // for, not what this device could afford.
+        let mut asked = self.settings.clone();
+        let ceiling = self.quality.ceiling();
+        asked.style.fluid.filter_iterations = ceiling.filter_passes;
+        asked.style.fluid.thickness = ceiling.thickness;
+        asked.style.volume.resolution = ceiling.volume;
+        let mut scene = asked.scene(self.sim.spacing());
         let c = &self.camera;
         scene.camera = Some(CameraSpec {
             target: c.target.to_array(),
@@ -926,6 +1082,8 @@ impl App {
         }
         changes.extend(fit_mode(&mut self.settings, &self.limits.render));
         self.rebase_builder();
+        self.quality.rebase(&Knobs::of(&self.settings), true);
+        self.apply_quality();
         match camera {
             Some(c) => {
                 self.camera = camera_from(c, self.sim.container(), self.aspect());
@@ -1052,6 +1210,8 @@ impl App {
         let before = self.settings.clone();
         self.adopt(scene, particles, capacity)?;
         self.settings.style.fluid.debug = before.style.fluid.debug;
+        self.quality.rebase(&Knobs::of(&self.settings), false);
+        self.apply_quality();
         Ok(())
     }
 
@@ -1060,10 +1220,8 @@ impl App {
     fn adopt(&mut self, scene: Scene, particles: u32, capacity: usize) -> Result<(), AppError> {
         let before = self.settings.clone();
         let spacing = scene.spacing;
-        self.settings = Settings {
-            tool: before.tool,
-            ..Settings::from_scene(scene, particles, before.render_scale)
-        };
+        self.settings =
+            Settings::from_scene(scene, particles, before.render_scale).keeping(&before);
         let result = self.rebuild(spacing, capacity);
         if result.is_err() {
             self.settings = before;
@@ -1121,6 +1279,9 @@ impl App {
             gpu_buffers: crate::gpu::track::live().buffers,
             gpu_textures: crate::gpu::track::live().textures,
             first_frame_ms: self.clock.first(),
+            quality: self.quality.status(),
+            tilt: self.tilt.state(),
+            gravity: self.gravity.to_array(),
         }
     }
 }

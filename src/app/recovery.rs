@@ -1,7 +1,9 @@
 //! Coming back from a lost GPU device: what of the running app a new device must restore
 //! (the scene from its share string — bodies, parameters, camera, render settings — and what
-//! a scene does not hold: the render scale, the tool, the pause), and when to give up.
+//! a scene does not hold: the render scale and what adaptive quality lowered, the tool, tilt
+//! gravity, the quality settings, the pause), and when to give up.
 
+use super::quality::Controller;
 use super::startup::Options;
 use super::App;
 use crate::settings::Value;
@@ -30,20 +32,31 @@ impl Losses {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Restore {
     pub share: String,
-    pub render_scale: f32,
-    pub tool: Value,
+    /// The settings no scene holds, by name: the tool, tilt gravity, the quality settings.
+    pub settings: Vec<(&'static str, Value)>,
+    /// Adaptive quality as it stood, with the render scale and what it lowered.
+    pub quality: Controller,
     pub paused: bool,
 }
+
+/// The settings a scene does not hold and a new device must be given back.
+const KEPT: [&str; 5] = [
+    "tool",
+    "tilt_gravity",
+    "adaptive_quality",
+    "target_fps",
+    "quality_window",
+];
 
 impl Restore {
     pub fn capture(app: &App) -> Self {
         Self {
             share: crate::scene::share::encode(&app.scene()),
-            render_scale: app.settings().render_scale,
-            tool: app
-                .settings()
-                .get("tool")
-                .unwrap_or(Value::Text("push".into())),
+            settings: KEPT
+                .iter()
+                .filter_map(|&name| Some((name, app.settings().get(name)?)))
+                .collect(),
+            quality: app.quality().clone(),
             paused: app.paused,
         }
     }
@@ -59,8 +72,10 @@ impl Restore {
     /// Puts back what the scene does not hold; start-up's notices (the same as the first
     /// time's) are not repeated.
     pub fn apply(&self, app: &mut App) {
-        let _ = app.set("render_scale", &Value::Number(f64::from(self.render_scale)));
-        let _ = app.set("tool", &self.tool);
+        for (name, value) in &self.settings {
+            let _ = app.set(name, value);
+        }
+        app.restore_quality(self.quality.clone());
         app.paused = self.paused;
     }
 }

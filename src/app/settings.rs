@@ -3,6 +3,7 @@
 //! the scene's, tank's, view's and tool's here), listed in panel order; and [`Settings`],
 //! the app's values of all of them.
 
+use super::quality::TargetFps;
 use super::startup::PARTICLES_DESKTOP;
 use crate::render::method::{RenderCaps, RenderMode};
 use crate::render::Style;
@@ -14,6 +15,28 @@ use crate::settings::{
 use crate::sim::{smoothing_range, Params};
 use glam::Vec3;
 use serde::Serialize;
+
+named! {
+    /// A setting that is on or off.
+    pub enum Toggle("switch", default Off) {
+        Off => "off",
+        On => "on",
+    }
+}
+
+impl Toggle {
+    pub fn on(self) -> bool {
+        self == Toggle::On
+    }
+
+    pub fn of(on: bool) -> Self {
+        if on {
+            Toggle::On
+        } else {
+            Toggle::Off
+        }
+    }
+}
 
 named! {
     /// What a press on the water does.
@@ -45,8 +68,21 @@ const RENDER_SCALE: Setting = number("render_scale", "Render scale", "View", "",
     .default_note("at most 1.5 device pixels per CSS pixel")
     .help("fraction of the device's pixels the canvas renders");
 
-/// The scene, tank, view and tool settings.
-pub const APP_SETTINGS: [Setting; 7] = [
+const QUALITY_WINDOW: Setting = number(
+    "quality_window",
+    "Quality window",
+    "View",
+    "s",
+    super::quality::DEFAULT_WINDOW_S,
+    (0.25, 30.0),
+)
+.slider(0.5, 10.0)
+.step(0.25)
+.effect(Effect::Device)
+.help("how long adaptive quality measures frames before it steps down or up");
+
+/// The scene, tank, view, quality, tilt and tool settings.
+pub const APP_SETTINGS: [Setting; 11] = [
     choice("scene", "Scene", "Scene", PRESETS[0], || PRESETS.to_vec())
         .effect(Effect::Preset)
         .help("a built-in scene, loaded afresh with its own tank and parameters"),
@@ -69,6 +105,38 @@ pub const APP_SETTINGS: [Setting; 7] = [
     tank("container_y", "Tank height", 0.6, 2.0).help("tank size along y"),
     tank("container_z", "Tank width", 0.3, 2.0).help("tank size along z"),
     RENDER_SCALE,
+    choice(
+        "adaptive_quality",
+        "Adaptive quality",
+        "View",
+        Toggle::On.name(),
+        Toggle::names,
+    )
+    .effect(Effect::Device)
+    .help(
+        "lowers the render scale, then the water's detail, then the next reset's particles \
+         to hold the target frame rate; never touches what you set",
+    ),
+    choice(
+        "target_fps",
+        "Target frame rate",
+        "View",
+        TargetFps::DEFAULT.name(),
+        TargetFps::names,
+    )
+    .effect(Effect::Device)
+    .help("fps adaptive quality holds; auto is 60, or 30 on a 30 Hz display or a low, discharging battery"),
+    QUALITY_WINDOW,
+    choice(
+        "tilt_gravity",
+        "Tilt gravity",
+        "Forces",
+        Toggle::Off.name(),
+        Toggle::names,
+    )
+    .effect(Effect::Device)
+    .default_note("on for touch devices whose browser asks no permission")
+    .help("gravity follows the way the device is held, with the scene's strength"),
     choice("tool", "Tool", "Tool", Tool::DEFAULT.name(), Tool::names)
         .effect(Effect::Tool)
         .help("what a press on the water does"),
@@ -225,6 +293,7 @@ fn effect_name(e: Effect) -> &'static str {
         Effect::Rebuild => "rebuild",
         Effect::Preset => "preset",
         Effect::Tool => "tool",
+        Effect::Device => "device",
         Effect::Style => "style",
     }
 }
@@ -243,6 +312,12 @@ pub struct Settings {
     pub container: [f32; 3],
     pub tool: Tool,
     pub render_scale: f32,
+    /// The device's own settings, which no scene holds: tilt gravity and adaptive quality.
+    pub tilt: Toggle,
+    pub adaptive: Toggle,
+    pub target_fps: TargetFps,
+    /// Adaptive quality's window, s.
+    pub quality_window: f32,
 }
 
 impl Settings {
@@ -262,6 +337,22 @@ impl Settings {
             tool: Tool::DEFAULT,
             render_scale,
             layout: scene,
+            tilt: Toggle::Off,
+            adaptive: Toggle::On,
+            target_fps: TargetFps::DEFAULT,
+            quality_window: super::quality::DEFAULT_WINDOW_S as f32,
+        }
+    }
+
+    /// These settings with `before`'s tool and device settings, which a scene does not hold.
+    pub fn keeping(self, before: &Settings) -> Self {
+        Self {
+            tool: before.tool,
+            tilt: before.tilt,
+            adaptive: before.adaptive,
+            target_fps: before.target_fps,
+            quality_window: before.quality_window,
+            ..self
         }
     }
 
@@ -276,6 +367,10 @@ impl Settings {
             "container_z" => n(self.container[2]),
             "render_scale" => n(self.render_scale),
             "tool" => Some(Value::Text(self.tool.name().into())),
+            "tilt_gravity" => Some(Value::Text(self.tilt.name().into())),
+            "adaptive_quality" => Some(Value::Text(self.adaptive.name().into())),
+            "target_fps" => Some(Value::Text(self.target_fps.name().into())),
+            "quality_window" => n(self.quality_window),
             _ => self.params.get(name).or_else(|| self.style.get(name)),
         }
     }
@@ -307,6 +402,10 @@ impl Settings {
             }
             "render_scale" => self.render_scale = number()? as f32,
             "tool" => self.tool = Tool::parse(value.text(name)?)?,
+            "tilt_gravity" => self.tilt = Toggle::parse(value.text(name)?)?,
+            "adaptive_quality" => self.adaptive = Toggle::parse(value.text(name)?)?,
+            "target_fps" => self.target_fps = TargetFps::parse(value.text(name)?)?,
+            "quality_window" => self.quality_window = number()? as f32,
             "render_mode" => {
                 let mode = RenderMode::parse(value.text(name)?)?;
                 if let Some(why) = mode.unsupported(&limits.render) {

@@ -96,6 +96,12 @@ pub struct Stats {
     pub backend: String,
     /// Wall ms the CPU twin took for the last frame's substeps, on the CPU path.
     pub cpu_step_ms: Option<f32>,
+    /// Adaptive quality: its level, target and why it did what it did.
+    pub quality: super::quality::Status,
+    /// Whether tilt gravity is off, waiting for a sensor reading, or on.
+    pub tilt: super::tilt::TiltState,
+    /// The gravity the simulation runs with, m/s².
+    pub gravity: [f32; 3],
 }
 
 #[cfg(test)]

@@ -147,6 +147,11 @@ impl RenderMode {
         self.0
     }
 
+    /// Whether this method draws from the density volume, so its resolution matters.
+    pub fn uses_volume(self) -> bool {
+        METHODS[self.0].passes.contains(&super::volume::PASS)
+    }
+
     /// The timed passes of a frame in this mode, the scene pass first.
     pub fn passes(self) -> Vec<&'static str> {
         std::iter::once(SCENE_PASS)

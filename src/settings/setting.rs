@@ -18,6 +18,8 @@ pub enum Effect {
     /// A preset is loaded afresh, with its own tank and parameters.
     Preset,
     Tool,
+    /// The device's own behaviour (tilt gravity, adaptive quality): no scene holds it.
+    Device,
     /// Only the look changes.
     Style,
 }

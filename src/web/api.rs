@@ -5,9 +5,11 @@ use super::dom;
 use super::shell::Shell;
 use crate::app::benchmark::{chart, report::Report};
 use crate::app::input::{PointerInput, PointerKind, Press};
+use crate::app::quality::Power;
 use crate::app::recovery::Losses;
 use crate::app::settings::specs;
 use crate::app::startup::Options;
+use crate::app::tilt::Tilt;
 use crate::app::{App, AppError, Edit};
 use crate::scene::edit::{Handle, List, NewItem};
 use crate::settings::Value;
@@ -31,6 +33,8 @@ pub(super) struct Inner {
     frame_id: Cell<Option<i32>>,
     pub(super) losses: RefCell<Losses>,
     listeners: RefCell<Vec<(&'static str, Listener)>>,
+    /// Listeners elsewhere: the window's orientation events, the battery's changes.
+    others: RefCell<Vec<(web_sys::EventTarget, &'static str, Listener)>>,
     /// Where the running benchmark's outcome goes: the promise `benchmark()` returned.
     bench: RefCell<Option<futures_channel::oneshot::Sender<BenchOutcome>>>,
 }
@@ -273,6 +277,79 @@ fn run_frame(inner: &Rc<Inner>, now: f64) {
     }
 }
 
+/// Adds `f` as a listener for `name` on `target`, removed on `destroy()`.
+fn listen_on(
+    inner: &Rc<Inner>,
+    target: web_sys::EventTarget,
+    name: &'static str,
+    f: impl FnMut(&Inner, &web_sys::Event) + 'static,
+) -> Result<(), JsValue> {
+    let weak: Weak<Inner> = Rc::downgrade(inner);
+    let mut f = f;
+    let listener: Listener = Closure::new(move |e: web_sys::Event| {
+        if let Some(inner) = weak.upgrade() {
+            f(&inner, &e);
+        }
+    });
+    target.add_event_listener_with_callback(name, listener.as_ref().unchecked_ref())?;
+    inner.others.borrow_mut().push((target, name, listener));
+    Ok(())
+}
+
+/// Orientation readings go to tilt gravity, which ignores them while it is off.
+fn listen_to_tilt(inner: &Rc<Inner>) -> Result<(), JsValue> {
+    let Some(w) = web_sys::window() else {
+        return Ok(());
+    };
+    listen_on(inner, w.into(), "deviceorientation", |inner, e| {
+        // A reading dispatched from inside a call on the API waits for the next one.
+        let Ok(mut shell) = inner.shell.try_borrow_mut() else {
+            return;
+        };
+        if let Some(shell) = shell.as_mut() {
+            shell.app.tilt_reading(
+                dom::number_field(e, "beta"),
+                dom::number_field(e, "gamma"),
+                dom::screen_angle(),
+            );
+        }
+    })
+}
+
+/// The battery's charge, now and whenever it changes, for adaptive quality's target.
+fn watch_battery(inner: &Rc<Inner>) {
+    let weak = Rc::downgrade(inner);
+    wasm_bindgen_futures::spawn_local(async move {
+        let Some(manager) = dom::battery().await else {
+            return;
+        };
+        let Some(inner) = weak.upgrade() else {
+            return;
+        };
+        let update = |inner: &Inner, manager: &web_sys::EventTarget| {
+            if let Ok(mut shell) = inner.shell.try_borrow_mut() {
+                if let Some(shell) = shell.as_mut() {
+                    let power = Power {
+                        battery: dom::battery_state(manager),
+                        ..shell.app.quality().power()
+                    };
+                    shell.app.set_power(power);
+                }
+            }
+        };
+        if inner.shell.borrow().is_none() {
+            return;
+        }
+        update(&inner, &manager);
+        for name in ["chargingchange", "levelchange"] {
+            let m = manager.clone();
+            let _ = listen_on(&inner, manager.clone(), name, move |inner, _| {
+                update(inner, &m)
+            });
+        }
+    });
+}
+
 pub(super) fn start_loop(inner: &Rc<Inner>) {
     let weak = Rc::downgrade(inner);
     let f = Closure::new(move |now: f64| {
@@ -291,9 +368,20 @@ impl Tidepool {
     /// named `NoWebGpu` when the browser has no WebGPU adapter.
     pub async fn create(canvas: HtmlCanvasElement, options: JsValue) -> Result<Tidepool, JsValue> {
         dom::install_panic_hook();
-        let shell = Shell::new(canvas.clone(), read_options(&options))
+        // The display's pace, timed while nothing is drawn yet.
+        let cadence = dom::Cadence::start();
+        let mut shell = Shell::new(canvas.clone(), read_options(&options))
             .await
             .map_err(error)?;
+        shell.app.set_power(Power {
+            display_hz: cadence.hz(),
+            battery: None,
+        });
+        drop(cadence);
+        let (sensor, asks) = dom::orientation_sensor();
+        shell
+            .app
+            .start_tilt(Tilt::starts_on(dom::touch_first(), sensor, asks));
         let inner = Rc::new(Inner {
             shell: RefCell::new(Some(shell)),
             canvas,
@@ -301,9 +389,12 @@ impl Tidepool {
             frame_id: Cell::new(None),
             losses: RefCell::new(Losses::default()),
             listeners: RefCell::new(Vec::new()),
+            others: RefCell::new(Vec::new()),
             bench: RefCell::new(None),
         });
         listen(&inner)?;
+        listen_to_tilt(&inner)?;
+        watch_battery(&inner);
         start_loop(&inner);
         Ok(Tidepool { inner })
     }
@@ -316,15 +407,20 @@ impl Tidepool {
         self.app_mut()?.set(name, &v).map_err(error)
     }
 
-    /// Every parameter's current value, by name.
+    /// Every parameter's current value, by name, and `gravity`: the gravity in use, m/s²
+    /// (the scene's, or tilt's).
     pub fn params(&self) -> Result<JsValue, JsValue> {
-        let map: serde_json::Map<String, serde_json::Value> = self
-            .app()?
+        let app = self.app()?;
+        let mut map: serde_json::Map<String, serde_json::Value> = app
             .settings()
             .all()
             .iter()
             .map(|(k, v)| (k.to_string(), v.to_json()))
             .collect();
+        map.insert(
+            "gravity".into(),
+            serde_json::json!(app.gravity().to_array()),
+        );
         Ok(to_js(&map))
     }
 
@@ -630,6 +726,9 @@ impl Tidepool {
             let _ = inner
                 .canvas
                 .remove_event_listener_with_callback(name, f.as_ref().unchecked_ref());
+        }
+        for (target, name, f) in inner.others.borrow_mut().drain(..) {
+            let _ = target.remove_event_listener_with_callback(name, f.as_ref().unchecked_ref());
         }
         if let Some(shell) = inner.shell.borrow_mut().take() {
             shell.destroy();

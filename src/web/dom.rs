@@ -127,3 +127,133 @@ pub async fn adapter_info() -> Option<(String, bool)> {
         .join(" ");
     Some((name, flag(&info) || flag(&adapter)))
 }
+
+/// A property of a JS object, by name; `undefined` where the object or the name is missing.
+fn property(target: &wasm_bindgen::JsValue, key: &str) -> wasm_bindgen::JsValue {
+    js_sys::Reflect::get(target, &key.into()).unwrap_or(wasm_bindgen::JsValue::UNDEFINED)
+}
+
+/// A number field of an event (`beta`, `gamma`); `None` where it is null or not a number.
+pub fn number_field(event: &web_sys::Event, key: &str) -> Option<f64> {
+    property(event, key).as_f64()
+}
+
+/// Whether the primary pointer is a finger: a phone or a tablet.
+pub fn touch_first() -> bool {
+    window()
+        .and_then(|w| w.match_media("(pointer: coarse)").ok().flatten())
+        .is_some_and(|m| m.matches())
+}
+
+/// Whether the browser has orientation events at all, and whether it asks the user's
+/// permission before sending them (`DeviceOrientationEvent.requestPermission`, iOS).
+pub fn orientation_sensor() -> (bool, bool) {
+    let Some(w) = window() else {
+        return (false, false);
+    };
+    let class = property(&w, "DeviceOrientationEvent");
+    let present = !class.is_undefined() && !class.is_null();
+    (present, property(&class, "requestPermission").is_function())
+}
+
+/// How far the browser has turned its content from the device's natural orientation,
+/// degrees: `screen.orientation.angle`, or the older `window.orientation`; 0 where neither
+/// says.
+pub fn screen_angle() -> f64 {
+    let Some(w) = window() else {
+        return 0.0;
+    };
+    let screen = property(&w, "screen");
+    property(&property(&screen, "orientation"), "angle")
+        .as_f64()
+        .or_else(|| property(&w, "orientation").as_f64())
+        .unwrap_or(0.0)
+}
+
+/// The battery manager (`navigator.getBattery()`), where the browser has one.
+pub async fn battery() -> Option<web_sys::EventTarget> {
+    use wasm_bindgen::JsCast;
+    let nav = window()?.navigator();
+    let get: js_sys::Function = property(&nav, "getBattery").dyn_into().ok()?;
+    let promise: js_sys::Promise = get.call0(&nav).ok()?.dyn_into().ok()?;
+    let manager = wasm_bindgen_futures::JsFuture::from(promise).await.ok()?;
+    manager.dyn_into().ok()
+}
+
+/// Whether a battery manager says it charges, and how full it is (0–1).
+pub fn battery_state(manager: &web_sys::EventTarget) -> Option<(bool, f64)> {
+    Some((
+        property(manager, "charging").as_bool()?,
+        property(manager, "level").as_f64()?,
+    ))
+}
+
+/// Animation frames a [`Cadence`] probe times.
+const PROBE_FRAMES: usize = 10;
+/// The longest frame interval a probe trusts as the display's, ms: a longer one is the page
+/// being busy, not the display.
+const PROBE_MAX_INTERVAL_MS: f64 = 50.0;
+
+type FrameClosure = wasm_bindgen::closure::Closure<dyn FnMut(f64)>;
+
+/// Times a few animation frames while the app starts (before it draws anything), to learn
+/// how often the display refreshes: the quickest interval is the display's, however busy the
+/// page was between. Cancels its frame when dropped.
+pub struct Cadence {
+    times: std::rc::Rc<std::cell::RefCell<Vec<f64>>>,
+    callback: std::rc::Rc<std::cell::RefCell<Option<FrameClosure>>>,
+    id: std::rc::Rc<std::cell::Cell<Option<i32>>>,
+}
+
+fn request_probe(callback: &std::cell::RefCell<Option<FrameClosure>>) -> Option<i32> {
+    use wasm_bindgen::JsCast;
+    let callback = callback.borrow();
+    window()?
+        .request_animation_frame(callback.as_ref()?.as_ref().unchecked_ref())
+        .ok()
+}
+
+impl Cadence {
+    pub fn start() -> Self {
+        use std::rc::Rc;
+        let times = Rc::new(std::cell::RefCell::new(Vec::new()));
+        let callback = Rc::new(std::cell::RefCell::new(None));
+        let id = Rc::new(std::cell::Cell::new(None));
+        let (t, again, i) = (times.clone(), Rc::downgrade(&callback), id.clone());
+        *callback.borrow_mut() = Some(FrameClosure::new(move |now: f64| {
+            i.set(None);
+            t.borrow_mut().push(now);
+            if t.borrow().len() < PROBE_FRAMES {
+                if let Some(cb) = again.upgrade() {
+                    i.set(request_probe(&cb));
+                }
+            }
+        }));
+        id.set(request_probe(&callback));
+        Self {
+            times,
+            callback,
+            id,
+        }
+    }
+
+    /// The display's refresh rate, Hz, once two frames came back to back.
+    pub fn hz(&self) -> Option<f64> {
+        let times = self.times.borrow();
+        let quickest = times
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .filter(|dt| dt.is_finite() && *dt > 0.0)
+            .min_by(f64::total_cmp)?;
+        (quickest <= PROBE_MAX_INTERVAL_MS).then(|| 1000.0 / quickest)
+    }
+}
+
+impl Drop for Cadence {
+    fn drop(&mut self) {
+        if let (Some(w), Some(id)) = (window(), self.id.take()) {
+            let _ = w.cancel_animation_frame(id);
+        }
+        self.callback.borrow_mut().take();
+    }
+}
