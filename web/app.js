@@ -81,6 +81,24 @@ function message(text, isError) {
   el.classList.toggle('tp-error', Boolean(isError));
 }
 
+// Where the browser sends orientation events only after the user allows it (iOS), asks;
+// resolves to whether tilt may be turned on.
+async function allowTilt() {
+  const ask = window.DeviceOrientationEvent && DeviceOrientationEvent.requestPermission;
+  if (typeof ask !== 'function') return true;
+  try {
+    if (await DeviceOrientationEvent.requestPermission() === 'granted') return true;
+    toast('Tilt gravity needs motion and orientation access; this browser did not grant it.');
+  } catch (e) {
+    toast(`Tilt gravity could not ask for motion access: ${e.message || e.name}.`);
+  }
+  return false;
+}
+
+// An on/off choice is a switch.
+const isSwitch = (spec) => spec.kind === 'choice' && spec.options.length === 2
+  && spec.options.includes('on') && spec.options.includes('off');
+
 // The panel, built from paramSpecs(); `changed` runs after every setting it applies.
 function buildPanel(sim, changed) {
   const form = $('tp-controls');
@@ -114,6 +132,23 @@ function buildPanel(sim, changed) {
       input.addEventListener('input', () => apply(spec.name, input.value));
       row.append(input);
       controls.set(spec.name, { spec, select: input });
+    } else if (isSwitch(spec)) {
+      const box = document.createElement('input');
+      box.type = 'checkbox';
+      box.id = id;
+      box.name = spec.name;
+      box.setAttribute('role', 'switch');
+      box.addEventListener('change', async () => {
+        // Turning tilt on is the tap iOS asks its permission on.
+        if (box.checked && spec.name === 'tilt_gravity' && !(await allowTilt())) {
+          box.checked = false;
+          return;
+        }
+        apply(spec.name, box.checked ? 'on' : 'off');
+      });
+      row.classList.add('tp-switch');
+      row.prepend(box);
+      controls.set(spec.name, { spec, toggle: box });
     } else if (spec.kind === 'choice') {
       const select = document.createElement('select');
       select.id = id;
@@ -159,6 +194,10 @@ function buildPanel(sim, changed) {
     const values = sim.params();
     for (const [name, c] of controls) {
       const value = values[name];
+      if (c.toggle) {
+        c.toggle.checked = value === 'on';
+        continue;
+      }
       if (c.select) {
         c.select.value = value;
         continue;
@@ -207,6 +246,12 @@ function showStats(sim) {
     ['canvas', `${s.canvas[0]}×${s.canvas[1]}`],
   ];
   if (s.volume) rows.push(['volume', `${s.volume.join('×')} samples`]);
+  const q = s.quality;
+  rows.push(['quality', q.adaptive
+    ? `level ${q.level} of ${q.floor}, target ${q.targetFps} fps (${q.targetReason}): ${q.reason}`
+    : `adaptive off, target ${q.targetFps} fps`]);
+  const tilt = { off: 'off', ask: 'off until you tap Tilt gravity', waiting: 'on, waiting for the sensor', on: 'on' }[s.tilt];
+  rows.push(['gravity', `${s.gravity.map((g) => g.toFixed(2)).join(', ')} m/s² (tilt ${tilt})`]);
   if (s.gpuMs) {
     const total = s.gpuMs.reduce((sum, [, ms]) => sum + ms, 0);
     rows.push(['GPU solver', `${total.toFixed(2)} ms`]);
@@ -344,8 +389,19 @@ function wirePanel(sim, refresh) {
       default: return;
     }
   }, { signal });
+  // iOS sends orientation events only after a tap that asks: a button over the water
+  // while the app says it waits for one.
+  const tiltButton = $('tp-tilt');
+  tiltButton.addEventListener('click', async () => {
+    if (!(await allowTilt())) return;
+    try { sim.setParam('tilt_gravity', 'on'); } catch (e) { message(e.message, true); }
+    tiltButton.hidden = true;
+    refresh();
+  });
+  const syncTilt = () => { tiltButton.hidden = sim.stats().tilt !== 'ask'; };
   panel.hidden = false;
-  const stats = setInterval(() => showStats(sim), 500);
+  syncTilt();
+  const stats = setInterval(() => { showStats(sim); syncTilt(); }, 500);
   signal.addEventListener('abort', () => clearInterval(stats));
   showStats(sim);
 }

@@ -620,6 +620,12 @@ impl App {
         self.tilt.set_on(on);
     }
 
+    /// Whether the browser waits for a tap before it sends orientation readings (iOS): the
+    /// stats then say so, and the page offers the tap.
+    pub fn tilt_asks(&mut self, asks: bool) {
+        self.tilt.set_asks(asks);
+    }
+
     /// The gravity the simulation runs with, m/s²: the scene's, or tilt's.
     pub fn gravity(&self) -> Vec3 {
         self.gravity

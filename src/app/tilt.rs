@@ -73,6 +73,8 @@ pub fn world_gravity(down: Vec3, camera: &OrbitCamera, magnitude: f32) -> Vec3 {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Tilt {
     on: bool,
+    /// The browser sends readings only after the user allows it with a tap (iOS).
+    asks: bool,
     /// The latest accepted reading: the way down in the screen's frame.
     latest: Option<Vec3>,
     /// The low-passed gravity, m/s², unnormalised so the filter is exactly exponential.
@@ -84,14 +86,17 @@ pub struct Tilt {
 #[serde(rename_all = "kebab-case")]
 pub enum TiltState {
     Off,
+    /// Off, and the browser asks the user's permission first: a tap turns it on.
+    Ask,
     /// On, but no usable reading has come (a desktop, or a sensor the browser keeps shut).
     Waiting,
     On,
 }
 
 impl Tilt {
-    /// Whether a touch device starts with tilt gravity on: where the browser asks no
-    /// permission for the sensor (Android). Where it does (iOS), one tap turns it on; a
+    /// Whether a touch device starts with tilt gravity on: where the browser needs no
+    /// permission for the sensor, or grants it without a tap (Android's Chrome, which has
+    /// `requestPermission` too). Where it waits for a tap (iOS), one tap turns it on; a
     /// desktop starts with it off.
     pub fn starts_on(touch: bool, sensor: bool, needs_permission: bool) -> bool {
         touch && sensor && !needs_permission
@@ -105,9 +110,17 @@ impl Tilt {
     /// scene's gravity.
     pub fn set_on(&mut self, on: bool) {
         if !on {
-            *self = Self::default();
+            *self = Self {
+                asks: self.asks,
+                ..Self::default()
+            };
         }
         self.on = on;
+    }
+
+    /// Whether the browser waits for a tap before it sends readings.
+    pub fn set_asks(&mut self, asks: bool) {
+        self.asks = asks;
     }
 
     /// An orientation event's beta and gamma (degrees) with the screen's angle; a reading
@@ -124,6 +137,7 @@ impl Tilt {
 
     pub fn state(&self) -> TiltState {
         match (self.on, self.latest) {
+            (false, _) if self.asks => TiltState::Ask,
             (false, _) => TiltState::Off,
             (true, None) => TiltState::Waiting,
             (true, Some(_)) => TiltState::On,
@@ -310,6 +324,11 @@ mod tests {
         assert!((t.gravity(1.0, &cam, scene).length() - 3.0).abs() < 1e-4);
         t.set_on(false);
         assert_eq!(t.gravity(1.0, &cam, scene), scene);
+        t.set_on(true);
+        assert_eq!(t.state(), TiltState::Waiting);
+        t.set_on(false);
+        t.set_asks(true);
+        assert_eq!(t.state(), TiltState::Ask);
         t.set_on(true);
         assert_eq!(t.state(), TiltState::Waiting);
         assert!(Tilt::starts_on(true, true, false), "Android");

@@ -316,6 +316,27 @@ fn listen_to_tilt(inner: &Rc<Inner>) -> Result<(), JsValue> {
     })
 }
 
+/// Where the browser has `requestPermission`, asks without a tap: granted (Chrome), tilt
+/// starts on; refused (iOS, until the user taps), it waits for the page's button.
+fn ask_for_tilt(inner: &Rc<Inner>) {
+    let weak = Rc::downgrade(inner);
+    wasm_bindgen_futures::spawn_local(async move {
+        if !dom::orientation_granted().await {
+            return;
+        }
+        let Some(inner) = weak.upgrade() else {
+            return;
+        };
+        let Ok(mut shell) = inner.shell.try_borrow_mut() else {
+            return;
+        };
+        if let Some(shell) = shell.as_mut() {
+            shell.app.tilt_asks(false);
+            shell.app.start_tilt(Tilt::starts_on(true, true, false));
+        }
+    });
+}
+
 /// The battery's charge, now and whenever it changes, for adaptive quality's target.
 fn watch_battery(inner: &Rc<Inner>) {
     let weak = Rc::downgrade(inner);
@@ -379,9 +400,9 @@ impl Tidepool {
         });
         drop(cadence);
         let (sensor, asks) = dom::orientation_sensor();
-        shell
-            .app
-            .start_tilt(Tilt::starts_on(dom::touch_first(), sensor, asks));
+        let touch = dom::touch_first();
+        shell.app.start_tilt(Tilt::starts_on(touch, sensor, asks));
+        shell.app.tilt_asks(touch && sensor && asks);
         let inner = Rc::new(Inner {
             shell: RefCell::new(Some(shell)),
             canvas,
@@ -394,6 +415,9 @@ impl Tidepool {
         });
         listen(&inner)?;
         listen_to_tilt(&inner)?;
+        if touch && sensor && asks {
+            ask_for_tilt(&inner);
+        }
         watch_battery(&inner);
         start_loop(&inner);
         Ok(Tidepool { inner })

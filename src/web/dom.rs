@@ -156,6 +156,31 @@ pub fn orientation_sensor() -> (bool, bool) {
     (present, property(&class, "requestPermission").is_function())
 }
 
+/// Asks for orientation events without a tap: Chrome grants it so, iOS refuses until the
+/// user taps. Whether it was granted.
+pub async fn orientation_granted() -> bool {
+    use wasm_bindgen::JsCast;
+    let Some(w) = window() else {
+        return false;
+    };
+    let class = property(&w, "DeviceOrientationEvent");
+    let Ok(ask) = property(&class, "requestPermission").dyn_into::<js_sys::Function>() else {
+        return false;
+    };
+    let Some(promise) = ask
+        .call0(&class)
+        .ok()
+        .and_then(|p| p.dyn_into::<js_sys::Promise>().ok())
+    else {
+        return false;
+    };
+    wasm_bindgen_futures::JsFuture::from(promise)
+        .await
+        .ok()
+        .and_then(|answer| answer.as_string())
+        .is_some_and(|answer| answer == "granted")
+}
+
 /// How far the browser has turned its content from the device's natural orientation,
 /// degrees: `screen.orientation.angle`, or the older `window.orientation`; 0 where neither
 /// says.

@@ -190,6 +190,9 @@ test('on a phone, a touch drag pushes the water and a pinch zooms', TIMEOUT, asy
 test('on a phone the panel is a collapsible sheet and the canvas stays visible', TIMEOUT, async (t) => {
   const { page } = await freshPage(t, env, PHONE);
   assert.equal(await openApp(page, env.server.url, '?particles=800'), 'running');
+  // The drawing-buffer sizes below are the default render scale's, which adaptive quality
+  // would lower on SwiftShader.
+  await page.evaluate(() => window.tidepool.setParam('adaptive_quality', 'off'));
   const toggle = page.locator('#tp-panel-toggle');
   const body = page.locator('#tp-panel-body');
   await toggle.waitFor();

@@ -46,6 +46,8 @@ test('a lost GPU device is replaced and the same scene moves again', TIMEOUT, as
   assert.equal(await openApp(page, env.server.url, '?particles=1500'), 'running');
   await page.evaluate(() => {
     const sim = window.tidepool;
+    // Adaptive quality would keep stepping on SwiftShader between the two reads.
+    sim.setParam('adaptive_quality', 'off');
     sim.setParam('viscosity', 7);
     sim.setParam('render_mode', 'particles');
     sim.setParam('render_scale', 0.5);
