@@ -488,3 +488,72 @@ fn the_device_cap_holds_for_the_page_the_panel_and_links_and_a_url_needs_its_s()
     assert_eq!(a.scene().emitters, fountain.emitters);
     assert!(a.simulation().capacity() <= cap);
 }
+
+#[test]
+fn adaptive_quality_keeps_the_users_settings_and_links_keep_the_detail_asked_for() {
+    let mut a = running("dam-break", 1500);
+    a.set("render_scale", &Value::Number(0.9)).unwrap();
+    a.set("quality_window", &Value::Number(0.5)).unwrap();
+    // Quarter-second frames, far below 60 fps, for a while.
+    let mut now = 0.0;
+    for _ in 0..80 {
+        now += 250.0;
+        a.frame(now);
+    }
+    let q = a.stats().quality;
+    assert!(q.level == q.floor && q.floor > 0, "{q:?}");
+    let s = a.settings();
+    assert_eq!(s.render_scale, 0.9, "the user's render scale is theirs");
+    assert_eq!(s.style.fluid.filter_iterations, 1);
+    assert_eq!(
+        s.get("thickness_resolution"),
+        Some(Value::Text("quarter".into()))
+    );
+    assert!(s.particles < 1500, "{}", s.particles);
+    assert!(
+        a.notices().iter().any(|n| n.starts_with("Lowered to")),
+        "{:?}",
+        a.notices()
+    );
+    // A link made now carries the detail asked for, not the device's lowered one.
+    let scene = a.scene();
+    assert_eq!(scene.render.filter_iterations, 2);
+    // Off: everything back.
+    a.set("adaptive_quality", &Value::Text("off".into()))
+        .unwrap();
+    assert_eq!(a.settings().particles, 1500);
+    assert_eq!(a.settings().style.fluid.filter_iterations, 2);
+}
+
+#[test]
+fn tilt_readings_turn_the_simulations_gravity_and_nonsense_does_not() {
+    let mut a = running("pool", 1000);
+    let g = |a: &App| glam::Vec3::from(a.simulation().params().gravity);
+    assert!(
+        !a.tilt_reading(Some(10.0), Some(-40.0), 0.0),
+        "off by default"
+    );
+    a.set("tilt_gravity", &Value::Text("on".into())).unwrap();
+    assert!(a.tilt_reading(Some(10.0), Some(-40.0), 0.0));
+    let mut now = 0.0;
+    for _ in 0..120 {
+        now += 1000.0 / 60.0;
+        a.frame(now);
+    }
+    let tilted = g(&a);
+    assert!((tilted.length() - 9.81).abs() < 1e-3, "{tilted}");
+    assert!(tilted.y > -9.0, "{tilted}");
+    assert_eq!(a.gravity(), tilted);
+    // The scene's setting stays what it was, and is what a link holds.
+    assert_eq!(a.settings().params.gravity, [0.0, -9.81, 0.0]);
+    assert_eq!(a.scene().params.gravity, [0.0, -9.81, 0.0]);
+    assert!(!a.tilt_reading(Some(f64::NAN), Some(0.0), 0.0));
+    assert!(!a.tilt_reading(None, Some(0.0), 0.0));
+    now += 1000.0 / 60.0;
+    a.frame(now);
+    assert!((g(&a) - tilted).length() < 1e-3);
+    a.set("tilt_gravity", &Value::Text("off".into())).unwrap();
+    now += 1000.0 / 60.0;
+    a.frame(now);
+    assert_eq!(g(&a), glam::Vec3::new(0.0, -9.81, 0.0));
+}
