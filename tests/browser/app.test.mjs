@@ -385,6 +385,8 @@ const SMALL_BENCH = { frames: 4, warmup: 2, particles: [600, 900], scales: [0.5]
 test('sim.benchmark times every render method and both solvers, then gives the settings back', TIMEOUT, async (t) => {
   const { page, errors } = await freshPage(t, env, { viewport: { width: 900, height: 600 } });
   assert.equal(await openApp(page, env.server.url, '?particles=800'), 'running');
+  // Adaptive quality would step on SwiftShader around the benchmark, between the reads.
+  await page.evaluate(() => window.tidepool.setParam('adaptive_quality', 'off'));
   await page.evaluate(() => window.tidepool.setParam('viscosity', 6));
   const before = await page.evaluate(() => window.tidepool.params());
   const specs = await page.evaluate(() => window.tidepool.paramSpecs());
@@ -483,6 +485,8 @@ test('?bench runs the benchmark alone and shows its chart, a CSV download and a 
 test('the panel\'s Benchmark button shows progress, locks the panel and Escape cancels it', TIMEOUT, async (t) => {
   const { page, errors } = await freshPage(t, env, { viewport: { width: 1100, height: 700 } });
   assert.equal(await openApp(page, env.server.url, '?particles=700'), 'running');
+  // Adaptive quality would step on SwiftShader around the benchmark, between the reads.
+  await page.evaluate(() => window.tidepool.setParam('adaptive_quality', 'off'));
   const before = await page.evaluate(() => window.tidepool.params());
   await page.locator('#tp-bench-start').click();
   assert.equal(await page.locator('#tp-bench').isVisible(), true);
