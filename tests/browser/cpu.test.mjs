@@ -42,12 +42,14 @@ test('without WebGPU the water runs on the CPU in a worker and WebGL2 draws it',
   assert.equal(await p.locator('#tp-path').isVisible(), true, 'the badge names the path');
   assert.match(await p.locator('#tp-path').innerText(), /CPU/);
 
-  // The dam-break column falls: water moves, the page's thread stays free for the panel.
+  // The dam-break column falls from its start: water moves, and the page's thread stays
+  // free for the panel.
+  await p.evaluate(() => window.tidepool.reset());
   const a = await readParticles(p);
-  await waitFrames(p, 12);
+  await p.waitForFunction(() => window.tidepool.stats().simTime >= 0.3, null, { timeout: 120_000, polling: 50 });
   const b = await readParticles(p);
   assert.ok(b.positions.every(Number.isFinite));
-  assert.ok(meanY(b) < meanY(a) - 0.005, `the column did not fall: ${meanY(a)} → ${meanY(b)}`);
+  assert.ok(meanY(b) < meanY(a) - 0.01, `the column did not fall: ${meanY(a)} → ${meanY(b)}`);
   const s = await p.evaluate(() => window.tidepool.stats());
   assert.ok(s.cpuStepMs > 0, `the worker reports its step time: ${s.cpuStepMs}`);
 
