@@ -4,7 +4,7 @@
 //   node scripts/browser-cpu-bench.mjs [counts] [seconds] [scene]
 // Defaults: 500,1000,1500,3000 particles, 12 s each after a 4 s warm-up, the dam break, a
 // 390×844 phone viewport at device pixel ratio 2. Prints a Markdown table; nothing is
-// asserted.
+// asserted. Adaptive quality is off, so every run keeps its count and render scale.
 
 import { serve, launch, openApp } from '../tests/browser/harness.mjs';
 
@@ -24,6 +24,8 @@ for (const particles of counts) {
   if (await openApp(page, server.url, `?embed&scene=${scene}&particles=${particles}`) !== 'running') {
     throw new Error('the app did not start');
   }
+  // Fixed particles and render scale: the controller would otherwise change what is timed.
+  await page.evaluate(() => window.tidepool.setParam('adaptive_quality', 'off'));
   await wait(page, warmup);
   const first = await page.evaluate(() => ({ t: window.tidepool.stats().simTime, at: performance.now() }));
   let ms = 0;
