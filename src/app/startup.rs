@@ -9,8 +9,8 @@ use crate::settings::shorten;
 pub const PARTICLES_SOFTWARE: u32 = 3_000;
 pub const PARTICLES_PHONE: u32 = 12_000;
 pub const PARTICLES_DESKTOP: u32 = 40_000;
-/// Without WebGPU the CPU twin runs in one worker: a few simulated seconds per wall second
-/// at this count on a phone's core.
+/// Without WebGPU the CPU twin runs in one worker: about real time at 1 000–1 500 particles
+/// on one core (docs/PERFORMANCE.md).
 pub const PARTICLES_HOST: u32 = 1_500;
 /// How many times its default particle count a device accepts from a scene.
 pub const BUDGET_CAP_FACTOR: u32 = 4;
