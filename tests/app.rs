@@ -292,6 +292,39 @@ fn a_slow_device_runs_in_slow_motion_and_a_fast_one_in_real_time() {
 }
 
 #[test]
+fn a_frame_after_a_long_gap_integrates_one_frame_not_the_gap() {
+    let mut a = app(preset_options("dam-break", 2000));
+    let frame = 1000.0 / 60.0;
+    let mut now = 0.0;
+    for _ in 0..30 {
+        now += frame;
+        a.frame(now);
+    }
+    // Ten seconds without frames, unannounced (a sleeping laptop) and announced (a hidden
+    // page): each time the next frame simulates at most one 60 Hz frame.
+    for announced in [false, true] {
+        if announced {
+            a.suspend();
+        }
+        let before = a.stats();
+        now += 10_000.0;
+        a.frame(now);
+        let after = a.stats();
+        let stepped = after.sim_time - before.sim_time;
+        // Exactly one frame: the gap did not shrink the substep budget into slow motion
+        // either, nor does it read as a slow device.
+        assert!(
+            (stepped - 1.0 / 60.0).abs() < 1e-5,
+            "announced {announced}: {stepped} s simulated after a 10 s gap"
+        );
+        assert_eq!(after.frames, before.frames + 1);
+        assert!(!after.slowed && after.fps > 55.0, "{after:?}");
+        now += frame;
+        a.frame(now);
+    }
+}
+
+#[test]
 fn a_press_on_the_water_pulls_when_the_pull_tool_is_chosen_even_after_a_load() {
     use tidepool::app::input::{PointerInput, PointerKind, Press};
     let mut a = running("pool", 1500);

@@ -96,6 +96,8 @@ pub struct App {
     /// Simulated seconds per wall second over the last frame.
     realtime: f64,
     clock: FrameClock,
+    /// Animation frames run.
+    frames: u64,
     /// The canvas's size in CSS pixels and the drawing buffer's in device pixels.
     viewport: Vec2,
     drawing: (u32, u32),
@@ -354,6 +356,7 @@ impl App {
             budget: SubstepBudget::default(),
             realtime: 1.0,
             clock: FrameClock::default(),
+            frames: 0,
             viewport,
             drawing: (1, 1),
             waited: 0.0,
@@ -496,6 +499,7 @@ impl App {
             ));
             self.halted = true;
         }
+        self.frames += 1;
         if !self.settle() {
             return;
         }
@@ -644,6 +648,12 @@ impl App {
     pub fn restore_quality(&mut self, quality: Controller) {
         self.quality = quality;
         self.apply_quality();
+    }
+
+    /// Animation frames stop until the next [`frame`](Self::frame) (the page is hidden): that
+    /// frame then integrates one typical frame's time, not the time away.
+    pub fn suspend(&mut self) {
+        self.clock.suspend();
     }
 
     /// Draws the current state into `target`, the drawing buffer's size, and submits it.
@@ -1288,6 +1298,7 @@ impl App {
             quality: self.quality.status(),
             tilt: self.tilt.state(),
             gravity: self.gravity.to_array(),
+            frames: self.frames,
         }
     }
 }

@@ -4,6 +4,15 @@ use std::collections::VecDeque;
 
 /// Frames the fps and frame-time figures average over.
 const FRAME_WINDOW: usize = 60;
+/// What the first frame, and the first after a gap, counts as having taken, s: one frame of a
+/// 60 Hz display.
+pub const NOMINAL_FRAME: f64 = 1.0 / 60.0;
+/// A frame longer than this, s, and [`GAP_FACTOR`] times the recent mean is a gap, not a frame:
+/// animation frames stopped (a hidden tab, a sleeping laptop, a background iframe, a debugger)
+/// and the time away is not simulated. A device that is steadily this slow is not gapped,
+/// because its own mean follows it.
+pub const GAP: f64 = 0.5;
+pub const GAP_FACTOR: f64 = 4.0;
 
 /// Wall-clock frame times of the last [`FRAME_WINDOW`] frames.
 #[derive(Clone, Debug, Default)]
@@ -14,23 +23,41 @@ pub struct FrameClock {
 }
 
 impl FrameClock {
-    /// Records a frame at `now` ms; returns the seconds since the previous one (1/60 for the
-    /// first; never negative or non-finite).
+    /// Records a frame at `now` ms; returns the seconds the frame stands for: the time since
+    /// the previous one, or one typical frame (the recent mean, [`NOMINAL_FRAME`] before there
+    /// is one) for the first frame, the first after [`suspend`](Self::suspend) and one after a
+    /// gap. Never negative or non-finite. Those stand-ins are not averaged into fps, so the
+    /// figures describe frames the device drew.
     pub fn tick(&mut self, now: f64) -> f64 {
-        let elapsed = self
-            .last
-            .map_or(1.0 / 60.0, |t| (now - t) / 1000.0)
-            .max(0.0);
-        let elapsed = if elapsed.is_finite() { elapsed } else { 0.0 };
+        let typical = if self.times.is_empty() {
+            NOMINAL_FRAME
+        } else {
+            self.mean()
+        };
+        let since = self.last.map(|t| (now - t) / 1000.0);
         if now.is_finite() {
             self.last = Some(now);
             self.first.get_or_insert(now);
         }
+        let elapsed = match since {
+            None => return typical,
+            Some(s) if !s.is_finite() || s < 0.0 => 0.0,
+            Some(s) if s > GAP && s > GAP_FACTOR * typical && !self.times.is_empty() => {
+                return typical;
+            }
+            Some(s) => s,
+        };
         self.times.push_back(elapsed);
         if self.times.len() > FRAME_WINDOW {
             self.times.pop_front();
         }
         elapsed
+    }
+
+    /// Animation frames stop here (the page was hidden): the next frame is the first after a
+    /// gap, however long the gap turns out to be.
+    pub fn suspend(&mut self) {
+        self.last = None;
     }
 
     /// Mean frame time, s.
@@ -102,6 +129,8 @@ pub struct Stats {
     pub tilt: super::tilt::TiltState,
     /// The gravity the simulation runs with, m/s².
     pub gravity: [f32; 3],
+    /// Animation frames run (stepped and drawn) since the app started.
+    pub frames: u64,
 }
 
 #[cfg(test)]
@@ -119,5 +148,46 @@ mod tests {
         assert_eq!(c.tick(0.0), 0.0, "time going backwards is no frame time");
         assert_eq!(c.tick(f64::NAN), 0.0);
         assert_eq!(c.first(), Some(1000.0));
+    }
+
+    /// Ticks `n` frames `ms` apart after `now`; returns the last one's time.
+    fn run(c: &mut FrameClock, mut now: f64, n: usize, ms: f64) -> f64 {
+        for _ in 0..n {
+            now += ms;
+            c.tick(now);
+        }
+        now
+    }
+
+    #[test]
+    fn a_gap_counts_as_one_frame_and_leaves_the_figures_alone() {
+        let mut c = FrameClock::default();
+        let now = run(&mut c, 0.0, 61, 1000.0 / 60.0);
+        let fps = c.fps();
+        // Ten seconds without animation frames, unannounced: one frame's time, not ten seconds.
+        let step = c.tick(now + 10_000.0);
+        assert!((step - 1.0 / 60.0).abs() < 1e-9, "{step}");
+        assert!((c.fps() - fps).abs() < 1e-9);
+        // The frames after it are measured again.
+        assert!((c.tick(now + 10_020.0) - 0.020).abs() < 1e-9);
+        // Announced: however short the gap, the first frame after it is one typical frame.
+        let now = run(&mut c, now + 10_020.0, 60, 20.0);
+        c.suspend();
+        assert!((c.tick(now + 300.0) - 0.020).abs() < 1e-9);
+        assert!((c.fps() - 50.0).abs() < 1e-6, "{}", c.fps());
+    }
+
+    #[test]
+    fn a_device_that_is_steadily_slow_is_measured_not_gapped() {
+        let mut c = FrameClock::default();
+        assert_eq!(c.tick(0.0), NOMINAL_FRAME);
+        // Second-long frames from the start: every one of them is a frame.
+        for i in 1..=10 {
+            assert_eq!(c.tick(1000.0 * f64::from(i)), 1.0);
+        }
+        assert!((c.fps() - 1.0).abs() < 1e-9);
+        // Its own gap is judged against its own frames.
+        assert_eq!(c.tick(13_000.0), 3.0);
+        assert_eq!(c.tick(30_000.0), c.mean());
     }
 }

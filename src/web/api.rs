@@ -31,6 +31,11 @@ pub(super) struct Inner {
     frame: RefCell<Option<FrameCallback>>,
     /// The animation frame requested and not yet run.
     frame_id: Cell<Option<i32>>,
+    /// The loop stopped because the page is hidden: the next `visibilitychange` to visible
+    /// starts it again.
+    parked: Cell<bool>,
+    /// The document's `visibilitychange` listener.
+    visibility: RefCell<Option<Listener>>,
     pub(super) losses: RefCell<Losses>,
     listeners: RefCell<Vec<(&'static str, Listener)>>,
     /// Listeners elsewhere: the window's orientation events, the battery's changes.
@@ -240,10 +245,45 @@ fn listen(inner: &Rc<Inner>) -> Result<(), JsValue> {
             )?;
         inner.listeners.borrow_mut().push((name, f));
     }
+    let weak: Weak<Inner> = Rc::downgrade(inner);
+    let f: Listener = Closure::new(move |_: web_sys::Event| {
+        if let Some(inner) = weak.upgrade() {
+            visibility_changed(&inner);
+        }
+    });
+    if let Some(d) = web_sys::window().and_then(|w| w.document()) {
+        d.add_event_listener_with_callback("visibilitychange", f.as_ref().unchecked_ref())?;
+    }
+    *inner.visibility.borrow_mut() = Some(f);
     Ok(())
 }
 
+/// No GPU work while the page is hidden: the pending frame is cancelled and the loop parks;
+/// it starts again when the page shows, and that frame integrates one frame's time, not the
+/// time away.
+fn visibility_changed(inner: &Inner) {
+    if dom::hidden() {
+        if let (Some(w), Some(id)) = (web_sys::window(), inner.frame_id.take()) {
+            let _ = w.cancel_animation_frame(id);
+            park(inner);
+        }
+    } else if inner.parked.replace(false) {
+        request_frame(inner);
+    }
+}
+
+fn park(inner: &Inner) {
+    inner.parked.set(true);
+    if let Some(shell) = inner.shell.borrow_mut().as_mut() {
+        shell.app.suspend();
+    }
+}
+
 fn request_frame(inner: &Inner) {
+    if dom::hidden() {
+        park(inner);
+        return;
+    }
     if let (Some(w), Some(f)) = (web_sys::window(), inner.frame.borrow().as_ref()) {
         inner
             .frame_id
@@ -408,6 +448,8 @@ impl Tidepool {
             canvas,
             frame: RefCell::new(None),
             frame_id: Cell::new(None),
+            parked: Cell::new(false),
+            visibility: RefCell::new(None),
             losses: RefCell::new(Losses::default()),
             listeners: RefCell::new(Vec::new()),
             others: RefCell::new(Vec::new()),
@@ -746,6 +788,7 @@ impl Tidepool {
             let _ = w.cancel_animation_frame(id);
         }
         inner.frame.borrow_mut().take();
+        inner.parked.set(false);
         for (name, f) in inner.listeners.borrow_mut().drain(..) {
             let _ = inner
                 .canvas
@@ -753,6 +796,15 @@ impl Tidepool {
         }
         for (target, name, f) in inner.others.borrow_mut().drain(..) {
             let _ = target.remove_event_listener_with_callback(name, f.as_ref().unchecked_ref());
+        }
+        if let (Some(d), Some(f)) = (
+            web_sys::window().and_then(|w| w.document()),
+            inner.visibility.borrow_mut().take(),
+        ) {
+            let _ = d.remove_event_listener_with_callback(
+                "visibilitychange",
+                f.as_ref().unchecked_ref(),
+            );
         }
         if let Some(shell) = inner.shell.borrow_mut().take() {
             shell.destroy();

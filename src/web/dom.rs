@@ -51,6 +51,13 @@ pub fn install_panic_hook() {
     });
 }
 
+/// Whether the page is hidden (a background tab, a minimised window, a locked phone).
+pub fn hidden() -> bool {
+    window()
+        .and_then(|w| w.document())
+        .is_some_and(|d| d.visibility_state() == web_sys::VisibilityState::Hidden)
+}
+
 pub fn device_pixel_ratio() -> f64 {
     window().map_or(1.0, |w| w.device_pixel_ratio())
 }

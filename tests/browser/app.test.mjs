@@ -61,6 +61,47 @@ test('the page loads without errors and the simulation advances', TIMEOUT, async
   assert.deepEqual(errors, []);
 });
 
+test('a hidden page does no GPU work and resumes one frame on, not the time it was away', TIMEOUT, async (t) => {
+  const { page, errors } = await freshPage(t, env, { viewport: { width: 640, height: 480 } });
+  assert.equal(await openApp(page, env.server.url, '?particles=800'), 'running');
+  await waitFrames(page, 3);
+  // The page's visibility as the browser reports it to the page, and the event it fires;
+  // Chromium still runs animation frames here, so only the app's own check stops its loop.
+  const hidden = await page.evaluate(() => {
+    Object.defineProperty(document, 'visibilityState', { configurable: true, get: () => 'hidden' });
+    Object.defineProperty(document, 'hidden', { configurable: true, get: () => true });
+    document.dispatchEvent(new Event('visibilitychange'));
+    return window.tidepool.stats();
+  });
+  // A second of wall time and dozens of the page's animation frames.
+  await page.evaluate(() => new Promise((resolve) => {
+    const until = performance.now() + 1000;
+    const tick = () => (performance.now() < until ? requestAnimationFrame(tick) : resolve());
+    requestAnimationFrame(tick);
+  }));
+  const away = await page.evaluate(() => window.tidepool.stats());
+  assert.equal(away.frames, hidden.frames, 'frames ran while hidden');
+  assert.equal(away.simTime, hidden.simTime);
+  // The app's frame was asked for when the page showed, so it runs before this one.
+  const { shown, next } = await page.evaluate(async () => {
+    Object.defineProperty(document, 'visibilityState', { configurable: true, get: () => 'visible' });
+    Object.defineProperty(document, 'hidden', { configurable: true, get: () => false });
+    document.dispatchEvent(new Event('visibilitychange'));
+    const s = window.tidepool.stats();
+    await new Promise((r) => requestAnimationFrame(r));
+    return { shown: s, next: window.tidepool.stats() };
+  });
+  assert.equal(next.frames, shown.frames + 1);
+  // One of this device's frames at most (its mean frame time, never more than the 1/30 s a
+  // frame may catch up on), however long the page was away.
+  const frame = Math.min(shown.frameMs / 1000, 1 / 30);
+  const jump = next.simTime - hidden.simTime;
+  assert.ok(jump > 0 && jump <= frame + 1e-6, `sim time jumped ${jump} s after 1 s hidden; a frame is ${frame} s`);
+  await waitFrames(page, 2);
+  console.log(`hidden 1 s: no frames; on showing, sim time +${(jump * 1000).toFixed(1)} ms (a frame: ${(frame * 1000).toFixed(1)} ms)`);
+  assert.deepEqual(errors, []);
+});
+
 test('a panel slider sets the parameter; bad API values throw and the app runs on', TIMEOUT, async (t) => {
   const { context, page, errors } = await freshPage(t, env, { viewport: { width: 1200, height: 800 } });
   assert.equal(await openApp(page, env.server.url, '?particles=1000'), 'running');
