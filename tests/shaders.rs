@@ -4,6 +4,7 @@
 use naga::valid::{Capabilities, ValidationFlags, Validator};
 use std::path::{Path, PathBuf};
 use tidepool::gpu::layout::GpuLayout;
+use tidepool::gpu::minify::minify;
 use tidepool::shaders::all;
 use tidepool::sim::layout::{BitonicParams, PickParams, ScanParams, SimParams, SortParams};
 
@@ -47,7 +48,7 @@ fn every_wgsl_file_is_in_a_validated_module() {
             .filter(|m| {
                 m.files
                     .iter()
-                    .any(|(p, text)| *p == rel && *text == on_disk)
+                    .any(|(p, text)| *p == rel && *text == minify(&on_disk))
             })
             .collect();
         assert!(!used.is_empty(), "{rel} is not part of any shader module");

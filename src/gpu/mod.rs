@@ -1,9 +1,10 @@
 //! The GPU layer shared by the solver and the renderer: the device, a cache that builds each
 //! pipeline once per device, bind/dispatch helpers, read-backs, pass timers, the uniform
-//! layout macro and WGSL module sources.
+//! layout macro, WGSL module sources and their minifier.
 
 mod cache;
 pub mod layout;
+pub mod minify;
 mod readback;
 pub mod scope;
 pub mod shader;

@@ -15,12 +15,13 @@ pub struct ShaderModuleSource {
 /// `(path under shaders/, contents)` of a module's files, in order.
 pub type Files = &'static [(&'static str, &'static str)];
 
-/// `(path, contents)` of a file under `shaders/`, embedded at compile time.
+/// `(path, contents)` of a file under `shaders/`, embedded at compile time as `build.rs`
+/// minified it ([`minify`](super::minify::minify)).
 macro_rules! wgsl {
     ($path:literal) => {
         (
             $path,
-            include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/", $path)),
+            include_str!(concat!(env!("OUT_DIR"), "/shaders/", $path)),
         )
     };
 }
