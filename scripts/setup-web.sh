@@ -1,7 +1,9 @@
 # Sourced by the web scripts after setup.sh: the tools that build the browser app, each
 # installed only when missing. Trunk then runs --offline and never downloads anything.
 
-export PATH="$HOME/.cargo/bin:$PATH"
+# node_modules/.bin holds wasm-opt from the npm package binaryen (package.json), the version
+# Trunk.toml's [tools] wasm_opt names; trunk finds it on PATH and downloads nothing.
+export PATH="$PWD/node_modules/.bin:$HOME/.cargo/bin:$PATH"
 
 # wasm-bindgen-cli must match the wasm-bindgen crate in Cargo.lock exactly.
 bindgen_version=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock)
@@ -15,4 +17,12 @@ TRUNK_VERSION=0.21.14
 if [ "$(trunk --version 2>/dev/null | awk '{print $2}')" != "$TRUNK_VERSION" ]; then
   echo "installing trunk $TRUNK_VERSION (about 8 minutes)"
   cargo install --quiet --locked --force trunk --version "$TRUNK_VERSION"
+fi
+
+# npm ci only when the packages are missing or package-lock.json changed since: the build
+# needs binaryen's wasm-opt, and terser in its post_build hook (scripts/post-build.mjs).
+if [ "$(wasm-opt --version 2>/dev/null | awk '{print $3}')" != "132" ] || [ package-lock.json -nt node_modules/.tidepool-installed ]; then
+  echo "installing the npm packages (binaryen's wasm-opt, terser, the browser tests' driver)"
+  npm ci --no-audit --no-fund --loglevel=error
+  touch node_modules/.tidepool-installed
 fi

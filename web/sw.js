@@ -1,5 +1,5 @@
-// The app's offline copy. The build (scripts/precache.mjs, a trunk post_build hook) writes
-// this file into dist/ with BUILD filled in: every file trunk emitted, the content hash of
+// The app's offline copy. The build (scripts/precache.mjs, from trunk's post_build hook)
+// writes this file into dist/ with BUILD filled in: every file trunk emitted, the content hash of
 // each and a version made from them all, so any change to the build is a new worker whose
 // cache replaces the old one. The worker's scope is the app's own directory: pages of a docs
 // site around an embed are never touched.
