@@ -77,7 +77,7 @@ pub fn scene_budget(asked: Option<u32>, otherwise: u32, device: &Device) -> (u32
 
 /// Whether an adapter called `name` (or flagged as a fallback) is a software adapter.
 pub fn is_software(name: &str, fallback: bool) -> bool {
-    let name = name.to_lowercase();
+    let name = name.to_ascii_lowercase();
     fallback
         || ["swiftshader", "llvmpipe", "lavapipe", "software"]
             .iter()

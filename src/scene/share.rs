@@ -422,10 +422,12 @@ fn clamp_box(b: BoxSpec, what: &str, ch: &mut dyn FnMut(String)) -> BoxSpec {
     BoxSpec { min, max }
 }
 
+/// Labels are ASCII: ASCII case mapping keeps Unicode's case tables out of the download.
 fn capitalise(s: &str) -> String {
     let mut c = s.chars();
-    c.next()
-        .map_or_else(String::new, |f| f.to_uppercase().chain(c).collect())
+    c.next().map_or_else(String::new, |f| {
+        std::iter::once(f.to_ascii_uppercase()).chain(c).collect()
+    })
 }
 
 fn clamp_sphere(s: SphereSpec, ch: &mut dyn FnMut(String)) -> Option<SphereSpec> {
@@ -664,7 +666,10 @@ fn render(v: Value, ch: &mut dyn FnMut(String), unknown: &mut Unknown) -> Render
             }
         };
         if let Err(e) = style.set(name, &value) {
-            ch(format!("Ignored the {}: {e}.", s.label.to_lowercase()));
+            ch(format!(
+                "Ignored the {}: {e}.",
+                s.label.to_ascii_lowercase()
+            ));
         }
     }
     RenderSpec::from_style(&style)

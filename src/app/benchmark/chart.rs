@@ -80,7 +80,7 @@ fn rows(runs: &[RunResult]) -> Vec<Row<'_>> {
 fn run_label(r: &RunResult) -> String {
     format!(
         "{} · {} · ×{}",
-        r.solver.to_uppercase(),
+        r.solver.to_ascii_uppercase(),
         grouped(u64::from(r.particles)),
         crate::settings::shortest(r.scale)
     )

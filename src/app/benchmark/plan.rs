@@ -156,15 +156,17 @@ pub fn plan(options: &str, defaults: &Defaults) -> Result<Plan, String> {
             .collect::<Result<_, String>>()?,
     };
 
+    // Each named once, in the options' order: the order they are run and listed in.
     let mut modes: Vec<RenderMode> = match given("modes") {
         None => RenderMode::all().collect(),
-        Some(v) => list("modes", "render modes", v)?
-            .iter()
-            .map(|v| RenderMode::parse(&text("modes", v)?).map_err(|e| e.to_string()))
-            .collect::<Result<_, String>>()?,
+        Some(v) => {
+            let asked = list("modes", "render modes", v)?
+                .iter()
+                .map(|v| RenderMode::parse(&text("modes", v)?).map_err(|e| e.to_string()))
+                .collect::<Result<Vec<_>, String>>()?;
+            RenderMode::all().filter(|m| asked.contains(m)).collect()
+        }
     };
-    modes.sort_by_key(|m| m.index());
-    modes.dedup();
     let render = &defaults.limits.render;
     modes.retain(|m| match m.unsupported(render) {
         Some(why) => {
@@ -182,19 +184,20 @@ pub fn plan(options: &str, defaults: &Defaults) -> Result<Plan, String> {
 
     let solver_setting = find("solver").ok_or("the solver setting is missing")?;
     let options = solver_setting.options();
-    let mut solvers: Vec<&'static str> = match given("solvers") {
+    let solvers: Vec<&'static str> = match given("solvers") {
         None => options.clone(),
-        Some(v) => list("solvers", "solvers", v)?
-            .iter()
-            .map(|v| {
-                solver_setting
-                    .check_choice(&Value::Text(text("solvers", v)?))
-                    .map_err(|e| e.to_string())
-            })
-            .collect::<Result<_, String>>()?,
+        Some(v) => {
+            let asked = list("solvers", "solvers", v)?
+                .iter()
+                .map(|v| {
+                    solver_setting
+                        .check_choice(&Value::Text(text("solvers", v)?))
+                        .map_err(|e| e.to_string())
+                })
+                .collect::<Result<Vec<_>, String>>()?;
+            options.into_iter().filter(|o| asked.contains(o)).collect()
+        }
     };
-    solvers.sort_by_key(|s| options.iter().position(|o| o == s));
-    solvers.dedup();
 
     let particles = sorted(particles);
     let scales = sorted(scales);
@@ -232,9 +235,16 @@ pub fn plan(options: &str, defaults: &Defaults) -> Result<Plan, String> {
     })
 }
 
-/// Ascending, each value once.
+/// Ascending, each value once. The lists hold at most [`MAX_VALUES`] values, so an insertion
+/// sort does; std's sorts bring a kilobyte or more of download per element type.
 fn sorted<T: PartialOrd + Copy>(mut v: Vec<T>) -> Vec<T> {
-    v.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
+    for i in 1..v.len() {
+        let mut j = i;
+        while j > 0 && v[j - 1] > v[j] {
+            v.swap(j - 1, j);
+            j -= 1;
+        }
+    }
     v.dedup();
     v
 }

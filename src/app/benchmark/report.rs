@@ -56,7 +56,7 @@ fn total(passes: &PassMs) -> f64 {
 pub fn describe(mode: &str, solver: &str, particles: u32, scale: f32) -> String {
     format!(
         "{mode}, {}, {} particles, scale {}",
-        solver.to_uppercase(),
+        solver.to_ascii_uppercase(),
         grouped(u64::from(particles)),
         crate::settings::shortest(scale)
     )
@@ -186,7 +186,7 @@ impl Report {
             let gpu = mean(runs.iter().filter_map(|r| r.solver_total_ms()));
             lines.push(format!(
                 "{}: realtime {:.2}{}",
-                s.to_uppercase(),
+                s.to_ascii_uppercase(),
                 mean(runs.iter().map(|r| r.realtime)).unwrap_or(0.0),
                 gpu.map_or(String::new(), |ms| format!(
                     ", GPU solver {ms:.2} ms per frame"
