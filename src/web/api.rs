@@ -338,7 +338,7 @@ fn listen_on(
 
 /// Orientation readings go to tilt gravity, which ignores them while it is off.
 fn listen_to_tilt(inner: &Rc<Inner>) -> Result<(), JsValue> {
-    let Some(w) = web_sys::window() else {
+    let Some(w) = web_sys::window().filter(|_| dom::orientation_sensor().0) else {
         return Ok(());
     };
     listen_on(inner, w.into(), "deviceorientation", |inner, e| {

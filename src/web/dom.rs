@@ -159,8 +159,33 @@ pub fn orientation_sensor() -> (bool, bool) {
         return (false, false);
     };
     let class = property(&w, "DeviceOrientationEvent");
-    let present = !class.is_undefined() && !class.is_null();
+    let present = !class.is_undefined() && !class.is_null() && sensors_allowed(&w);
     (present, property(&class, "requestPermission").is_function())
+}
+
+/// Whether this document may read motion sensors: a frame embedded without
+/// `allow="accelerometer; gyroscope"` may not, and listening there only logs a violation.
+/// Browsers without the Permissions Policy API allow them.
+fn sensors_allowed(w: &web_sys::Window) -> bool {
+    use wasm_bindgen::JsCast;
+    let document = property(w, "document");
+    let policy = [
+        property(&document, "permissionsPolicy"),
+        property(&document, "featurePolicy"),
+    ]
+    .into_iter()
+    .find(|p| !p.is_undefined() && !p.is_null());
+    let Some(policy) = policy else {
+        return true;
+    };
+    let Ok(allows) = property(&policy, "allowsFeature").dyn_into::<js_sys::Function>() else {
+        return true;
+    };
+    ["accelerometer", "gyroscope"].iter().all(|f| {
+        allows
+            .call1(&policy, &(*f).into())
+            .map_or(true, |v| v.as_bool().unwrap_or(true))
+    })
 }
 
 /// Asks for orientation events without a tap: Chrome grants it so, iOS refuses until the

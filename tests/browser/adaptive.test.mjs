@@ -50,7 +50,9 @@ test('on a phone tilt gravity is on, and tilting pours the water toward the lowe
   // (Chromium has DeviceOrientationEvent.requestPermission and grants it without a tap.)
   await page.waitForFunction(() => window.tidepool.params().tilt_gravity === 'on', null, { timeout: 30_000 });
   assert.equal(await page.evaluate(() => window.tidepool.stats().tilt), 'waiting');
-  assert.equal(await page.locator('#tp-tilt').isHidden(), true);
+  // The button shows only while a tap is needed; the page hides it once the silent ask is
+  // granted.
+  await page.locator('#tp-tilt').waitFor({ state: 'hidden', timeout: 30_000 });
   assert.deepEqual(await page.evaluate(() => window.tidepool.params().gravity), [0, -9.81, 0].map(Math.fround));
 
   // Held level with the view (64° up: the camera looks 0.45 rad down), left edge down.
