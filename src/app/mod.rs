@@ -500,6 +500,9 @@ impl App {
             self.halted = true;
         }
         self.frames += 1;
+        if let Some(notice) = self.sim.take_notice() {
+            self.notify(notice);
+        }
         if !self.settle() {
             return;
         }

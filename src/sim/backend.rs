@@ -77,6 +77,10 @@ pub trait Backend {
     fn failure(&self) -> Option<String> {
         None
     }
+    /// Something the user should hear about how it runs (a worker left on one thread), once.
+    fn take_notice(&mut self) -> Option<String> {
+        None
+    }
 }
 
 /// The GPU solver's two ping-pong sets of positions (`vec4<f32>`, id in `w`) and velocities,

@@ -237,28 +237,37 @@ impl Command {
     }
 }
 
-/// A finished frame: the particles after it, and how long its substeps took.
+/// A finished frame: the particles after it, how long its substeps took, and on how many
+/// threads they ran.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Reply {
     pub epoch: u32,
     pub positions: Vec<Vec3>,
     pub velocities: Vec<Vec3>,
     pub ms: f32,
+    pub threads: u32,
 }
 
 impl Reply {
-    /// `[epoch, ms, count, positions…, velocities…]`: one array, so it can be transferred.
+    /// `[epoch, ms, threads, count, positions…, velocities…]`: one array, so it can be
+    /// transferred.
     pub fn encode(&self) -> Vec<f32> {
-        let mut out = vec![self.epoch as f32, self.ms, self.positions.len() as f32];
+        let mut out = vec![
+            self.epoch as f32,
+            self.ms,
+            self.threads as f32,
+            self.positions.len() as f32,
+        ];
         out.extend(flatten(&self.positions, &self.velocities));
         out
     }
 
     pub fn decode(data: &[f32]) -> Result<Self, String> {
-        let [epoch, ms, count, bulk @ ..] = data else {
+        let [epoch, ms, threads, count, bulk @ ..] = data else {
             return Err("a reply without its header".into());
         };
-        if !(count.is_finite() && *count >= 0.0 && epoch.is_finite() && *epoch >= 0.0) {
+        let whole = |x: f32| x.is_finite() && x >= 0.0 && x <= u32::MAX as f32;
+        if !(whole(*count) && whole(*epoch) && whole(*threads)) {
             return Err("a reply with a broken header".into());
         }
         let (positions, velocities) = unflatten(bulk, *count as usize)?;
@@ -267,8 +276,23 @@ impl Reply {
             positions,
             velocities,
             ms: if ms.is_finite() { *ms } else { 0.0 },
+            threads: *threads as u32,
         })
     }
+}
+
+/// Most threads a browser's pool gets: past this the CPU twin's passes at a few thousand
+/// particles gain less than the extra workers' start-up and memory cost.
+pub const MAX_POOL_THREADS: usize = 8;
+
+/// The rayon pool for the CPU twin in a cross-origin isolated page, from
+/// `navigator.hardwareConcurrency`: one core is left to the page's thread, which draws; at
+/// least two, since a pool of one gains nothing over the single-thread build.
+pub fn pool_threads(hardware_concurrency: f64) -> usize {
+    if !hardware_concurrency.is_finite() {
+        return 2;
+    }
+    (hardware_concurrency - 1.0).clamp(2.0, MAX_POOL_THREADS as f64) as usize
 }
 
 /// The side that runs the substeps: the CPU twin and the commands it is sent.
@@ -333,6 +357,7 @@ impl Server {
                     positions,
                     velocities,
                     ms,
+                    threads: rayon::current_num_threads() as u32,
                 })
             }
         }
@@ -352,12 +377,18 @@ pub trait Link {
     fn failure(&self) -> Option<String> {
         None
     }
+    /// What the other side said for the user (a worker whose threads did not start), once.
+    fn take_notice(&mut self) -> Option<String> {
+        None
+    }
 }
 
 /// The backend on the page's side of a link.
 pub struct RemoteBackend {
     link: Box<dyn Link>,
-    describe: String,
+    /// Where it runs; the thread count follows once the first frame says it.
+    name: String,
+    threads: Option<u32>,
     /// The particles as the last finished frame (or the last load) left them.
     positions: Vec<Vec3>,
     velocities: Vec<Vec3>,
@@ -371,10 +402,11 @@ pub struct RemoteBackend {
 }
 
 impl RemoteBackend {
-    pub fn new(link: Box<dyn Link>, describe: impl Into<String>) -> Self {
+    pub fn new(link: Box<dyn Link>, name: impl Into<String>) -> Self {
         Self {
             link,
-            describe: describe.into(),
+            name: name.into(),
+            threads: None,
             positions: Vec::new(),
             velocities: Vec::new(),
             count: 0,
@@ -395,6 +427,7 @@ impl RemoteBackend {
             Ok(reply) if reply.epoch == self.epoch => {
                 self.in_flight = false;
                 self.last_ms = reply.ms;
+                self.threads = Some(reply.threads);
                 // Particles appended while the frame ran stay until the next one holds them.
                 let fresh = reply.positions.len();
                 self.positions
@@ -416,7 +449,11 @@ impl RemoteBackend {
 
 impl Backend for RemoteBackend {
     fn describe(&self) -> String {
-        self.describe.clone()
+        match self.threads {
+            Some(1) => format!("{} (1 thread)", self.name),
+            Some(n) => format!("{} ({n} threads)", self.name),
+            None => self.name.clone(),
+        }
     }
 
     fn particle_count(&self) -> u32 {
@@ -526,6 +563,10 @@ impl Backend for RemoteBackend {
 
     fn failure(&self) -> Option<String> {
         self.link.failure()
+    }
+
+    fn take_notice(&mut self) -> Option<String> {
+        self.link.take_notice()
     }
 
     fn wait_idle(&self) {}
@@ -641,6 +682,7 @@ mod tests {
             positions: vec![Vec3::X, Vec3::Z],
             velocities: vec![Vec3::Y, Vec3::NEG_ONE],
             ms: 4.5,
+            threads: 3,
         };
         assert_eq!(Reply::decode(&reply.encode()).unwrap(), reply);
     }
@@ -662,21 +704,64 @@ mod tests {
         }
         for data in [
             &[][..],
-            &[1.0, 2.0],
-            &[0.0, 1.0, 5.0, 1.0],
-            &[f32::NAN, 0.0, 0.0],
+            &[1.0, 2.0, 1.0],
+            &[0.0, 1.0, 1.0, 5.0, 1.0],
+            &[f32::NAN, 0.0, 1.0, 0.0],
+            &[0.0, 0.0, -1.0, 0.0],
+            &[0.0, 0.0, f32::INFINITY, 0.0],
         ] {
             assert!(Reply::decode(data).is_err(), "{data:?}");
         }
     }
 
-    /// A link whose replies the test hands in.
-    struct Scripted(VecDeque<Vec<f32>>);
+    /// A link whose replies (and notices) the test hands in.
+    struct Scripted(VecDeque<Vec<f32>>, Option<String>);
 
     impl Link for Scripted {
         fn send(&mut self, _: Wire) {}
         fn receive(&mut self) -> Option<Vec<f32>> {
             self.0.pop_front()
+        }
+        fn take_notice(&mut self) -> Option<String> {
+            self.1.take()
+        }
+    }
+
+    #[test]
+    fn the_pool_leaves_the_page_a_core_within_two_to_eight_threads() {
+        for (cores, threads) in [(1.0, 2), (2.0, 2), (3.0, 2), (4.0, 3), (8.0, 7), (9.0, 8)] {
+            assert_eq!(pool_threads(cores), threads, "{cores} cores");
+        }
+        for odd in [0.0, -4.0, 1e12, f64::NAN, f64::INFINITY] {
+            assert!((2..=MAX_POOL_THREADS).contains(&pool_threads(odd)), "{odd}");
+        }
+    }
+
+    #[test]
+    fn the_description_says_how_many_threads_the_other_side_runs() {
+        let Command::Load { state, .. } = load() else {
+            unreachable!()
+        };
+        let frame = |threads| Reply {
+            epoch: 1,
+            positions: state.positions.clone(),
+            velocities: state.velocities.clone(),
+            ms: 2.0,
+            threads,
+        };
+        for (threads, said) in [
+            (4, "CPU twin here (4 threads)"),
+            (1, "CPU twin here (1 thread)"),
+        ] {
+            let replies = VecDeque::from([frame(threads).encode()]);
+            let notice = Some("one thread after all".to_string());
+            let mut b = RemoteBackend::new(Box::new(Scripted(replies, notice)), "CPU twin here");
+            assert_eq!(b.describe(), "CPU twin here", "no frame yet, no count");
+            b.load(&state, 2).unwrap();
+            assert!(b.ready());
+            assert_eq!(b.describe(), said);
+            assert_eq!(b.take_notice().as_deref(), Some("one thread after all"));
+            assert_eq!(b.take_notice(), None, "a notice is said once");
         }
     }
 
@@ -690,8 +775,10 @@ mod tests {
             positions: vec![Vec3::splat(9.0); 2],
             velocities: vec![Vec3::ZERO; 2],
             ms: 1.0,
+            threads: 1,
         };
-        let mut b = RemoteBackend::new(Box::new(Scripted(VecDeque::from([stale.encode()]))), "");
+        let replies = VecDeque::from([stale.encode()]);
+        let mut b = RemoteBackend::new(Box::new(Scripted(replies, None)), "");
         b.load(&state, 2).unwrap();
         b.load(&state, 2).unwrap();
         assert!(b.ready());

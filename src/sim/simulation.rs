@@ -386,6 +386,11 @@ impl Simulation {
         self.backend.failure()
     }
 
+    /// What the backend has to tell the user about how it runs, once.
+    pub fn take_notice(&mut self) -> Option<String> {
+        self.backend.take_notice()
+    }
+
     /// Blocks until the backend has finished all submitted work.
     pub fn wait_idle(&self) {
         self.backend.wait_idle();
