@@ -1,14 +1,45 @@
 // The solver's CPU twin off the page's thread, for browsers without WebGPU. The page's first
-// message names the wasm-bindgen module and its wasm (the same files the page runs); each
-// later one is a command for SimWorker, answered, for a frame, with its particles as one
-// transferred Float32Array. Messages are handled strictly in order, also while the module
-// is still loading.
+// message names the wasm-bindgen module and its wasm (the same files the page runs) and, in
+// a cross-origin isolated page, the threaded build and its pool's size; each later one is a
+// command for SimWorker, answered, for a frame, with its particles as one transferred
+// Float32Array. Messages are handled strictly in order, also while the module is loading.
 let worker;
 let queue = Promise.resolve();
 
-async function start({ js, wasm }) {
+// A pool whose nested workers never report ready (blocked, or failing to load) would
+// otherwise leave the water frozen; past this the worker falls back to one thread.
+const POOL_START_MS = 20_000;
+
+async function load(js, wasm) {
   const bindings = await import(js);
   await bindings.default({ module_or_path: wasm });
+  return bindings;
+}
+
+async function threaded({ js, wasm, threads }) {
+  const bindings = await load(js, wasm);
+  let timer;
+  const late = new Promise((_, fail) => {
+    timer = setTimeout(() => fail(new Error(`its ${threads} threads did not start within ${POOL_START_MS / 1000} s`)), POOL_START_MS);
+  });
+  try {
+    await Promise.race([bindings.initThreadPool(threads), late]);
+  } finally {
+    clearTimeout(timer);
+  }
+  return bindings;
+}
+
+async function start({ js, wasm, threaded: pool }) {
+  let bindings;
+  if (pool) {
+    try {
+      bindings = await threaded(pool);
+    } catch (e) {
+      postMessage({ notice: `The simulation runs on one thread: its threaded build did not start (${e?.message ?? e}).` });
+    }
+  }
+  bindings ??= await load(js, wasm);
   worker = new bindings.SimWorker();
 }
 

@@ -14,3 +14,5 @@ mod shell;
 mod webgl;
 #[cfg(target_arch = "wasm32")]
 mod worker;
+#[cfg(all(target_arch = "wasm32", feature = "threads"))]
+pub use worker::init_thread_pool;

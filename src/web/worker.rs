@@ -1,13 +1,20 @@
 //! The CPU twin in a Web Worker: [`WorkerLink`] is the page's end of
 //! [`crate::sim::remote`], [`SimWorker`] the worker's (`web/sim-worker.js` loads this same
-//! wasm module in the worker and hands every message to it).
+//! wasm module in the worker and hands every message to it). In a cross-origin isolated
+//! page the worker loads the threaded build instead (scripts/build-threads.sh) and runs the
+//! twin's passes on a rayon pool of nested workers.
 
-use crate::sim::remote::{Command, Link, Server, Wire};
+use crate::sim::remote::{pool_threads, Command, Link, Server, Wire};
 use std::cell::RefCell;
 use std::collections::VecDeque;
 use std::rc::Rc;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
+
+/// `initThreadPool(n)` for `web/sim-worker.js`: starts rayon's pool on `n` nested workers,
+/// so the CPU twin's passes run in parallel (the threaded build only).
+#[cfg(feature = "threads")]
+pub use wasm_bindgen_rayon::init_thread_pool;
 
 /// The worker's side: the CPU twin and the commands the page sends it.
 #[wasm_bindgen]
@@ -56,13 +63,23 @@ pub struct WorkerLink {
     worker: web_sys::Worker,
     inbox: Rc<RefCell<VecDeque<Vec<f32>>>>,
     failed: Rc<RefCell<Option<String>>>,
+    notices: Rc<RefCell<VecDeque<String>>>,
     _on_message: Handler,
     _on_error: ErrorHandler,
 }
 
-/// The URLs of the loader script (the worker script sits beside it), of the wasm-bindgen
-/// module and of the wasm, as the page's loader tag names them.
-fn module_urls() -> Result<(String, String, String), String> {
+/// The URLs the worker needs, as the page's loader tag names them.
+struct ModuleUrls {
+    /// `sim-worker.js`, beside the loader script.
+    worker: String,
+    /// The page's own wasm-bindgen module and wasm.
+    js: String,
+    wasm: String,
+    /// The threaded build's, where the web build made one.
+    threaded: Option<(String, String)>,
+}
+
+fn module_urls() -> Result<ModuleUrls, String> {
     let document = web_sys::window()
         .and_then(|w| w.document())
         .ok_or("no document")?;
@@ -84,29 +101,70 @@ fn module_urls() -> Result<(String, String, String), String> {
     let worker = web_sys::Url::new_with_base("sim-worker.js", &loader)
         .map(|u| u.href())
         .map_err(|_| "no URL for the worker script".to_string())?;
-    Ok((
+    Ok(ModuleUrls {
         worker,
-        absolute("data-tidepool-js")?,
-        absolute("data-tidepool-wasm")?,
-    ))
+        js: absolute("data-tidepool-js")?,
+        wasm: absolute("data-tidepool-wasm")?,
+        threaded: absolute("data-tidepool-threads-js")
+            .and_then(|js| Ok((js, absolute("data-tidepool-threads-wasm")?)))
+            .ok(),
+    })
+}
+
+/// Whether the page may share memory with its workers (COOP and COEP headers), which wasm
+/// threads need.
+fn cross_origin_isolated() -> bool {
+    js_sys::Reflect::get(&js_sys::global(), &"crossOriginIsolated".into())
+        .map(|v| v.is_truthy())
+        .unwrap_or(false)
+}
+
+/// The worker's first message: the module to load, and where the page is cross-origin
+/// isolated, the threaded build and its pool's size (the single-thread module stays the
+/// fallback).
+fn first_message(urls: &ModuleUrls) -> Result<js_sys::Object, JsValue> {
+    let first = js_sys::Object::new();
+    js_sys::Reflect::set(&first, &"js".into(), &urls.js.as_str().into())?;
+    js_sys::Reflect::set(&first, &"wasm".into(), &urls.wasm.as_str().into())?;
+    if let Some((js, wasm)) = urls.threaded.as_ref().filter(|_| cross_origin_isolated()) {
+        let cores = web_sys::window()
+            .map(|w| w.navigator().hardware_concurrency())
+            .unwrap_or(f64::NAN);
+        let threaded = js_sys::Object::new();
+        js_sys::Reflect::set(&threaded, &"js".into(), &js.as_str().into())?;
+        js_sys::Reflect::set(&threaded, &"wasm".into(), &wasm.as_str().into())?;
+        js_sys::Reflect::set(
+            &threaded,
+            &"threads".into(),
+            &(pool_threads(cores) as u32).into(),
+        )?;
+        js_sys::Reflect::set(&first, &"threaded".into(), &threaded)?;
+    }
+    Ok(first)
 }
 
 impl WorkerLink {
     pub fn start() -> Result<Self, String> {
-        let (script, js, wasm) = module_urls()?;
+        let urls = module_urls()?;
         let options = web_sys::WorkerOptions::new();
         options.set_type(web_sys::WorkerType::Module);
-        let worker = web_sys::Worker::new_with_options(&script, &options)
+        let worker = web_sys::Worker::new_with_options(&urls.worker, &options)
             .map_err(|_| "the browser refused to start the simulation's worker".to_string())?;
         let inbox: Rc<RefCell<VecDeque<Vec<f32>>>> = Rc::default();
         let failed: Rc<RefCell<Option<String>>> = Rc::default();
-        let (to, fail) = (inbox.clone(), failed.clone());
+        let notices: Rc<RefCell<VecDeque<String>>> = Rc::default();
+        let (to, fail, say) = (inbox.clone(), failed.clone(), notices.clone());
         let on_message: Handler = Closure::new(move |e: web_sys::MessageEvent| {
             let data = e.data();
             if let Some(array) = data.dyn_ref::<js_sys::Float32Array>() {
                 to.borrow_mut().push_back(array.to_vec());
             } else if let Some(why) = data.as_string() {
                 fail.borrow_mut().get_or_insert(why);
+            } else if let Some(notice) = js_sys::Reflect::get(&data, &"notice".into())
+                .ok()
+                .and_then(|n| n.as_string())
+            {
+                say.borrow_mut().push_back(notice);
             }
         });
         let fail = failed.clone();
@@ -116,11 +174,7 @@ impl WorkerLink {
         });
         worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
         worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
-        let first = js_sys::Object::new();
-        let set = |k: &str, v: &str| js_sys::Reflect::set(&first, &k.into(), &v.into());
-        set("js", &js)
-            .and(set("wasm", &wasm))
-            .map_err(|_| "no message")?;
+        let first = first_message(&urls).map_err(|_| "no message")?;
         worker
             .post_message(&first)
             .map_err(|_| "the worker took no message".to_string())?;
@@ -128,6 +182,7 @@ impl WorkerLink {
             worker,
             inbox,
             failed,
+            notices,
             _on_message: on_message,
             _on_error: on_error,
         })
@@ -157,6 +212,10 @@ impl Link for WorkerLink {
 
     fn failure(&self) -> Option<String> {
         self.failed.borrow().clone()
+    }
+
+    fn take_notice(&mut self) -> Option<String> {
+        self.notices.borrow_mut().pop_front()
     }
 }
 
