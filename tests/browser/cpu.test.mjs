@@ -12,11 +12,17 @@ import {
 const env = {};
 before(async () => {
   env.server = await serve();
+  env.isolated = await serve(undefined, undefined, { isolated: true });
+  env.unthreaded = await serve(undefined, undefined, {
+    isolated: true, missing: /\/threads-[0-9a-f]+\/tidepool_bg\.wasm$/,
+  });
   env.browser = await launch({ webgpu: false });
 });
 after(async () => {
   await env.browser?.close();
   await env.server?.close();
+  await env.isolated?.close();
+  await env.unthreaded?.close();
 });
 
 async function page(t, options = {}) {
@@ -52,6 +58,9 @@ test('without WebGPU the water runs on the CPU in a worker and WebGL2 draws it',
   assert.ok(meanY(b) < meanY(a) - 0.01, `the column did not fall: ${meanY(a)} → ${meanY(b)}`);
   const s = await p.evaluate(() => window.tidepool.stats());
   assert.ok(s.cpuStepMs > 0, `the worker reports its step time: ${s.cpuStepMs}`);
+  // Not cross-origin isolated: no shared memory, so the single-thread build.
+  assert.equal(await p.evaluate(() => crossOriginIsolated), false);
+  assert.match(s.backend, /Web Worker \(1 thread\)/);
 
   // Drawn: the water's blue against the background.
   const shot = await p.locator('#tp-canvas').screenshot();
@@ -114,4 +123,34 @@ test('without WebGPU a phone pushes the water by touch, and an embed runs', TIME
   assert.equal(await embed.evaluate(() => window.tidepool.stats().path), 'cpu');
   assert.deepEqual(errors, []);
   assert.deepEqual(embedErrors, []);
+});
+
+test('cross-origin isolated, the CPU twin runs on a pool of threads in the worker', TIMEOUT, async (t) => {
+  const { page: p, errors } = await page(t, { viewport: { width: 900, height: 600 } });
+  assert.equal(await openApp(p, env.isolated.url, '?scene=dam-break'), 'running');
+  assert.equal(await p.evaluate(() => crossOriginIsolated), true);
+  const a = await readParticles(p);
+  await waitFrames(p, 12);
+  const b = await readParticles(p);
+  assert.ok(b.positions.every(Number.isFinite));
+  assert.ok(meanY(b) < meanY(a) - 0.005, `the column did not fall: ${meanY(a)} → ${meanY(b)}`);
+  const s = await p.evaluate(() => window.tidepool.stats());
+  assert.equal(s.path, 'cpu');
+  const threads = Number(s.backend.match(/Web Worker \((\d+) threads\)/)?.[1]);
+  const cores = await p.evaluate(() => navigator.hardwareConcurrency);
+  assert.equal(threads, Math.min(8, Math.max(2, cores - 1)), s.backend);
+  assert.deepEqual(await p.evaluate(() => window.tidepool.notices()), []);
+  assert.deepEqual(errors, []);
+});
+
+test('cross-origin isolated, a threaded build that does not load leaves one thread and says so', TIMEOUT, async (t) => {
+  const { page: p, errors } = await page(t, { viewport: { width: 600, height: 400 } });
+  assert.equal(await openApp(p, env.unthreaded.url, '?scene=drop&particles=800'), 'running');
+  await waitFrames(p, 3);
+  const s = await p.evaluate(() => window.tidepool.stats());
+  assert.match(s.backend, /Web Worker \(1 thread\)/);
+  const notices = await p.evaluate(() => window.tidepool.notices());
+  assert.ok(notices.some((n) => /runs on one thread/.test(n)), JSON.stringify(notices));
+  // The missing file is the one error the browser logs.
+  assert.deepEqual(errors.filter((e) => !/Failed to load resource/.test(e)), []);
 });

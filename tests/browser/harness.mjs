@@ -33,7 +33,11 @@ export function contentSecurityPolicy(dir = DIST) {
   return `${meta[1]}; frame-ancestors *`;
 }
 
-export async function serve(dir = DIST, base = BASE) {
+// `isolated` adds COOP `same-origin` and COEP `require-corp`, which make the page cross-origin
+// isolated (SharedArrayBuffer, so the sim worker's wasm threads); the default server sends
+// neither, as most static hosts do. Paths matching `missing` answer 404, as on a host that
+// lacks a file.
+export async function serve(dir = DIST, base = BASE, { isolated = false, missing = null } = {}) {
   if (!fs.existsSync(path.join(dir, 'index.html'))) {
     throw new Error(`${dir}/index.html is missing: build the app first (trunk build --release --offline)`);
   }
@@ -41,7 +45,7 @@ export async function serve(dir = DIST, base = BASE) {
   // Room for a 20 KB link in the URL (Node's default stops request heads at 16 KiB).
   const server = http.createServer({ maxHeaderSize: 64 * 1024 }, (req, res) => {
     const url = new URL(req.url, 'http://localhost');
-    if (!url.pathname.startsWith(base)) {
+    if (!url.pathname.startsWith(base) || missing?.test(url.pathname)) {
       res.writeHead(404).end('not found');
       return;
     }
@@ -54,6 +58,10 @@ export async function serve(dir = DIST, base = BASE) {
     res.writeHead(200, {
       'content-type': TYPES[path.extname(file)] ?? 'application/octet-stream',
       'content-security-policy': policy,
+      ...(isolated ? {
+        'cross-origin-opener-policy': 'same-origin',
+        'cross-origin-embedder-policy': 'require-corp',
+      } : {}),
     });
     fs.createReadStream(file).pipe(res);
   });
