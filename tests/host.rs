@@ -72,6 +72,13 @@ fn the_worker_protocol_gives_the_twins_particles_exactly() {
         "the particles differ"
     );
     assert!(far.step_ms().is_some());
+    // The page's description names the threads the server's frames ran on.
+    let threads = rayon::current_num_threads();
+    let unit = if threads == 1 { "thread" } else { "threads" };
+    assert_eq!(
+        far.describe(),
+        format!("CPU twin on a thread ({threads} {unit})")
+    );
     // A restart drops the frame in flight and shows the new scene at once.
     far.step(1.0 / 60.0);
     far.restart(&setup).unwrap();
