@@ -26,7 +26,7 @@ if [ "$(wasm-opt --version 2>/dev/null | awk '{print $3}')" != "132" ] || [ pack
   npm ci --no-audit --no-fund --loglevel=error
   touch node_modules/.tidepool-installed
 fi
-# The sim worker's threaded build (scripts/build-threads.sh) rebuilds the standard library
+# The sim worker's threaded build (scripts/build-workers.sh) rebuilds the standard library
 # with atomics: it needs std's source and, fetched here once, the crates std depends on.
 if ! rustup component list --installed | grep -qx rust-src; then
   rustup component add rust-src

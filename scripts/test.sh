@@ -16,6 +16,8 @@ step "clippy (native, all targets)"
 cargo clippy --all-targets --locked -- -D warnings
 step "clippy (wasm32, library)"
 cargo clippy --lib --target wasm32-unknown-unknown --locked -- -D warnings
+step "clippy (wasm32, the sim worker's module)"
+cargo clippy --lib --target wasm32-unknown-unknown --locked --no-default-features --features worker -- -D warnings
 step "cargo test"
 cargo test --locked
 step "trunk build --release --offline"

@@ -1,8 +1,9 @@
 // The solver's CPU twin off the page's thread, for browsers without WebGPU. The page's first
-// message names the wasm-bindgen module and its wasm (the same files the page runs) and, in
-// a cross-origin isolated page, the threaded build and its pool's size; each later one is a
-// command for SimWorker, answered, for a frame, with its particles as one transferred
-// Float32Array. Messages are handled strictly in order, also while the module is loading.
+// message names the worker's own wasm-bindgen module and its wasm (built with the `worker`
+// feature, no page in it) and, in a cross-origin isolated page, the threaded build and its
+// pool's size; each later one is a command for SimWorker, answered, for a frame, with its
+// particles as one transferred Float32Array. Messages are handled strictly in order, also
+// while the module is loading.
 let worker;
 let queue = Promise.resolve();
 

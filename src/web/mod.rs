@@ -2,17 +2,21 @@
 //! page drive, over [`crate::app::App`]. It only translates DOM events and JS values; the
 //! logic lives in plain Rust and is tested natively.
 
-#[cfg(target_arch = "wasm32")]
+// The page's module: the API, the shell and the page's end of the worker.
+#[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
 mod api;
-#[cfg(target_arch = "wasm32")]
+#[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
 mod dom;
-#[cfg(target_arch = "wasm32")]
+#[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
 mod recover;
-#[cfg(target_arch = "wasm32")]
+#[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
 mod shell;
-#[cfg(target_arch = "wasm32")]
+#[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
 mod webgl;
-#[cfg(target_arch = "wasm32")]
+#[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
 mod worker;
+// The sim worker's module.
+#[cfg(all(target_arch = "wasm32", feature = "worker"))]
+mod sim_worker;
 #[cfg(all(target_arch = "wasm32", feature = "threads"))]
-pub use worker::init_thread_pool;
+pub use sim_worker::init_thread_pool;

@@ -1,59 +1,13 @@
-//! The CPU twin in a Web Worker: [`WorkerLink`] is the page's end of
-//! [`crate::sim::remote`], [`SimWorker`] the worker's (`web/sim-worker.js` loads this same
-//! wasm module in the worker and hands every message to it). In a cross-origin isolated
-//! page the worker loads the threaded build instead (scripts/build-threads.sh) and runs the
-//! twin's passes on a rayon pool of nested workers.
+//! The page's end of [`crate::sim::remote`]: [`WorkerLink`] starts `web/sim-worker.js`, which
+//! loads the worker's own module (`super::sim_worker`, built by scripts/build-workers.sh),
+//! or in a cross-origin isolated page its threaded build, and hands it every message.
 
-use crate::sim::remote::{pool_threads, Command, Link, Server, Wire};
+use crate::sim::remote::{pool_threads, Link, Wire};
 use std::cell::RefCell;
 use std::collections::VecDeque;
 use std::rc::Rc;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
-
-/// `initThreadPool(n)` for `web/sim-worker.js`: starts rayon's pool on `n` nested workers,
-/// so the CPU twin's passes run in parallel (the threaded build only).
-#[cfg(feature = "threads")]
-pub use wasm_bindgen_rayon::init_thread_pool;
-
-/// The worker's side: the CPU twin and the commands the page sends it.
-#[wasm_bindgen]
-pub struct SimWorker {
-    server: Server,
-}
-
-#[wasm_bindgen]
-impl SimWorker {
-    #[wasm_bindgen(constructor)]
-    pub fn new() -> SimWorker {
-        super::dom::install_panic_hook();
-        SimWorker {
-            server: Server::default(),
-        }
-    }
-
-    /// Runs one command; a frame answers with `[epoch, ms, count, positions…, velocities…]`.
-    /// A message this module did not send is refused with the reason.
-    pub fn handle(
-        &mut self,
-        header: String,
-        bulk: js_sys::Float32Array,
-    ) -> Result<Option<js_sys::Float32Array>, JsValue> {
-        let wire = Wire {
-            header,
-            bulk: bulk.to_vec(),
-        };
-        let command = Command::decode(&wire).map_err(|e| js_sys::Error::new(&e))?;
-        let reply = self.server.handle(command, js_sys::Date::now);
-        Ok(reply.map(|r| js_sys::Float32Array::from(r.encode().as_slice())))
-    }
-}
-
-impl Default for SimWorker {
-    fn default() -> Self {
-        Self::new()
-    }
-}
 
 type Handler = Closure<dyn FnMut(web_sys::MessageEvent)>;
 type ErrorHandler = Closure<dyn FnMut(web_sys::ErrorEvent)>;
@@ -72,7 +26,7 @@ pub struct WorkerLink {
 struct ModuleUrls {
     /// `sim-worker.js`, beside the loader script.
     worker: String,
-    /// The page's own wasm-bindgen module and wasm.
+    /// The worker's own single-thread module (wasm-bindgen JS and wasm).
     js: String,
     wasm: String,
     /// The threaded build's, where the web build made one.
@@ -103,8 +57,8 @@ fn module_urls() -> Result<ModuleUrls, String> {
         .map_err(|_| "no URL for the worker script".to_string())?;
     Ok(ModuleUrls {
         worker,
-        js: absolute("data-tidepool-js")?,
-        wasm: absolute("data-tidepool-wasm")?,
+        js: absolute("data-tidepool-worker-js")?,
+        wasm: absolute("data-tidepool-worker-wasm")?,
         threaded: absolute("data-tidepool-threads-js")
             .and_then(|js| Ok((js, absolute("data-tidepool-threads-wasm")?)))
             .ok(),
