@@ -111,8 +111,9 @@ pub struct App {
     /// The scene builder, while the user edits.
     builder: Option<Builder>,
     bench: Bench,
-    /// Allocations the GPU has not yet said it accepted; until it has, nothing steps or
-    /// draws, so a refused one is never used.
+    /// Allocations the GPU has not yet said it accepted. Until a simulation's is accepted
+    /// nothing steps or draws, so refused buffers are never used; render targets are drawn
+    /// into meanwhile (see [`Self::settle`]).
     pending: Vec<Pending>,
     /// The drawing-buffer size and the resources of the last watched draw: a draw that
     /// differs may allocate, and is watched; a change of colour or filter allocates nothing.
@@ -659,6 +660,12 @@ impl App {
         self.clock.suspend();
     }
 
+    /// Whether [`Self::draw`] will draw this frame: a page that presents its canvas asks
+    /// before taking a texture, so a frame that draws nothing never shows a blank one.
+    pub fn drawable(&mut self) -> bool {
+        self.settle()
+    }
+
     /// Draws the current state into `target`, the drawing buffer's size, and submits it.
     pub fn draw(&mut self, target: &wgpu::TextureView) {
         if !self.settle() {
@@ -693,8 +700,11 @@ impl App {
         })
     }
 
-    /// Whether every allocation so far was accepted; each the GPU refused is replaced by a
-    /// smaller one, with a notice.
+    /// Whether the simulation may step and be drawn: its allocations were all accepted (each
+    /// the GPU refused is replaced by a smaller one, with a notice). Render targets still on
+    /// their way are drawn into: holding frames for them blanked the canvas at every resize
+    /// until the GPU answered (a second on a software adapter), and a refused one only costs
+    /// the frames before its fallback.
     fn settle(&mut self) -> bool {
         loop {
             let mut refused = Vec::new();
@@ -707,7 +717,8 @@ impl App {
                 }
             });
             if refused.is_empty() {
-                return self.pending.is_empty() && !self.halted;
+                let simulation = |p: &Pending| matches!(p.what, Allocation::Simulation(_));
+                return !self.halted && !self.pending.iter().any(simulation);
             }
             // A fallback is watched too; natively its answer is already there.
             for (what, e) in refused {

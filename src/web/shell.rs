@@ -180,6 +180,7 @@ impl Shell {
             self.canvas.set_height(h);
         }
         self.app.frame(now);
+        let drawable = self.app.drawable();
         match &mut self.output {
             Output::WebGpu { surface, config } => {
                 let Some(ctx) = self.app.context() else {
@@ -189,6 +190,9 @@ impl Shell {
                     config.width = w;
                     config.height = h;
                     surface.configure(&ctx.device, config);
+                }
+                if !drawable {
+                    return;
                 }
                 let frame = match surface.get_current_texture() {
                     wgpu::CurrentSurfaceTexture::Success(f)
