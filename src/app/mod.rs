@@ -128,6 +128,32 @@ pub struct App {
     quality: Controller,
 }
 
+/// What start-up decided from the page's options, before anything is built.
+struct Planned {
+    notices: Vec<String>,
+    render_scale: f32,
+    camera: Option<CameraSpec>,
+    /// What the scene's smoothing radius is relative to.
+    spacing: f32,
+    settings: Settings,
+    particles: u32,
+}
+
+impl Planned {
+    fn new(options: &Options, device: &Device, pixel_ratio: f64) -> Self {
+        let start = startup::plan(options, device);
+        let render_scale = settings::default_render_scale(pixel_ratio);
+        Self {
+            notices: start.notices,
+            render_scale,
+            camera: start.scene.camera,
+            spacing: start.scene.spacing,
+            particles: start.particles,
+            settings: Settings::from_scene(start.scene, start.particles, render_scale),
+        }
+    }
+}
+
 /// A simulation and what start-up decided around it, before the app is put together.
 struct Begin {
     sim: Simulation,
@@ -214,12 +240,14 @@ impl App {
         pixel_ratio: f64,
         css: Vec2,
     ) -> Result<Self, AppError> {
-        let start = startup::plan(options, &device);
-        let mut notices = start.notices;
-        let render_scale = settings::default_render_scale(pixel_ratio);
-        let mut camera_spec = start.scene.camera;
-        let spacing = start.scene.spacing;
-        let mut settings = Settings::from_scene(start.scene, start.particles, render_scale);
+        let Planned {
+            mut notices,
+            render_scale,
+            camera: mut camera_spec,
+            spacing,
+            mut settings,
+            particles,
+        } = Planned::new(options, &device, pixel_ratio);
         let (built, check) = scope::checked(&ctx.device, || Self::build(&ctx, &settings, spacing));
         let mut pending = vec![Pending {
             what: Allocation::Simulation(settings.particles),
@@ -231,7 +259,7 @@ impl App {
                 notices.push(format!(
                     "The scene could not be built ({e}); showing the dam break."
                 ));
-                settings = Settings::from_scene(share::fallback(), start.particles, render_scale);
+                settings = Settings::from_scene(share::fallback(), particles, render_scale);
                 camera_spec = None;
                 let (built, check) = scope::checked(&ctx.device, || {
                     Self::build(&ctx, &settings, share::fallback().spacing)
@@ -273,19 +301,21 @@ impl App {
         css: Vec2,
         max_texture: u32,
     ) -> Result<Self, AppError> {
-        let start = startup::plan(options, &device);
-        let mut notices = start.notices;
-        let render_scale = settings::default_render_scale(pixel_ratio);
-        let mut camera = start.scene.camera;
-        let spacing = start.scene.spacing;
-        let mut settings = Settings::from_scene(start.scene, start.particles, render_scale);
+        let Planned {
+            mut notices,
+            render_scale,
+            mut camera,
+            spacing,
+            mut settings,
+            particles,
+        } = Planned::new(options, &device, pixel_ratio);
         let setup = match settings.scene(spacing).setup() {
             Ok(setup) => setup,
             Err(e) => {
                 notices.push(format!(
                     "The scene could not be built ({e}); showing the dam break."
                 ));
-                settings = Settings::from_scene(share::fallback(), start.particles, render_scale);
+                settings = Settings::from_scene(share::fallback(), particles, render_scale);
                 camera = None;
                 settings.scene(share::fallback().spacing).setup()?
             }
