@@ -4,8 +4,8 @@
 precision highp float;
 in vec2 v_uv;
 in vec3 v_centre;
+in float v_radius;
 uniform mat4 u_projection;
-uniform float u_radius;
 uniform vec3 u_colour;
 uniform vec3 u_light;
 out vec4 colour;
@@ -16,7 +16,7 @@ void main() {
         discard;
     }
     vec3 n = vec3(v_uv, sqrt(1.0 - r2));
-    vec4 clip = u_projection * vec4(v_centre + n * u_radius, 1.0);
+    vec4 clip = u_projection * vec4(v_centre + n * v_radius, 1.0);
     gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;
     float diffuse = max(dot(n, u_light), 0.0);
     float specular = pow(max(dot(n, normalize(u_light + vec3(0.0, 0.0, 1.0))), 0.0), 48.0);

@@ -21,8 +21,8 @@ struct Program {
     projection: Option<WebGlUniformLocation>,
     colour: Option<WebGlUniformLocation>,
     light: Option<WebGlUniformLocation>,
-    /// The sprite's radius, or the solid's lighting switch.
-    extra: Option<WebGlUniformLocation>,
+    /// The solid's lighting switch.
+    lit: Option<WebGlUniformLocation>,
 }
 
 fn compile(gl: &Gl, kind: u32, source: &str) -> Result<WebGlShader, String> {
@@ -44,7 +44,7 @@ fn compile(gl: &Gl, kind: u32, source: &str) -> Result<WebGlShader, String> {
 }
 
 impl Program {
-    fn new(gl: &Gl, vert: &str, frag: &str, extra: &str) -> Result<Self, String> {
+    fn new(gl: &Gl, vert: &str, frag: &str) -> Result<Self, String> {
         let v = compile(gl, Gl::VERTEX_SHADER, vert)?;
         let f = compile(gl, Gl::FRAGMENT_SHADER, frag)?;
         let program = gl.create_program().ok_or("WebGL2 made no program")?;
@@ -68,7 +68,7 @@ impl Program {
             projection: at("u_projection"),
             colour: at("u_colour"),
             light: at("u_light"),
-            extra: at(extra),
+            lit: at("u_lit"),
             program,
         })
     }
@@ -86,15 +86,31 @@ pub struct SpriteRenderer {
     sprite: Program,
     solid: Program,
     sprite_vao: WebGlVertexArrayObject,
+    sphere_vao: WebGlVertexArrayObject,
     solid_vao: WebGlVertexArrayObject,
     corners: WebGlBuffer,
     centres: WebGlBuffer,
+    /// The sphere obstacles: centre and radius each.
+    spheres: WebGlBuffer,
     /// Floor, then boxes, then tank edges, in one buffer.
     geometry: WebGlBuffer,
     counts: [i32; 3],
+    sphere_count: i32,
     built: Option<Built>,
     /// Floats the centre buffer holds.
     room: usize,
+}
+
+/// `data` into the bound array buffer, replacing what it held.
+fn upload(gl: &Gl, data: &[f32], usage: u32) {
+    // SAFETY: the view is used at once, before anything can allocate in wasm memory.
+    unsafe {
+        gl.buffer_data_with_array_buffer_view(
+            Gl::ARRAY_BUFFER,
+            &js_sys::Float32Array::view(data),
+            usage,
+        );
+    }
 }
 
 fn buffer(gl: &Gl) -> Result<WebGlBuffer, String> {
@@ -111,31 +127,38 @@ impl SpriteRenderer {
             .flatten()
             .and_then(|c| c.dyn_into().ok())
             .ok_or("this browser gives the page no WebGL2 context either")?;
-        let sprite = Program::new(&gl, SPRITE_VERT, SPRITE_FRAG, "u_radius")?;
-        let solid = Program::new(&gl, SOLID_VERT, SOLID_FRAG, "u_lit")?;
+        let sprite = Program::new(&gl, SPRITE_VERT, SPRITE_FRAG)?;
+        let solid = Program::new(&gl, SOLID_VERT, SOLID_FRAG)?;
         let corners = buffer(&gl)?;
         let centres = buffer(&gl)?;
+        let spheres = buffer(&gl)?;
         let geometry = buffer(&gl)?;
-        let sprite_vao = gl
-            .create_vertex_array()
-            .ok_or("WebGL2 made no vertex array")?;
-        gl.bind_vertex_array(Some(&sprite_vao));
         gl.bind_buffer(Gl::ARRAY_BUFFER, Some(&corners));
         let quad: [f32; 8] = [-1.0, -1.0, 1.0, -1.0, -1.0, 1.0, 1.0, 1.0];
-        // SAFETY: the view is used at once, before anything can allocate in wasm memory.
-        unsafe {
-            gl.buffer_data_with_array_buffer_view(
-                Gl::ARRAY_BUFFER,
-                &js_sys::Float32Array::view(&quad),
-                Gl::STATIC_DRAW,
-            );
-        }
-        gl.enable_vertex_attrib_array(0);
-        gl.vertex_attrib_pointer_with_i32(0, 2, Gl::FLOAT, false, 0, 0);
-        gl.bind_buffer(Gl::ARRAY_BUFFER, Some(&centres));
-        gl.enable_vertex_attrib_array(1);
-        gl.vertex_attrib_pointer_with_i32(1, 3, Gl::FLOAT, false, 0, 0);
-        gl.vertex_attrib_divisor(1, 1);
+        upload(&gl, &quad, Gl::STATIC_DRAW);
+        // Both sprite arrays draw the quad per instance: the particles from their centres
+        // (their one radius is a constant attribute), the obstacles from centre + radius.
+        let sprites = |instances: &WebGlBuffer, stride: i32| {
+            let vao = gl
+                .create_vertex_array()
+                .ok_or("WebGL2 made no vertex array")?;
+            gl.bind_vertex_array(Some(&vao));
+            gl.bind_buffer(Gl::ARRAY_BUFFER, Some(&corners));
+            gl.enable_vertex_attrib_array(0);
+            gl.vertex_attrib_pointer_with_i32(0, 2, Gl::FLOAT, false, 0, 0);
+            gl.bind_buffer(Gl::ARRAY_BUFFER, Some(instances));
+            gl.enable_vertex_attrib_array(1);
+            gl.vertex_attrib_pointer_with_i32(1, 3, Gl::FLOAT, false, stride, 0);
+            gl.vertex_attrib_divisor(1, 1);
+            if stride > 12 {
+                gl.enable_vertex_attrib_array(2);
+                gl.vertex_attrib_pointer_with_i32(2, 1, Gl::FLOAT, false, stride, 12);
+                gl.vertex_attrib_divisor(2, 1);
+            }
+            Ok::<_, String>(vao)
+        };
+        let sprite_vao = sprites(&centres, 12)?;
+        let sphere_vao = sprites(&spheres, 16)?;
         let solid_vao = gl
             .create_vertex_array()
             .ok_or("WebGL2 made no vertex array")?;
@@ -151,11 +174,14 @@ impl SpriteRenderer {
             sprite,
             solid,
             sprite_vao,
+            sphere_vao,
             solid_vao,
             corners,
             centres,
+            spheres,
             geometry,
             counts: [0; 3],
+            sphere_count: 0,
             built: None,
             room: 0,
         })
@@ -195,16 +221,16 @@ impl SpriteRenderer {
         let mut all = floor.vertices;
         all.extend(&boxes.vertices);
         all.extend(&edges);
+        let spheres: Vec<f32> = host::spheres(obstacles)
+            .into_iter()
+            .flat_map(|(c, r)| [c.x, c.y, c.z, r])
+            .collect();
+        self.sphere_count = (spheres.len() / 4) as i32;
         let gl = &self.gl;
         gl.bind_buffer(Gl::ARRAY_BUFFER, Some(&self.geometry));
-        // SAFETY: as in `new`.
-        unsafe {
-            gl.buffer_data_with_array_buffer_view(
-                Gl::ARRAY_BUFFER,
-                &js_sys::Float32Array::view(&all),
-                Gl::STATIC_DRAW,
-            );
-        }
+        upload(gl, &all, Gl::STATIC_DRAW);
+        gl.bind_buffer(Gl::ARRAY_BUFFER, Some(&self.spheres));
+        upload(gl, &spheres, Gl::STATIC_DRAW);
         self.built = Some(built);
     }
 
@@ -215,7 +241,7 @@ impl SpriteRenderer {
             self.room = centres.len().next_power_of_two();
             gl.buffer_data_with_i32(Gl::ARRAY_BUFFER, (4 * self.room) as i32, Gl::DYNAMIC_DRAW);
         }
-        // SAFETY: as in `new`.
+        // SAFETY: the view is used at once, before anything can allocate in wasm memory.
         unsafe {
             gl.buffer_sub_data_with_i32_and_array_buffer_view(
                 Gl::ARRAY_BUFFER,
@@ -246,32 +272,27 @@ impl SpriteRenderer {
         gl.uniform3fv_with_f32_array(p.light.as_ref(), &light);
         gl.bind_vertex_array(Some(&self.solid_vao));
         let [floor, boxes, edges] = self.counts;
-        gl.uniform1f(p.extra.as_ref(), 1.0);
+        gl.uniform1f(p.lit.as_ref(), 1.0);
         gl.uniform3fv_with_f32_array(p.colour.as_ref(), &host::FLOOR);
         gl.draw_arrays(Gl::TRIANGLES, 0, floor);
         gl.uniform3fv_with_f32_array(p.colour.as_ref(), &host::SOLID);
         gl.draw_arrays(Gl::TRIANGLES, floor, boxes);
-        gl.uniform1f(p.extra.as_ref(), 0.0);
+        gl.uniform1f(p.lit.as_ref(), 0.0);
         gl.uniform3fv_with_f32_array(p.colour.as_ref(), &host::EDGES);
         gl.draw_arrays(Gl::LINES, floor + boxes, edges);
 
-        let centres: Vec<f32> = frame.positions.iter().flat_map(|p| p.to_array()).collect();
-        let spheres = host::spheres(frame.obstacles);
         let p = &self.sprite;
         gl.use_program(Some(&p.program));
         gl.uniform_matrix4fv_with_f32_array(p.view.as_ref(), false, &view);
         gl.uniform_matrix4fv_with_f32_array(p.projection.as_ref(), false, &projection);
         gl.uniform3fv_with_f32_array(p.light.as_ref(), &light);
-        gl.bind_vertex_array(Some(&self.sprite_vao));
-        let (colour, radius) = (p.colour.clone(), p.extra.clone());
+        let colour = p.colour.clone();
+        gl.bind_vertex_array(Some(&self.sphere_vao));
         gl.uniform3fv_with_f32_array(colour.as_ref(), &host::SOLID);
-        for (centre, r) in spheres {
-            self.upload_centres(&centre.to_array());
-            gl.uniform1f(radius.as_ref(), r);
-            gl.draw_arrays_instanced(Gl::TRIANGLE_STRIP, 0, 4, 1);
-        }
-        self.upload_centres(&centres);
-        gl.uniform1f(radius.as_ref(), frame.radius);
+        gl.draw_arrays_instanced(Gl::TRIANGLE_STRIP, 0, 4, self.sphere_count);
+        gl.bind_vertex_array(Some(&self.sprite_vao));
+        self.upload_centres(bytemuck::cast_slice(frame.positions));
+        gl.vertex_attrib1f(2, frame.radius);
         gl.uniform3fv_with_f32_array(colour.as_ref(), &host::WATER);
         gl.draw_arrays_instanced(Gl::TRIANGLE_STRIP, 0, 4, frame.positions.len() as i32);
         gl.bind_vertex_array(None);
@@ -281,10 +302,11 @@ impl SpriteRenderer {
 impl Drop for SpriteRenderer {
     fn drop(&mut self) {
         let gl = &self.gl;
-        for b in [&self.corners, &self.centres, &self.geometry] {
+        for b in [&self.corners, &self.centres, &self.spheres, &self.geometry] {
             gl.delete_buffer(Some(b));
         }
         gl.delete_vertex_array(Some(&self.sprite_vao));
+        gl.delete_vertex_array(Some(&self.sphere_vao));
         gl.delete_vertex_array(Some(&self.solid_vao));
         gl.delete_program(Some(&self.sprite.program));
         gl.delete_program(Some(&self.solid.program));
