@@ -30,10 +30,10 @@ pub enum Command {
         velocities: Vec<Vec3>,
     },
     Obstacles(Vec<Obstacle>),
+    /// New parameters: sent when they change, not with every frame.
+    Configure(Params),
     Run {
         dt: f32,
-        params: Params,
-        fluid: Fluid,
         container: Aabb,
         pointer: Option<Pointer>,
         substeps: u32,
@@ -58,11 +58,11 @@ enum Header {
     Obstacles {
         obstacles: Vec<Obstacle>,
     },
+    Configure {
+        params: Params,
+    },
     Run {
         dt: f32,
-        params: Params,
-        /// Mass, near rest density, rest constraint gradient.
-        fluid: [f32; 3],
         container: Aabb,
         pointer: Option<([f32; 3], bool)>,
         substeps: u32,
@@ -134,10 +134,14 @@ impl Command {
                 },
                 Vec::new(),
             ),
+            Command::Configure(params) => (
+                Header::Configure {
+                    params: params.clone(),
+                },
+                Vec::new(),
+            ),
             Command::Run {
                 dt,
-                params,
-                fluid,
                 container,
                 pointer,
                 substeps,
@@ -145,12 +149,6 @@ impl Command {
             } => (
                 Header::Run {
                     dt: *dt,
-                    params: params.clone(),
-                    fluid: [
-                        fluid.mass,
-                        fluid.near_rest_density,
-                        fluid.rest_constraint_gradient,
-                    ],
                     container: *container,
                     pointer: pointer.map(|p| (p.point.to_array(), p.pull)),
                     substeps: *substeps,
@@ -204,26 +202,19 @@ impl Command {
                 }
             }
             Header::Obstacles { obstacles } => Command::Obstacles(obstacles),
+            Header::Configure { params } => Command::Configure(params),
             Header::Run {
                 dt,
-                params,
-                fluid,
                 container,
                 pointer,
                 substeps,
                 epoch,
             } => {
-                if !(finite(&[dt]) && finite(&fluid)) || substeps > MAX_SUBSTEPS {
+                if !dt.is_finite() || substeps > MAX_SUBSTEPS {
                     return Err(format!("a run of {substeps} substeps of {dt} s"));
                 }
                 Command::Run {
                     dt,
-                    params,
-                    fluid: Fluid {
-                        mass: fluid[0],
-                        near_rest_density: fluid[1],
-                        rest_constraint_gradient: fluid[2],
-                    },
                     container,
                     pointer: pointer.map(|(p, pull)| Pointer {
                         point: Vec3::from(p),
@@ -295,18 +286,27 @@ pub fn pool_threads(hardware_concurrency: f64) -> usize {
     (hardware_concurrency - 1.0).clamp(2.0, MAX_POOL_THREADS as f64) as usize
 }
 
-/// The side that runs the substeps: the CPU twin and the commands it is sent.
+/// The side that runs the substeps: the CPU twin and the commands it is sent, with the
+/// parameters last configured and the fluid constants they give at the loaded spacing (as
+/// the page's `Simulation` derives them).
 pub struct Server {
     backend: CpuBackend,
+    params: Params,
+    spacing: f32,
+    fluid: Fluid,
 }
 
 impl Default for Server {
     fn default() -> Self {
+        let params = Params::default();
         Self {
             backend: CpuBackend::new(
                 &InitialState::at_rest(Vec::new(), Aabb::new(Vec3::ZERO, Vec3::ONE), 1.0),
                 0,
             ),
+            fluid: Fluid::new(&params, 1.0),
+            params,
+            spacing: 1.0,
         }
     }
 }
@@ -319,6 +319,8 @@ impl Server {
                 state, capacity, ..
             } => {
                 let _ = self.backend.load(&state, capacity);
+                self.spacing = state.spacing;
+                self.fluid = Fluid::new(&self.params, self.spacing);
                 None
             }
             Command::Append {
@@ -332,10 +334,13 @@ impl Server {
                 self.backend.set_obstacles(&o);
                 None
             }
+            Command::Configure(params) => {
+                self.fluid = Fluid::new(&params, self.spacing);
+                self.params = params;
+                None
+            }
             Command::Run {
                 dt,
-                params,
-                fluid,
                 container,
                 pointer,
                 substeps,
@@ -344,8 +349,8 @@ impl Server {
                 let start = clock();
                 let frame = Substeps {
                     dt,
-                    params: &params,
-                    fluid,
+                    params: &self.params,
+                    fluid: self.fluid,
                     container,
                     pointer,
                 };
@@ -497,14 +502,14 @@ impl Backend for RemoteBackend {
         self.send(&Command::Obstacles(obstacles.to_vec()));
     }
 
-    fn configure(&mut self, _params: &Params) {}
+    fn configure(&mut self, params: &Params) {
+        self.send(&Command::Configure(params.clone()));
+    }
 
     fn run(&mut self, frame: &Substeps<'_>, substeps: u32) {
         self.in_flight = true;
         let command = Command::Run {
             dt: frame.dt,
-            params: frame.params.clone(),
-            fluid: frame.fluid,
             container: frame.container,
             pointer: frame.pointer,
             substeps,
@@ -656,8 +661,6 @@ mod tests {
     fn every_command_crosses_the_wire_unchanged() {
         let run = Command::Run {
             dt: 1.0 / 240.0,
-            params: Params::default(),
-            fluid: Fluid::new(&Params::default(), 0.02),
             container: Aabb::new(Vec3::ZERO, Vec3::ONE),
             pointer: Some(Pointer {
                 point: Vec3::new(0.5, 0.25, 0.125),
@@ -674,7 +677,13 @@ mod tests {
             positions: vec![Vec3::X],
             velocities: vec![Vec3::Y],
         };
-        for c in [load(), run, obstacles, append] {
+        for c in [
+            load(),
+            run,
+            obstacles,
+            append,
+            Command::Configure(Params::default()),
+        ] {
             assert_eq!(Command::decode(&c.encode()).unwrap(), c);
         }
         let reply = Reply {
