@@ -4,6 +4,8 @@
 mod common;
 #[path = "common/offscreen.rs"]
 mod offscreen;
+#[path = "common/still.rs"]
+mod still;
 
 use glam::{Vec2, Vec3, Vec4};
 use tidepool::render::camera::{to_ndc, OrbitCamera};
@@ -96,29 +98,40 @@ fn render(filter: Filter, iterations: u32, debug: DebugView) -> Image {
         assert_eq!(names[1..], tidepool::render::fluid::PASSES);
         assert!(t.stages.iter().all(|(_, ms)| ms.is_finite() && *ms >= 0.0));
     }
-    let intermediates = renderer.method().unwrap().intermediates();
-    let texture = |name: &str| {
-        intermediates
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map(|(_, t)| *t)
-            .unwrap()
-    };
-    let normals: Vec<u16> = offscreen::read_texture(&ctx, texture("normals"), 8);
     Image {
         colour,
-        depth: offscreen::read_texture(&ctx, texture("smoothed depth"), 4),
-        normals: normals
-            .chunks(4)
-            .map(|c| {
-                Vec3::new(
-                    offscreen::half(c[0]),
-                    offscreen::half(c[1]),
-                    offscreen::half(c[2]),
-                )
-            })
-            .collect(),
+        depth: read_depth(&ctx, &renderer, "smoothed depth"),
+        normals: read_normals(&ctx, &renderer),
     }
+}
+
+fn intermediate<'a>(renderer: &'a Renderer, name: &str) -> &'a wgpu::Texture {
+    renderer
+        .method()
+        .unwrap()
+        .intermediates()
+        .into_iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, t)| t)
+        .unwrap()
+}
+
+fn read_depth(ctx: &tidepool::gpu::GpuContext, renderer: &Renderer, name: &str) -> Vec<f32> {
+    offscreen::read_texture(ctx, intermediate(renderer, name), 4)
+}
+
+fn read_normals(ctx: &tidepool::gpu::GpuContext, renderer: &Renderer) -> Vec<Vec3> {
+    let halves: Vec<u16> = offscreen::read_texture(ctx, intermediate(renderer, "normals"), 8);
+    halves
+        .chunks(4)
+        .map(|c| {
+            Vec3::new(
+                offscreen::half(c[0]),
+                offscreen::half(c[1]),
+                offscreen::half(c[2]),
+            )
+        })
+        .collect()
 }
 
 /// Distance, m, from the ball's centre to the camera ray through each pixel.
@@ -224,4 +237,97 @@ fn every_debug_view_renders_something_different() {
             );
         }
     }
+}
+
+/// The seam measure's frames at the page's software budget (about 3 000 particles): (what it
+/// shows, preset, frames of the CPU twin, whether the camera frames the water rather than the
+/// tank, the share of seam pixels before the fix, at dc0287c).
+const SEAM_FRAMES: [(&str, &str, u32, bool, f64); 3] = [
+    ("settling column", "dam-break", 6, true, 0.00449),
+    ("ball entering the pool", "drop", 14, false, 0.00884),
+    ("splash", "drop", 30, false, 0.02412),
+];
+const SEAM_SIZE: (u32, u32) = (480, 360);
+const SEAM_DEGREES: f32 = 30.0;
+
+/// The share of interior pixels whose normal differs from a right or lower neighbour's by
+/// more than [`SEAM_DEGREES`]. Interior: fluid in the raw splat depth, with all four
+/// neighbours fluid too and none of them nearer or further by more than two particle
+/// spacings, which is a true silhouette (the water against the background, or a splash in
+/// front of the pool) that should stay sharp rather than count as a seam.
+fn seam_share(raw: &[f32], normals: &[Vec3], (w, h): (u32, u32), spacing: f32) -> f64 {
+    let (w, h) = (w as usize, h as usize);
+    let interior = |x: usize, y: usize| {
+        let i = y * w + x;
+        x > 0
+            && y > 0
+            && x + 1 < w
+            && y + 1 < h
+            && raw[i] > 0.0
+            && [i - 1, i + 1, i - w, i + w]
+                .iter()
+                .all(|&j| raw[j] > 0.0 && (raw[j] - raw[i]).abs() < 2.0 * spacing)
+    };
+    let (mut seams, mut total) = (0usize, 0usize);
+    for y in 0..h {
+        for x in 0..w {
+            if !interior(x, y) {
+                continue;
+            }
+            total += 1;
+            let i = y * w + x;
+            let n = normals[i].normalize();
+            let apart = |j: usize| {
+                n.dot(normals[j].normalize())
+                    .clamp(-1.0, 1.0)
+                    .acos()
+                    .to_degrees()
+                    > SEAM_DEGREES
+            };
+            if (interior(x + 1, y) && apart(i + 1)) || (interior(x, y + 1) && apart(i + w)) {
+                seams += 1;
+            }
+        }
+    }
+    assert!(total > 10_000, "only {total} interior pixels");
+    seams as f64 / total as f64
+}
+
+/// Seams: normals that jump between neighbouring pixels inside the water, where smoothing
+/// pulled a surface toward a silhouette or a depth jump, or a normal mixed two surfaces.
+#[test]
+fn screen_space_normals_have_no_seams_inside_the_water() {
+    let ctx = common::gpu();
+    let format = wgpu::TextureFormat::Rgba8UnormSrgb;
+    let mut failures = Vec::new();
+    for (what, preset, frames, close, before) in SEAM_FRAMES {
+        let s = still::still(preset, 3000, frames);
+        let camera = if close {
+            let (lo, hi) = s.pos.iter().fold((Vec3::MAX, Vec3::MIN), |(lo, hi), p| {
+                (lo.min(p.truncate()), hi.max(p.truncate()))
+            });
+            OrbitCamera::framing(Aabb::new(lo, hi), SEAM_SIZE.0 as f32 / SEAM_SIZE.1 as f32)
+        } else {
+            s.camera(SEAM_SIZE)
+        };
+        let mut renderer = Renderer::new(&ctx, format);
+        renderer.style.mode = RenderMode::parse("screen-space").unwrap();
+        let colour = s.draw(&ctx, &mut renderer, &camera, SEAM_SIZE, format);
+        offscreen::save_png(&format!("seams-{preset}-{frames}.png"), SEAM_SIZE, &colour);
+        let raw = read_depth(&ctx, &renderer, "fluid depth");
+        let share = seam_share(&raw, &read_normals(&ctx, &renderer), SEAM_SIZE, s.spacing);
+        println!(
+            "{what}: {:.3}% of interior pixels on a seam, {:.3}% before",
+            100.0 * share,
+            100.0 * before
+        );
+        if share > 0.1 * before {
+            failures.push(format!(
+                "{what}: {:.3}% of interior pixels on a seam, over a tenth of the {:.3}% before",
+                100.0 * share,
+                100.0 * before
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -13,14 +13,13 @@
 mod common;
 #[path = "common/offscreen.rs"]
 mod offscreen;
+#[path = "common/still.rs"]
+mod still;
 
-use glam::Vec4;
 use std::path::PathBuf;
-use tidepool::render::camera::OrbitCamera;
+use still::still;
 use tidepool::render::method::RenderMode;
-use tidepool::render::{Frame, Renderer};
-use tidepool::scene::preset;
-use tidepool::sim::{ParticleBuffers, Simulation};
+use tidepool::render::Renderer;
 
 const SIZE: (u32, u32) = (256, 192);
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -28,54 +27,6 @@ const MEAN_LEVELS: f64 = 0.5;
 const MAX_LEVELS: u8 = 16;
 const OUTLIERS: f64 = 0.001;
 const WORST_LEVELS: u8 = 64;
-
-/// A scene refilled with about `particles` particles, after `frames` frames of the CPU twin.
-struct Still {
-    scene: tidepool::scene::Scene,
-    spacing: f32,
-    field: tidepool::render::volume::FieldSource,
-    /// Positions (id in w) and velocities as the renderer reads them.
-    pos: Vec<Vec4>,
-    vel: Vec<Vec4>,
-}
-
-fn still(name: &str, particles: u32, frames: u32) -> Still {
-    let mut scene = preset(name).unwrap();
-    scene.particles = Some(particles);
-    let setup = scene.setup().unwrap();
-    let mut sim = Simulation::cpu(&setup).unwrap();
-    for _ in 0..frames {
-        sim.step(1.0 / 60.0);
-    }
-    let state = common::read(&sim);
-    let pos = state
-        .particles
-        .iter()
-        .map(|p| p.position.extend(p.id as f32))
-        .collect();
-    let vel = state
-        .particles
-        .iter()
-        .map(|p| p.velocity.extend(0.0))
-        .collect();
-    Still {
-        scene,
-        spacing: setup.state.spacing,
-        field: tidepool::render::volume::FieldSource::of(&sim),
-        pos,
-        vel,
-    }
-}
-
-fn buffer(ctx: &tidepool::gpu::GpuContext, data: &[Vec4]) -> wgpu::Buffer {
-    use wgpu::util::DeviceExt;
-    ctx.device
-        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("golden particles"),
-            contents: bytemuck::cast_slice(data),
-            usage: wgpu::BufferUsages::STORAGE,
-        })
-}
 
 fn golden(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -118,28 +69,11 @@ fn every_render_method_matches_its_golden_images() {
     ];
     let mut failures = Vec::new();
     for (scene_name, s) in &stills {
-        let (scene, pos) = (&s.scene, &s.pos);
-        let (positions, velocities) = (buffer(&ctx, pos), buffer(&ctx, &s.vel));
-        let tank = scene.container.aabb();
-        let camera = OrbitCamera::framing(tank, SIZE.0 as f32 / SIZE.1 as f32);
+        let camera = s.camera(SIZE);
         for mode in RenderMode::all() {
             let mut renderer = Renderer::new(&ctx, FORMAT);
             renderer.style.mode = mode;
-            let image = offscreen::draw(
-                &ctx,
-                &mut renderer,
-                SIZE,
-                FORMAT,
-                &Frame {
-                    camera: &camera,
-                    container: tank,
-                    particles: ParticleBuffers::one(&positions, &velocities),
-                    count: pos.len() as u32,
-                    particle_radius: 0.5 * s.spacing,
-                    field: s.field,
-                    obstacles: &scene.obstacles,
-                },
-            );
+            let image = s.draw(&ctx, &mut renderer, &camera, SIZE, FORMAT);
             let name = format!("{scene_name}-{}", mode.name());
             offscreen::save_png(&format!("golden-{name}.png"), SIZE, &image);
             let path = golden(&name);

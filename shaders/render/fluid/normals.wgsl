@@ -1,6 +1,8 @@
-// Normals from the smoothed depth. Each axis takes the difference toward the neighbour whose
-// depth is closer, so normals at an edge come from the surface the pixel is on rather than
-// smearing across to what lies behind.
+// Normals from the smoothed depth. Along each axis a neighbour lies on the same surface when
+// its depth is within the filters' depth range (a few particle radii) of this pixel's: with
+// both on it the central difference, with one the one-sided difference toward it, so a normal
+// never mixes two surfaces and never flips between sides from one pixel to the next. With
+// neither (a lone sliver), the smaller step.
 
 @group(0) @binding(3) var depth: texture_2d<f32>;
 
@@ -12,14 +14,21 @@ fn depth_at(px: vec2<i32>) -> f32 {
     return textureLoad(depth, px, 0).r;
 }
 
-// The smaller-difference tangent along `dir`, or zero when neither neighbour is fluid.
+// The tangent along `dir`, or zero when neither neighbour is fluid.
 fn tangent(px: vec2<i32>, dir: vec2<i32>, p: vec3<f32>, zc: f32) -> vec3<f32> {
     let zf = depth_at(px + dir);
     let zb = depth_at(px - dir);
     let forward = view_position(vec2<f32>(px + dir), zf) - p;
     let backward = p - view_position(vec2<f32>(px - dir), zb);
-    let use_forward = zf > 0.0 && (zb <= 0.0 || abs(zf - zc) <= abs(zb - zc));
-    if (use_forward) {
+    let on_f = zf > 0.0 && abs(zf - zc) < fluid.depth_range;
+    let on_b = zb > 0.0 && abs(zb - zc) < fluid.depth_range;
+    if (on_f && on_b) {
+        return 0.5 * (forward + backward);
+    }
+    if (on_f || on_b) {
+        return select(backward, forward, on_f);
+    }
+    if (zf > 0.0 && (zb <= 0.0 || abs(zf - zc) <= abs(zb - zc))) {
         return forward;
     }
     if (zb > 0.0) {

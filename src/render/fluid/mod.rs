@@ -6,7 +6,7 @@
 //! |-------------|------------------------------------|--------|
 //! | fluid depth | particle positions                 | raw view distance (nearest surface), splat depth |
 //! | thickness   | particle positions; thickness      | thickness (additive chords), blurred x then y |
-//! | smoothing   | raw, then smoothed                 | smoothed view distance (filter x then y, per iteration) |
+//! | smoothing   | raw, then smoothed                 | smoothed view distance (x then y, then y then x, …) |
 //! | normals     | smoothed                           | view-space normals |
 //! | shade       | scene colour and depth, smoothed, normals, thickness, raw | the output target |
 
@@ -84,8 +84,10 @@ impl Pipelines {
 
 /// Bind groups over one set of targets and one scene.
 struct Groups {
-    /// Smoothing: raw → temp (x), temp → smoothed (y), smoothed → temp (x), per filter.
-    smooth: [[wgpu::BindGroup; 3]; 2],
+    /// Smoothing, per filter: raw → temp (x), temp → smoothed (y), then for later
+    /// iterations, which alternate which direction goes first, smoothed → temp (y),
+    /// temp → smoothed (x), smoothed → temp (x).
+    smooth: [[wgpu::BindGroup; 5]; 2],
     /// Thickness blur: thickness → temp (x), temp → thickness (y).
     blur: [wgpu::BindGroup; 2],
     normals: wgpu::BindGroup,
@@ -183,6 +185,8 @@ impl Bindings {
             [
                 pass(pl, sx, &t.raw.view),
                 pass(pl, sy, &t.temp.view),
+                pass(pl, sy, &t.smoothed.view),
+                pass(pl, sx, &t.temp.view),
                 pass(pl, sx, &t.smoothed.view),
             ]
         };
@@ -388,16 +392,21 @@ impl RenderMethod for FluidSurface {
         let iterations = f.style.fluid.filter_iterations.max(1);
         for i in 0..iterations {
             let (first, last) = (i == 0, i + 1 == iterations);
-            let x_group = if first { &groups[0] } else { &groups[2] };
+            // Alternating which direction goes first keeps either from leaving streaks.
+            let (a, b) = match (first, i % 2) {
+                (true, _) => (0, 1),
+                (false, 1) => (2, 3),
+                (false, _) => (4, 1),
+            };
             pass(
-                ("smoothing x", &t.temp.view, zero, None),
+                ("smoothing", &t.temp.view, zero, None),
                 (2, first, false),
-                (smooth, x_group, 3, 1),
+                (smooth, &groups[a], 3, 1),
             );
             pass(
-                ("smoothing y", &t.smoothed.view, zero, None),
+                ("smoothing", &t.smoothed.view, zero, None),
                 (2, false, last),
-                (smooth, &groups[1], 3, 1),
+                (smooth, &groups[b], 3, 1),
             );
         }
         pass(
