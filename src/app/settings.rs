@@ -16,27 +16,7 @@ use crate::sim::{smoothing_range, Params};
 use glam::Vec3;
 use serde::Serialize;
 
-named! {
-    /// A setting that is on or off.
-    pub enum Toggle("switch", default Off) {
-        Off => "off",
-        On => "on",
-    }
-}
-
-impl Toggle {
-    pub fn on(self) -> bool {
-        self == Toggle::On
-    }
-
-    pub fn of(on: bool) -> Self {
-        if on {
-            Toggle::On
-        } else {
-            Toggle::Off
-        }
-    }
-}
+pub use crate::settings::Toggle;
 
 named! {
     /// What a press on the water does.

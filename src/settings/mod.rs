@@ -7,9 +7,11 @@
 
 mod named;
 mod setting;
+mod toggle;
 mod value;
 
 pub use setting::{choice, colour, number, Effect, Kind, Number, Range, Setting};
+pub use toggle::Toggle;
 pub use value::{clamp_notice, either, grouped, shorten, shortest, SettingError, Value};
 
 pub(crate) use named::named;
