@@ -4,12 +4,17 @@ struct ViewUniforms {
     view_proj: mat4x4<f32>,
     view: mat4x4<f32>,
     proj: mat4x4<f32>,
+    // World to the sun's orthographic view of the tank (x, y in −1..1): the shadow map's.
+    light_view_proj: mat4x4<f32>,
     // xyz: eye position, m.
     eye: vec4<f32>,
     // xyz: unit direction toward the sun, world space.
     light_dir: vec4<f32>,
     box_min: vec4<f32>,
     box_max: vec4<f32>,
+    // rgb: absorption, 1/m, of the water the floor's light passes through; w: 1 when the
+    // shadow map holds this frame's water.
+    shadow: vec4<f32>,
     // Linear RGB stops over speeds 0..speed_range.
     colormap: array<vec4<f32>, COLORMAP_STOPS>,
     particle_radius: f32,

@@ -131,6 +131,10 @@ impl Renderer {
             frame.particle_radius,
             self.style.speed_range,
             self.format,
+            (self.style.shadows && frame.count > 0).then(|| {
+                let f = &self.style.fluid;
+                uniforms::absorption(f.water_colour, f.absorption)
+            }),
         );
         if self.targets.as_ref().is_none_or(|t| t.size != size) {
             self.targets = Some(SceneTargets::new(&ctx.device, size));
@@ -151,7 +155,7 @@ impl Renderer {
         let timer = self.timers[m].as_ref().filter(|_| timed);
         let targets = self.targets.as_ref().expect("made above");
         self.scene_pass
-            .encode(ctx, encoder, targets, &view, frame.obstacles, timer);
+            .encode(ctx, encoder, targets, &view, frame, timer);
         method.encode(&mut MethodFrame {
             ctx,
             encoder,

@@ -3,15 +3,19 @@
 
 use super::colormap::{srgb_to_linear, Colormap};
 use super::method::{RenderMode, METHODS};
-use crate::settings::{choice, colour, named, number, shortest, Setting, SettingError, Value};
+use crate::settings::{
+    choice, colour, named, number, shortest, Setting, SettingError, Toggle, Value,
+};
 
 named! {
     /// Depth smoothing filters.
     pub enum Filter("filter", default Bilateral) {
-        /// Separable bilateral Gaussian: spatial and depth-difference weights.
+        /// Separable bilateral: spatial Gaussian and depth-difference weights, the taps
+        /// fitted with a line (`shaders/render/fluid/smooth.wgsl`).
         Bilateral => "bilateral",
         /// The narrow-range filter of Truong & Yuksel (2018): samples far behind are clamped
-        /// to a narrow depth range around the centre, samples far in front are left out.
+        /// to a narrow depth range around the centre, samples far in front are left out; the
+        /// same line fit.
         NarrowRange => "narrow-range",
     }
 }
@@ -60,7 +64,7 @@ const WATER: &str = "Water";
 const VOLUME: &str = "Volume";
 
 /// Every render setting, in panel order.
-pub const SETTINGS: [Setting; 13] = [
+pub const SETTINGS: [Setting; 14] = [
     choice(
         "render_mode",
         "Render mode",
@@ -135,6 +139,14 @@ pub const SETTINGS: [Setting; 13] = [
         .step(0.5)
         .effect(crate::settings::Effect::Style)
         .help("Beer–Lambert absorption of the colour's complement"),
+    choice(
+        "shadows",
+        "Shadows",
+        WATER,
+        Toggle::On.name(),
+        Toggle::names,
+    )
+    .help("the water's shadow and caustics on the floor (WebGPU)"),
     choice(
         "debug_view",
         "Debug view",
@@ -218,6 +230,8 @@ pub struct Style {
     pub speed_range: f32,
     pub fluid: FluidStyle,
     pub volume: VolumeStyle,
+    /// The water's shadow and caustics on the floor.
+    pub shadows: bool,
 }
 
 impl Default for Style {
@@ -240,6 +254,7 @@ impl Default for Style {
                 iso: 0.0,
                 max_steps: 0,
             },
+            shadows: false,
         };
         for setting in &SETTINGS {
             s.set(setting.name, &setting.default_value())
@@ -274,6 +289,7 @@ impl Style {
             "water_colour" => text(&format_colour(f.water_colour)),
             "absorption" => n(f.absorption),
             "debug_view" => text(f.debug.name()),
+            "shadows" => text(Toggle::of(self.shadows).name()),
             "volume_resolution" => Some(Value::Number(f64::from(self.volume.resolution))),
             "iso_level" => n(self.volume.iso),
             "march_steps" => Some(Value::Number(f64::from(self.volume.max_steps))),
@@ -298,6 +314,7 @@ impl Style {
             "water_colour" => f.water_colour = parse_colour(name, text()?)?,
             "absorption" => f.absorption = number()? as f32,
             "debug_view" => f.debug = DebugView::parse(text()?)?,
+            "shadows" => self.shadows = Toggle::parse(text()?)?.on(),
             "volume_resolution" => self.volume.resolution = number()? as u32,
             "iso_level" => self.volume.iso = number()? as f32,
             "march_steps" => self.volume.max_steps = number()? as u32,

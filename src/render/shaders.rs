@@ -35,6 +35,7 @@ const MATERIAL: (&str, &str) = wgsl!("render/material.wgsl");
 const VOLUME: (&str, &str) = wgsl!("render/volume/common.wgsl");
 
 pub const FLOOR: ShaderModuleSource = module("floor", &[VIEW, wgsl!("render/floor.wgsl")]);
+pub const SHADOW: ShaderModuleSource = module("shadow", &[VIEW, wgsl!("render/shadow.wgsl")]);
 pub const SOLIDS: ShaderModuleSource = module(
     "obstacles",
     &[VIEW, OBSTACLES, wgsl!("render/obstacles.wgsl")],
@@ -144,6 +145,7 @@ pub const MC_DRAW: ShaderModuleSource = module(
 /// Every module the renderer compiles.
 pub const ALL: &[ShaderModuleSource] = &[
     FLOOR,
+    SHADOW,
     SOLIDS,
     CONTAINER,
     COMPOSITE,

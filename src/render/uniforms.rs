@@ -4,7 +4,7 @@ use super::camera::OrbitCamera;
 use super::colormap::{Colormap, STOPS};
 use crate::gpu::layout::gpu_struct;
 use crate::sim::Aabb;
-use glam::Vec3;
+use glam::{Mat4, Vec3};
 
 gpu_struct! {
     /// Camera, light and style of one frame.
@@ -12,11 +12,17 @@ gpu_struct! {
         pub view_proj: [[f32; 4]; 4],
         pub view: [[f32; 4]; 4],
         pub proj: [[f32; 4]; 4],
+        /// World to the sun's view of the tank (orthographic, x and y in −1..1): where the
+        /// water's shadow map lies.
+        pub light_view_proj: [[f32; 4]; 4],
         pub eye: [f32; 4],
         /// xyz: unit direction toward the sun.
         pub light_dir: [f32; 4],
         pub box_min: [f32; 4],
         pub box_max: [f32; 4],
+        /// rgb: Beer–Lambert absorption, 1/m, of the water the floor's light passes through;
+        /// w: 1 when the shadow map holds this frame's water, 0 with shadows off.
+        pub shadow: [f32; 4],
         pub colormap: [[f32; 4]; STOPS],
         /// Drawn radius of a particle, m.
         pub particle_radius: f32,
@@ -31,7 +37,45 @@ gpu_struct! {
 /// Direction toward the sun: high, from the front left.
 pub const LIGHT: Vec3 = Vec3::new(-0.4, 1.0, 0.6);
 
+/// The water's Beer–Lambert absorption per channel, 1/m: the complement of its colour,
+/// scaled by `absorption`, so thick water tints toward the colour. The water's material and
+/// its shadow share it.
+pub fn absorption(water_colour: [f32; 3], absorption: f32) -> [f32; 3] {
+    water_colour.map(|c| absorption * (1.0 - c).max(0.05))
+}
+
+/// World to the sun's orthographic view of `container`, square so the shadow map's texels
+/// are, and z in 0..1 over the box.
+pub fn light_view_proj(container: Aabb) -> Mat4 {
+    let centre = container.center();
+    let dir = LIGHT.normalize();
+    let up = if dir.y.abs() > 0.99 { Vec3::Z } else { Vec3::Y };
+    let view = Mat4::look_at_rh(centre + dir, centre, up);
+    let (lo, hi) = (container.min, container.max);
+    let corners = (0..8).map(|i| {
+        let pick = |bit: u32, a: f32, b: f32| if i & bit == 0 { a } else { b };
+        view.transform_point3(Vec3::new(
+            pick(1, lo.x, hi.x),
+            pick(2, lo.y, hi.y),
+            pick(4, lo.z, hi.z),
+        ))
+    });
+    let (min, max) = corners.fold((Vec3::MAX, Vec3::MIN), |(a, b), c| (a.min(c), b.max(c)));
+    let half = 0.5 * (max - min).truncate().max_element().max(1e-3);
+    let mid = 0.5 * (min + max);
+    Mat4::orthographic_rh(
+        mid.x - half,
+        mid.x + half,
+        mid.y - half,
+        mid.y + half,
+        -max.z,
+        -min.z.min(max.z - 1e-3),
+    ) * view
+}
+
 impl ViewUniforms {
+    /// `shadow`: the water's absorption when its shadow is drawn this frame.
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         camera: &OrbitCamera,
         aspect: f32,
@@ -40,17 +84,21 @@ impl ViewUniforms {
         particle_radius: f32,
         speed_range: f32,
         target: wgpu::TextureFormat,
+        shadow: Option<[f32; 3]>,
     ) -> Self {
         let view = camera.view();
         let proj = camera.projection(aspect);
+        let [r, g, b] = shadow.unwrap_or_default();
         Self {
             view_proj: (proj * view).to_cols_array_2d(),
             view: view.to_cols_array_2d(),
             proj: proj.to_cols_array_2d(),
+            light_view_proj: light_view_proj(container).to_cols_array_2d(),
             eye: camera.eye().extend(1.0).to_array(),
             light_dir: LIGHT.normalize().extend(0.0).to_array(),
             box_min: container.min.extend(0.0).to_array(),
             box_max: container.max.extend(0.0).to_array(),
+            shadow: [r, g, b, f32::from(u8::from(shadow.is_some()))],
             colormap: colormap.linear_stops(),
             particle_radius,
             speed_range: speed_range.max(1e-3),

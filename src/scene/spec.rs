@@ -133,7 +133,8 @@ impl RenderSpec {
         }
     }
 
-    /// The style this describes, the debug view off; a colour that does not parse keeps the
+    /// The style this describes, the debug view off and shadows as by default (how a
+    /// device shows the water, not what the scene is); a colour that does not parse keeps the
     /// default.
     pub fn style(&self) -> Style {
         let default = Style::default();
@@ -156,6 +157,7 @@ impl RenderSpec {
                 iso: self.iso_level,
                 max_steps: self.march_steps,
             },
+            shadows: default.shadows,
         }
     }
 }

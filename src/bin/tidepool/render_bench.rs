@@ -20,6 +20,9 @@ pub struct Args {
     /// Simulated frames before drawing, so the water has left its starting box.
     #[arg(long, default_value_t = 20)]
     settle: u32,
+    /// Draw without the water's shadow and caustics on the floor.
+    #[arg(long)]
+    no_shadows: bool,
     /// Write the last frame of each method as DIR/render-<method>.png.
     #[arg(long, value_name = "DIR")]
     images: Option<std::path::PathBuf>,
@@ -89,6 +92,7 @@ pub fn run(args: Args) -> Result<(), String> {
     for mode in RenderMode::all() {
         let mut renderer = Renderer::new(&ctx, format);
         renderer.style.mode = mode;
+        renderer.style.shadows = !args.no_shadows;
         renderer.set_profiling(true);
         let mut sums: Vec<(&'static str, f64)> = Vec::new();
         for frame in 0..frames + 2 {

@@ -250,9 +250,7 @@ impl Bindings {
 pub fn material_uniforms(f: &MethodFrame<'_>) -> FluidUniforms {
     let style = &f.style.fluid;
     let (w, h) = (f.size.0.max(1) as f32, f.size.1.max(1) as f32);
-    let complement = style
-        .water_colour
-        .map(|c| style.absorption * (1.0 - c).max(0.05));
+    let complement = super::uniforms::absorption(style.water_colour, style.absorption);
     let [r, g, b] = style.water_colour;
     FluidUniforms {
         inv_view: glam::Mat4::from_cols_array_2d(&f.view.view)
