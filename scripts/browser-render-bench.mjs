@@ -1,18 +1,21 @@
 // Measures every render method in headless Chromium (SwiftShader WebGPU) at canvas sizes of
 // your choice: GPU ms per render pass (the app's timestamp stats, averaged over samples) and
 // fps, with the simulation running. Build dist/ first (trunk build --release --offline), then:
-//   node scripts/browser-render-bench.mjs [particles] [WxH,...] [seconds]
+//   node scripts/browser-render-bench.mjs [particles] [WxH,...] [seconds] [modes]
 // Defaults: 16000 particles, 1280x720,585x1266, 12 s per method after a 6 s warm-up. The page
 // runs as an embed (no panel) at device pixel ratio 1 and render scale 1, so the canvas is
-// the given size. Prints a Markdown table row per run; nothing is asserted.
+// the given size. `modes` (comma-separated) limits the methods; TIDEPOOL_DIST=DIR measures
+// another build (say, the previous commit's, beside this one's). Prints a Markdown table row
+// per run; nothing is asserted.
 
 import { serve, launch, openApp } from '../tests/browser/harness.mjs';
 
 const particles = Number(process.argv[2] ?? 16000);
 const sizes = (process.argv[3] ?? '1280x720,585x1266').split(',').map((s) => s.split('x').map(Number));
 const seconds = Number(process.argv[4] ?? 12);
+const only = process.argv[5]?.split(',');
 const warmup = 6;
-const server = await serve();
+const server = await serve(process.env.TIDEPOOL_DIST);
 const browser = await launch();
 const after = (page, s) => page.evaluate((ms) => new Promise((done) => setTimeout(done, ms)), s * 1000);
 console.log('| canvas | particles | method | fps | GPU render ms/frame | per pass, ms/frame |');
@@ -25,7 +28,7 @@ for (const [width, height] of sizes) {
   await page.evaluate(() => window.tidepool.setParam('render_scale', 1));
   const spec = await page.evaluate(() => window.tidepool.paramSpecs().find((s) => s.name === 'render_mode'));
   const skip = new Set(spec.unavailable.map((u) => u.option));
-  for (const mode of spec.options.filter((m) => !skip.has(m))) {
+  for (const mode of spec.options.filter((m) => !skip.has(m) && (!only || only.includes(m)))) {
     await page.evaluate((m) => window.tidepool.setParam('render_mode', m), mode);
     await after(page, warmup);
     const sums = new Map();
