@@ -22,19 +22,7 @@ const BALL: f32 = 0.15;
 const CENTRE: Vec3 = Vec3::new(0.3, BALL, 0.3);
 
 fn ball() -> Vec<Vec4> {
-    let n = (BALL / SPACING).ceil() as i32;
-    let mut out = Vec::new();
-    for z in -n..=n {
-        for y in -n..=n {
-            for x in -n..=n {
-                let p = CENTRE + Vec3::new(x as f32, y as f32, z as f32) * SPACING;
-                if (p - CENTRE).length() <= BALL - 0.5 * SPACING {
-                    out.push(p.extend(out.len() as f32));
-                }
-            }
-        }
-    }
-    out
+    common::with_ids(&common::lattice_ball(CENTRE, BALL - 0.5 * SPACING, SPACING))
 }
 
 fn camera() -> OrbitCamera {
@@ -57,15 +45,7 @@ struct Image {
 fn render(filter: Filter, iterations: u32, debug: DebugView) -> Image {
     let ctx = common::gpu();
     let particles = ball();
-    let positions = {
-        use wgpu::util::DeviceExt;
-        ctx.device
-            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("ball"),
-                contents: bytemuck::cast_slice(&particles),
-                usage: wgpu::BufferUsages::STORAGE,
-            })
-    };
+    let positions = common::storage(&ctx, &particles);
     let format = wgpu::TextureFormat::Rgba8UnormSrgb;
     let mut renderer = Renderer::new(&ctx, format);
     renderer.set_profiling(true);

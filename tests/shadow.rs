@@ -21,19 +21,7 @@ const TANK: Vec3 = Vec3::new(1.0, 0.6, 1.0);
 const CENTRE: Vec3 = Vec3::new(0.5, 0.3, 0.5);
 
 fn ball() -> Vec<Vec4> {
-    let n = (RADIUS / SPACING).ceil() as i32;
-    let mut out = Vec::new();
-    for z in -n..=n {
-        for y in -n..=n {
-            for x in -n..=n {
-                let p = CENTRE + Vec3::new(x as f32, y as f32, z as f32) * SPACING;
-                if (p - CENTRE).length() <= RADIUS {
-                    out.push(p.extend(out.len() as f32));
-                }
-            }
-        }
-    }
-    out
+    common::with_ids(&common::lattice_ball(CENTRE, RADIUS, SPACING))
 }
 
 /// Looking straight down at the tank, so the ball and its shadow land apart on screen.
@@ -51,15 +39,7 @@ fn camera() -> OrbitCamera {
 fn render(shadows: bool) -> Vec<[u8; 4]> {
     let ctx = common::gpu();
     let particles = ball();
-    let positions = {
-        use wgpu::util::DeviceExt;
-        ctx.device
-            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("floating ball"),
-                contents: bytemuck::cast_slice(&particles),
-                usage: wgpu::BufferUsages::STORAGE,
-            })
-    };
+    let positions = common::storage(&ctx, &particles);
     let format = wgpu::TextureFormat::Rgba8UnormSrgb;
     let mut renderer = Renderer::new(&ctx, format);
     renderer.style.mode = RenderMode::parse("particles").unwrap();

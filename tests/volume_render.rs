@@ -39,19 +39,7 @@ fn field() -> FieldSource {
 
 /// A ball of water on the solver's lattice, floating mid-tank.
 fn ball() -> Vec<Vec3> {
-    let n = (RADIUS / SPACING).ceil() as i32;
-    let mut out = Vec::new();
-    for z in -n..=n {
-        for y in -n..=n {
-            for x in -n..=n {
-                let p = CENTRE + Vec3::new(x as f32, y as f32, z as f32) * SPACING;
-                if (p - CENTRE).length() <= RADIUS {
-                    out.push(p);
-                }
-            }
-        }
-    }
-    out
+    common::lattice_ball(CENTRE, RADIUS, SPACING)
 }
 
 fn camera() -> OrbitCamera {

@@ -55,3 +55,41 @@ pub fn twins_apart(
     }
     (dx, dv)
 }
+
+/// The points of a cubic lattice of `spacing` around `centre` that lie within `radius` of it:
+/// a ball of water as the solver lays one out.
+pub fn lattice_ball(centre: glam::Vec3, radius: f32, spacing: f32) -> Vec<glam::Vec3> {
+    let n = (radius / spacing).ceil() as i32;
+    let mut out = Vec::new();
+    for z in -n..=n {
+        for y in -n..=n {
+            for x in -n..=n {
+                let p = centre + glam::Vec3::new(x as f32, y as f32, z as f32) * spacing;
+                if (p - centre).length() <= radius {
+                    out.push(p);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// `points` as the renderer reads particle positions: the particle's id in w.
+pub fn with_ids(points: &[glam::Vec3]) -> Vec<glam::Vec4> {
+    points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| p.extend(i as f32))
+        .collect()
+}
+
+/// A storage buffer holding `data`, as the renderer reads particles.
+pub fn storage(ctx: &GpuContext, data: &[glam::Vec4]) -> wgpu::Buffer {
+    use wgpu::util::DeviceExt;
+    ctx.device
+        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("test particles"),
+            contents: bytemuck::cast_slice(data),
+            usage: wgpu::BufferUsages::STORAGE,
+        })
+}

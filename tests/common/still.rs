@@ -47,16 +47,6 @@ pub fn still(name: &str, particles: u32, frames: u32) -> Still {
     }
 }
 
-pub fn buffer(ctx: &tidepool::gpu::GpuContext, data: &[Vec4]) -> wgpu::Buffer {
-    use wgpu::util::DeviceExt;
-    ctx.device
-        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("still particles"),
-            contents: bytemuck::cast_slice(data),
-            usage: wgpu::BufferUsages::STORAGE,
-        })
-}
-
 impl Still {
     /// The camera the page starts with for this scene at `size`.
     pub fn camera(&self, size: (u32, u32)) -> OrbitCamera {
@@ -72,7 +62,10 @@ impl Still {
         size: (u32, u32),
         format: wgpu::TextureFormat,
     ) -> Vec<[u8; 4]> {
-        let (positions, velocities) = (buffer(ctx, &self.pos), buffer(ctx, &self.vel));
+        let (positions, velocities) = (
+            crate::common::storage(ctx, &self.pos),
+            crate::common::storage(ctx, &self.vel),
+        );
         crate::offscreen::draw(
             ctx,
             renderer,
