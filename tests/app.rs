@@ -590,3 +590,17 @@ fn tilt_readings_turn_the_simulations_gravity_and_nonsense_does_not() {
     a.frame(now);
     assert_eq!(g(&a), glam::Vec3::new(0.0, -9.81, 0.0));
 }
+
+#[test]
+fn shadows_start_off_on_a_software_adapter_and_the_users_choice_outlives_a_scene_change() {
+    let mut a = running("dam-break", 500);
+    let shadows = |a: &App| a.settings().get("shadows");
+    assert_eq!(shadows(&a), Some(Value::Text("off".into())));
+    a.set("shadows", &Value::Text("on".into())).unwrap();
+    a.set("scene", &Value::Text("drop".into())).unwrap();
+    a.frame(1.0 / 60.0);
+    draw(&mut a);
+    assert_eq!(shadows(&a), Some(Value::Text("on".into())));
+    assert!(a.set("shadows", &Value::Text("maybe".into())).is_err());
+    assert_eq!(shadows(&a), Some(Value::Text("on".into())));
+}

@@ -149,7 +149,8 @@ impl Planned {
             camera: start.scene.camera,
             spacing: start.scene.spacing,
             particles: start.particles,
-            settings: Settings::from_scene(start.scene, start.particles, render_scale),
+            settings: Settings::from_scene(start.scene, start.particles, render_scale)
+                .on_device(device),
         }
     }
 }
@@ -259,7 +260,8 @@ impl App {
                 notices.push(format!(
                     "The scene could not be built ({e}); showing the dam break."
                 ));
-                settings = Settings::from_scene(share::fallback(), particles, render_scale);
+                settings = Settings::from_scene(share::fallback(), particles, render_scale)
+                    .keeping(&settings);
                 camera_spec = None;
                 let (built, check) = scope::checked(&ctx.device, || {
                     Self::build(&ctx, &settings, share::fallback().spacing)
@@ -315,7 +317,8 @@ impl App {
                 notices.push(format!(
                     "The scene could not be built ({e}); showing the dam break."
                 ));
-                settings = Settings::from_scene(share::fallback(), particles, render_scale);
+                settings = Settings::from_scene(share::fallback(), particles, render_scale)
+                    .keeping(&settings);
                 camera = None;
                 settings.scene(share::fallback().spacing).setup()?
             }

@@ -324,9 +324,21 @@ impl Settings {
         }
     }
 
-    /// These settings with `before`'s tool and device settings, which a scene does not hold.
+    /// These settings as `device` starts them: no shadows on a software adapter, where the
+    /// shadow map costs a frame more than the rest of the scene pass.
+    pub fn on_device(mut self, device: &super::startup::Device) -> Self {
+        self.style.shadows &= !device.software;
+        self
+    }
+
+    /// These settings with `before`'s tool and device settings (shadows among them), which a
+    /// scene does not hold.
     pub fn keeping(self, before: &Settings) -> Self {
         Self {
+            style: Style {
+                shadows: before.style.shadows,
+                ..self.style
+            },
             tool: before.tool,
             tilt: before.tilt,
             adaptive: before.adaptive,

@@ -146,6 +146,7 @@ pub const SETTINGS: [Setting; 14] = [
         Toggle::On.name(),
         Toggle::names,
     )
+    .default_note("on (off on a software adapter)")
     .help("the water's shadow and caustics on the floor (WebGPU)"),
     choice(
         "debug_view",
