@@ -20,15 +20,12 @@ const FLOOR_REACH: f32 = 4.0;
 
 @vertex
 fn vs_main(@builtin(vertex_index) v: u32) -> FloorPoint {
-    let corners = array<vec2<f32>, 6>(
-        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, -1.0), vec2<f32>(1.0, 1.0),
-        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(-1.0, 1.0),
-    );
+    let corner = quad_corner(v);
     let centre = 0.5 * (view.box_min.xyz + view.box_max.xyz);
     let reach = FLOOR_REACH * max(view.box_max.x - view.box_min.x, view.box_max.z - view.box_min.z);
     // Just under the container's floor, so the particles resting on it are never hidden.
     let y = view.box_min.y - 0.002 * reach;
-    let p = vec3<f32>(centre.x + corners[v].x * reach, y, centre.z + corners[v].y * reach);
+    let p = vec3<f32>(centre.x + corner.x * reach, y, centre.z + corner.y * reach);
     var out: FloorPoint;
     out.clip = view.view_proj * vec4<f32>(p, 1.0);
     out.world = p;
@@ -55,12 +52,11 @@ fn sunlight(p: vec3<f32>) -> vec3<f32> {
     if (t <= 0.0) {
         return vec3<f32>(1.0);
     }
-    let m = view.light_view_proj;
     // The curvature over four texels (about two particle spacings at the page's software
     // budget), so it follows the surface's waves rather than its particles; in uv and in
     // metres (uv spans 2 clip units).
     let step = 4.0 / f32(textureDimensions(shadow_map).x);
-    let metres = step * 2.0 / length(vec3<f32>(m[0].x, m[1].x, m[2].x));
+    let metres = step * 2.0 / view.shadow.w;
     let around = water_at(uv + vec2<f32>(step, 0.0)) + water_at(uv - vec2<f32>(step, 0.0))
         + water_at(uv + vec2<f32>(0.0, step)) + water_at(uv - vec2<f32>(0.0, step));
     let laplacian = (around - 4.0 * t) / (metres * metres);

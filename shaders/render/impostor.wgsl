@@ -4,14 +4,6 @@
 // The quad is a little larger than the sphere so that perspective never clips its edge.
 const QUAD_SCALE: f32 = 1.5;
 
-fn impostor_corner(v: u32) -> vec2<f32> {
-    let corners = array<vec2<f32>, 6>(
-        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, -1.0), vec2<f32>(1.0, 1.0),
-        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(-1.0, 1.0),
-    );
-    return corners[v];
-}
-
 // View-space quad corner for a sphere at view-space centre `c`: pulled toward the eye by r,
 // so the quad lies in front of the whole sphere.
 fn impostor_point(c: vec3<f32>, corner: vec2<f32>, r: f32) -> vec3<f32> {
@@ -28,7 +20,7 @@ struct ImpostorQuad {
 
 fn impostor_quad(world: vec3<f32>, v: u32) -> ImpostorQuad {
     let c = (view.view * vec4<f32>(world, 1.0)).xyz;
-    let q = impostor_point(c, impostor_corner(v), view.particle_radius);
+    let q = impostor_point(c, quad_corner(v), view.particle_radius);
     return ImpostorQuad(view.proj * vec4<f32>(q, 1.0), q, c);
 }
 

@@ -11,23 +11,14 @@ struct ShadowSplat {
     @location(0) on_disc: vec2<f32>,
 }
 
-// Clip units per metre across the sun's view: its projection is orthographic and square.
-fn light_scale() -> f32 {
-    let m = view.light_view_proj;
-    return length(vec3<f32>(m[0].x, m[1].x, m[2].x));
-}
-
 @vertex
 fn vs_main(@builtin(vertex_index) v: u32, @builtin(instance_index) i: u32) -> ShadowSplat {
-    let corners = array<vec2<f32>, 6>(
-        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, -1.0), vec2<f32>(1.0, 1.0),
-        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(-1.0, 1.0),
-    );
+    let corner = quad_corner(v);
     let centre = view.light_view_proj * vec4<f32>(pos[i].xyz, 1.0);
-    let r = view.particle_radius * light_scale();
+    let r = view.particle_radius * view.shadow.w;
     var out: ShadowSplat;
-    out.clip = vec4<f32>(centre.xy + corners[v] * r, 0.5, 1.0);
-    out.on_disc = corners[v];
+    out.clip = vec4<f32>(centre.xy + corner * r, 0.5, 1.0);
+    out.on_disc = corner;
     return out;
 }
 

@@ -12,8 +12,8 @@ struct ViewUniforms {
     light_dir: vec4<f32>,
     box_min: vec4<f32>,
     box_max: vec4<f32>,
-    // rgb: absorption, 1/m, of the water the floor's light passes through; w: 1 when the
-    // shadow map holds this frame's water.
+    // rgb: absorption, 1/m, of the water the floor's light passes through; w: clip units
+    // per metre across the sun's view when the shadow map holds this frame's water, else 0.
     shadow: vec4<f32>,
     // Linear RGB stops over speeds 0..speed_range.
     colormap: array<vec4<f32>, COLORMAP_STOPS>,
@@ -25,6 +25,15 @@ struct ViewUniforms {
 }
 
 @group(0) @binding(0) var<uniform> view: ViewUniforms;
+
+// Corner `v` of a quad drawn as two triangles (six vertices), in −1..1.
+fn quad_corner(v: u32) -> vec2<f32> {
+    let corners = array<vec2<f32>, 6>(
+        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, -1.0), vec2<f32>(1.0, 1.0),
+        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(-1.0, 1.0),
+    );
+    return corners[v];
+}
 
 fn colormap(t: f32) -> vec3<f32> {
     let x = clamp(t, 0.0, 1.0) * f32(COLORMAP_STOPS - 1u);

@@ -131,11 +131,16 @@ impl Renderer {
             frame.particle_radius,
             self.style.speed_range,
             self.format,
-            (self.style.shadows && frame.count > 0).then(|| {
-                let f = &self.style.fluid;
-                uniforms::absorption(f.water_colour, f.absorption)
-            }),
         );
+        let f = &self.style.fluid;
+        let view = if self.style.shadows && frame.count > 0 {
+            view.shadowed(
+                frame.container,
+                uniforms::absorption(f.water_colour, f.absorption),
+            )
+        } else {
+            view
+        };
         if self.targets.as_ref().is_none_or(|t| t.size != size) {
             self.targets = Some(SceneTargets::new(&ctx.device, size));
         }

@@ -264,7 +264,7 @@ impl ScenePass {
         timer: Option<&GpuTimer>,
     ) {
         let obstacles = frame.obstacles;
-        let shadowed = view.shadow[3] > 0.0;
+        let shadowed = view.has_shadow();
         if shadowed {
             self.shadow
                 .encode(ctx, encoder, &self.pipelines, view, frame, timer);

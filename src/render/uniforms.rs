@@ -21,7 +21,8 @@ gpu_struct! {
         pub box_min: [f32; 4],
         pub box_max: [f32; 4],
         /// rgb: Beer–Lambert absorption, 1/m, of the water the floor's light passes through;
-        /// w: 1 when the shadow map holds this frame's water, 0 with shadows off.
+        /// w: clip units per metre across the sun's view (its projection is orthographic and
+        /// square) when the shadow map holds this frame's water, 0 with shadows off.
         pub shadow: [f32; 4],
         pub colormap: [[f32; 4]; STOPS],
         /// Drawn radius of a particle, m.
@@ -74,8 +75,6 @@ pub fn light_view_proj(container: Aabb) -> Mat4 {
 }
 
 impl ViewUniforms {
-    /// `shadow`: the water's absorption when its shadow is drawn this frame.
-    #[allow(clippy::too_many_arguments)]
     pub fn new(
         camera: &OrbitCamera,
         aspect: f32,
@@ -84,27 +83,42 @@ impl ViewUniforms {
         particle_radius: f32,
         speed_range: f32,
         target: wgpu::TextureFormat,
-        shadow: Option<[f32; 3]>,
     ) -> Self {
         let view = camera.view();
         let proj = camera.projection(aspect);
-        let [r, g, b] = shadow.unwrap_or_default();
         Self {
             view_proj: (proj * view).to_cols_array_2d(),
             view: view.to_cols_array_2d(),
             proj: proj.to_cols_array_2d(),
-            light_view_proj: light_view_proj(container).to_cols_array_2d(),
+            light_view_proj: [[0.0; 4]; 4],
             eye: camera.eye().extend(1.0).to_array(),
             light_dir: LIGHT.normalize().extend(0.0).to_array(),
             box_min: container.min.extend(0.0).to_array(),
             box_max: container.max.extend(0.0).to_array(),
-            shadow: [r, g, b, f32::from(u8::from(shadow.is_some()))],
+            shadow: [0.0; 4],
             colormap: colormap.linear_stops(),
             particle_radius,
             speed_range: speed_range.max(1e-3),
             encode_srgb: u32::from(!target.is_srgb()),
             _pad0: 0,
         }
+    }
+
+    /// These uniforms for a frame that draws the water's shadow in `container`, of
+    /// `absorption` (1/m).
+    pub fn shadowed(self, container: Aabb, absorption: [f32; 3]) -> Self {
+        let m = light_view_proj(container);
+        let [r, g, b] = absorption;
+        Self {
+            light_view_proj: m.to_cols_array_2d(),
+            shadow: [r, g, b, m.row(0).truncate().length()],
+            ..self
+        }
+    }
+
+    /// Whether this frame draws the water's shadow.
+    pub fn has_shadow(&self) -> bool {
+        self.shadow[3] > 0.0
     }
 }
 
