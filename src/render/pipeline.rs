@@ -192,3 +192,17 @@ pub fn draw(
     pass.set_bind_group(0, group, &[]);
     pass.draw(0..vertices, 0..instances);
 }
+
+/// The two directions of a separable filter pass, x then y, as its step uniforms.
+pub fn filter_steps(device: &wgpu::Device) -> [crate::gpu::Buffer; 2] {
+    [[1, 0], [0, 1]].map(|dir| {
+        crate::gpu::uniform(
+            device,
+            "filter step",
+            &super::uniforms::FilterStep {
+                dir,
+                ..Default::default()
+            },
+        )
+    })
+}

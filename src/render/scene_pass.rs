@@ -3,12 +3,13 @@
 //! method draws over, refracts and is hidden by. With shadows on, the water's shadow map
 //! (`shaders/render/shadow.wgsl`: metres of water along the sun's rays, splatted in the sun's
 //! view of the tank, then blurred) is drawn first and timed with it; the floor reads it for
-//! the water's shadow and caustics.
+//! the water's shadow and caustics. The map and its pipelines are made on the first frame
+//! that asks for them, so a device that never shows shadows never compiles them.
 
 use super::fluid::targets::THICKNESS;
-use super::pipeline::{begin, draw, Cached, Depth, DepthOps, Draw, ADD};
+use super::pipeline::{begin, draw, filter_steps, Cached, Depth, DepthOps, Draw, ADD};
 use super::shaders;
-use super::uniforms::{FilterStep, ViewUniforms};
+use super::uniforms::ViewUniforms;
 use super::{Frame, BACKGROUND, DEPTH_FORMAT};
 use crate::gpu::{bind_group, buffers, texture, uniform, GpuContext, GpuTimer};
 use crate::sim::constants::MAX_OBSTACLES;
@@ -50,49 +51,58 @@ impl SceneTargets {
     }
 }
 
+const SCENE_DEPTH: Depth = Depth::Test(wgpu::CompareFunction::LessEqual);
+
 struct Pipelines {
     floor: wgpu::RenderPipeline,
-    /// The floor in the water's shadow.
-    floor_shadowed: wgpu::RenderPipeline,
     solids: wgpu::RenderPipeline,
     edges: wgpu::RenderPipeline,
-    shadow: wgpu::RenderPipeline,
-    blur: wgpu::RenderPipeline,
 }
 
 impl Pipelines {
     fn new(device: &wgpu::Device) -> Self {
-        let depth = Depth::Test(wgpu::CompareFunction::LessEqual);
+        let depth = SCENE_DEPTH;
         let make = |source: crate::gpu::shader::ShaderModuleSource| {
             let module = source.create(device);
             Draw::new(&module, SCENE_FORMAT)
                 .depth(depth)
                 .pipeline(device)
         };
-        let floor = shaders::FLOOR.create(device);
         let edges = shaders::CONTAINER.create(device);
         Self {
-            floor: Draw::new(&floor, SCENE_FORMAT)
-                .depth(depth)
-                .pipeline(device),
-            floor_shadowed: Draw {
-                fragment: "fs_shadowed",
-                ..Draw::new(&floor, SCENE_FORMAT).depth(depth)
-            }
-            .pipeline(device),
+            floor: make(shaders::FLOOR),
             solids: make(shaders::SOLIDS),
             edges: Draw {
                 topology: wgpu::PrimitiveTopology::LineList,
                 ..Draw::new(&edges, SCENE_FORMAT).depth(depth)
             }
             .pipeline(device),
-            shadow: Draw {
+        }
+    }
+}
+
+struct ShadowPipelines {
+    splat: wgpu::RenderPipeline,
+    blur: wgpu::RenderPipeline,
+    /// The floor in the water's shadow.
+    floor: wgpu::RenderPipeline,
+}
+
+impl ShadowPipelines {
+    fn new(device: &wgpu::Device) -> Self {
+        Self {
+            splat: Draw {
                 blend: Some(ADD),
                 ..Draw::new(&shaders::SHADOW.create(device), THICKNESS)
             }
             .pipeline(device),
             blur: Draw::fullscreen(&shaders::BLUR_THICKNESS.create(device), THICKNESS)
                 .pipeline(device),
+            floor: Draw {
+                fragment: "fs_shadowed",
+                ..Draw::new(&shaders::FLOOR.create(device), SCENE_FORMAT).depth(SCENE_DEPTH)
+            }
+            .pipeline(device),
         }
     }
 }
@@ -105,16 +115,15 @@ pub struct ScenePass {
     /// What `obstacle_block` holds.
     drawn: Vec<Obstacle>,
     floor: wgpu::BindGroup,
-    floor_shadowed: wgpu::BindGroup,
     solids: wgpu::BindGroup,
     edges: wgpu::BindGroup,
-    shadow: Shadow,
+    /// Made on the first shadowed frame.
+    shadow: Option<Shadow>,
 }
 
 /// The water's shadow map and what draws it.
 struct Shadow {
-    /// The scene's view uniforms with the fluid's splat radius.
-    view: crate::gpu::Buffer,
+    pipelines: Arc<ShadowPipelines>,
     /// Splatted, then blurred x into `temp` and y back. The textures are held for their
     /// views.
     _map: crate::gpu::Texture,
@@ -127,68 +136,73 @@ struct Shadow {
     /// The splat's group over each of the solver's two position buffers, re-made when it
     /// allocates new ones.
     splats: Cached<wgpu::Buffer, [wgpu::BindGroup; 2]>,
+    /// The shadowed floor's: the scene's view, the map and its sampler.
+    floor: wgpu::BindGroup,
 }
 
 impl Shadow {
-    fn new(device: &wgpu::Device, p: &Pipelines) -> Self {
+    /// The map and what draws it, reading the scene pass's `view` uniforms.
+    fn new(ctx: &GpuContext, view: &wgpu::Buffer) -> Self {
+        let device = &ctx.device;
+        let pipelines = ctx.shared((), ShadowPipelines::new);
         let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
         let size = (SHADOW_SIZE, SHADOW_SIZE);
         let (map, map_view) = texture(device, "shadow map", size, THICKNESS, usage);
         let (temp, temp_view) = texture(device, "shadow map temp", size, THICKNESS, usage);
-        let step = |dir: [i32; 2]| {
-            uniform(
-                device,
-                "shadow blur step",
-                &FilterStep {
-                    dir,
-                    ..FilterStep::default()
-                },
-            )
-        };
-        let (sx, sy) = (step([1, 0]), step([0, 1]));
+        let steps = filter_steps(device);
         let blur = |step: &wgpu::Buffer, src: &wgpu::TextureView| {
             bind_group(
                 device,
-                &p.blur.get_bind_group_layout(0),
+                &pipelines.blur.get_bind_group_layout(0),
                 &[(2, step.as_entire_binding()), (3, R::TextureView(src))],
             )
         };
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("shadow map"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let floor = bind_group(
+            device,
+            &pipelines.floor.get_bind_group_layout(0),
+            &[
+                (0, view.as_entire_binding()),
+                (1, R::TextureView(&map_view)),
+                (2, R::Sampler(&sampler)),
+            ],
+        );
         Self {
-            view: uniform(device, "shadow view", &ViewUniforms::default()),
-            blur: [blur(&sx, &map_view), blur(&sy, &temp_view)],
-            _steps: [sx, sy],
+            blur: [blur(&steps[0], &map_view), blur(&steps[1], &temp_view)],
+            _steps: steps,
             _map: map,
             map_view,
             _temp: temp,
             temp_view,
             splats: Cached::default(),
+            floor,
+            pipelines,
         }
     }
 
-    /// Splats `frame`'s water into the map and blurs it, timed as the start of pass 0.
+    /// Splats `frame`'s water into the map and blurs it, timed as the start of pass 0, with
+    /// the scene pass's `view` uniforms.
     fn encode(
         &mut self,
-        ctx: &GpuContext,
+        device: &wgpu::Device,
         encoder: &mut wgpu::CommandEncoder,
-        p: &Pipelines,
-        view: &ViewUniforms,
+        view: &wgpu::Buffer,
         frame: &Frame<'_>,
         timer: Option<&GpuTimer>,
     ) {
-        let splat = ViewUniforms {
-            particle_radius: frame.particle_radius * super::fluid::SPLAT_SCALE,
-            ..*view
-        };
-        ctx.queue
-            .write_buffer(&self.view, 0, bytemuck::bytes_of(&splat));
+        let p = &*self.pipelines;
         let b = frame.particles;
-        let device = &ctx.device;
         let groups = self.splats.get(b.positions[0], || {
             [0, 1].map(|c| {
                 bind_group(
                     device,
-                    &p.shadow.get_bind_group_layout(0),
-                    &buffers(&[(0, &self.view), (2, b.positions[c])]),
+                    &p.splat.get_bind_group_layout(0),
+                    &buffers(&[(0, view), (2, b.positions[c])]),
                 )
             })
         });
@@ -201,7 +215,7 @@ impl Shadow {
             None,
             timer.and_then(|t| t.render_writes(0, true, false)),
         );
-        draw(&mut splats, &p.shadow, &groups[b.current], 6, frame.count);
+        draw(&mut splats, &p.splat, &groups[b.current], 6, frame.count);
         drop(splats);
         let blurs = [
             (&self.temp_view, &self.blur[0]),
@@ -223,26 +237,9 @@ impl ScenePass {
         let group = |p: &wgpu::RenderPipeline, list: &[(u32, &wgpu::Buffer)]| {
             bind_group(device, &p.get_bind_group_layout(0), &buffers(list))
         };
-        let shadow = Shadow::new(device, &pipelines);
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("shadow map"),
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
-        });
-        let floor_shadowed = bind_group(
-            device,
-            &pipelines.floor_shadowed.get_bind_group_layout(0),
-            &[
-                (0, view.as_entire_binding()),
-                (1, R::TextureView(&shadow.map_view)),
-                (2, R::Sampler(&sampler)),
-            ],
-        );
         Self {
             floor: group(&pipelines.floor, &[(0, &view)]),
-            floor_shadowed,
-            shadow,
+            shadow: None,
             solids: group(&pipelines.solids, &[(0, &view), (1, &obstacle_block)]),
             edges: group(&pipelines.edges, &[(0, &view)]),
             pipelines,
@@ -264,17 +261,25 @@ impl ScenePass {
         timer: Option<&GpuTimer>,
     ) {
         let obstacles = frame.obstacles;
-        let shadowed = view.has_shadow();
-        if shadowed {
-            self.shadow
-                .encode(ctx, encoder, &self.pipelines, view, frame, timer);
-        }
+        // The scene's own shaders draw no particles: the particle radius here is the shadow
+        // splats', the screen-space surface's.
         let linear = ViewUniforms {
             encode_srgb: 0,
+            particle_radius: frame.particle_radius * super::fluid::SPLAT_SCALE,
             ..*view
         };
         ctx.queue
             .write_buffer(&self.view, 0, bytemuck::bytes_of(&linear));
+        let shadow = if view.has_shadow() {
+            let view_buffer = &self.view;
+            let shadow = self
+                .shadow
+                .get_or_insert_with(|| Shadow::new(ctx, view_buffer));
+            shadow.encode(&ctx.device, encoder, view_buffer, frame, timer);
+            Some(&*shadow)
+        } else {
+            None
+        };
         // Obstacles are static: upload them only when the list changes.
         if self.drawn != obstacles {
             ctx.queue.write_buffer(
@@ -292,12 +297,11 @@ impl ScenePass {
             &targets.colour_view,
             wgpu::Color { r, g, b, a: 1.0 },
             Some(DepthOps::Clear(&targets.depth_view, true)),
-            timer.and_then(|t| t.render_writes(0, !shadowed, true)),
+            timer.and_then(|t| t.render_writes(0, shadow.is_none(), true)),
         );
-        if shadowed {
-            draw(&mut pass, &p.floor_shadowed, &self.floor_shadowed, 6, 1);
-        } else {
-            draw(&mut pass, &p.floor, &self.floor, 6, 1);
+        match shadow {
+            Some(s) => draw(&mut pass, &s.pipelines.floor, &s.floor, 6, 1),
+            None => draw(&mut pass, &p.floor, &self.floor, 6, 1),
         }
         // Every obstacle slot is drawn; empty ones emit nothing.
         draw(&mut pass, &p.solids, &self.solids, 36, MAX_OBSTACLES);

@@ -13,10 +13,10 @@
 pub mod targets;
 
 use super::method::{Method, MethodFrame, RenderMethod};
-use super::pipeline::{begin, draw, Cached, Depth, DepthOps, Draw, ADD};
+use super::pipeline::{begin, draw, filter_steps, Cached, Depth, DepthOps, Draw, ADD};
 use super::settings::{DebugView, Style};
 use super::shaders;
-use super::uniforms::{FilterStep, FluidUniforms, ViewUniforms};
+use super::uniforms::{FluidUniforms, ViewUniforms};
 use crate::gpu::{bind_group, buffers, uniform, GpuContext};
 use std::sync::Arc;
 use targets::Targets;
@@ -120,23 +120,13 @@ struct Bindings {
 impl FluidSurface {
     pub fn new(ctx: &GpuContext, format: wgpu::TextureFormat) -> Self {
         let device = &ctx.device;
-        let step = |dir: [i32; 2]| {
-            uniform(
-                device,
-                "filter step",
-                &FilterStep {
-                    dir,
-                    ..FilterStep::default()
-                },
-            )
-        };
         Self {
             pipelines: ctx.shared(format, |d| Pipelines::new(d, format)),
             bind: Bindings {
                 linear_view: uniform(device, "fluid view", &ViewUniforms::default()),
                 out_view: uniform(device, "shade view", &ViewUniforms::default()),
                 fluid: uniform(device, "fluid", &FluidUniforms::default()),
-                steps: [step([1, 0]), step([0, 1])],
+                steps: filter_steps(device),
                 sampler: device.create_sampler(&wgpu::SamplerDescriptor {
                     label: Some("linear clamp"),
                     mag_filter: wgpu::FilterMode::Linear,
