@@ -11,9 +11,8 @@ use glam::{Vec2, Vec3, Vec4};
 use tidepool::render::camera::{to_ndc, OrbitCamera};
 use tidepool::render::method::RenderMode;
 use tidepool::render::settings::{DebugView, Filter};
-use tidepool::render::volume::FieldSource;
-use tidepool::render::{Frame, Renderer};
-use tidepool::sim::{Aabb, ParticleBuffers};
+use tidepool::render::Renderer;
+use tidepool::sim::Aabb;
 
 const W: u32 = 256;
 const H: u32 = 256;
@@ -58,18 +57,13 @@ fn render(filter: Filter, iterations: u32, debug: DebugView) -> Image {
         &mut renderer,
         (W, H),
         format,
-        &Frame {
-            camera: &camera(),
-            container: Aabb::new(Vec3::ZERO, Vec3::new(0.6, 0.5, 0.6)),
-            particles: ParticleBuffers::one(&positions, &positions),
-            count: particles.len() as u32,
-            particle_radius: 0.5 * SPACING,
-            field: FieldSource {
-                h: 2.0 * SPACING,
-                particle_volume: SPACING * SPACING * SPACING,
-            },
-            obstacles: &[],
-        },
+        &common::lattice_frame(
+            &camera(),
+            Aabb::new(Vec3::ZERO, Vec3::new(0.6, 0.5, 0.6)),
+            &positions,
+            particles.len(),
+            SPACING,
+        ),
     );
     if ctx.timestamps {
         let t = renderer.timings().expect("timings of a profiled frame");

@@ -10,9 +10,8 @@ use glam::{Vec2, Vec3, Vec4};
 use tidepool::render::camera::{from_ndc, OrbitCamera};
 use tidepool::render::method::RenderMode;
 use tidepool::render::uniforms::{light_view_proj, LIGHT};
-use tidepool::render::volume::FieldSource;
-use tidepool::render::{Frame, Renderer};
-use tidepool::sim::{Aabb, ParticleBuffers};
+use tidepool::render::Renderer;
+use tidepool::sim::Aabb;
 
 const SIZE: (u32, u32) = (320, 320);
 const SPACING: f32 = 0.02;
@@ -49,18 +48,13 @@ fn render(shadows: bool) -> Vec<[u8; 4]> {
         &mut renderer,
         SIZE,
         format,
-        &Frame {
-            camera: &camera(),
-            container: Aabb::new(Vec3::ZERO, TANK),
-            particles: ParticleBuffers::one(&positions, &positions),
-            count: particles.len() as u32,
-            particle_radius: 0.5 * SPACING,
-            field: FieldSource {
-                h: 2.0 * SPACING,
-                particle_volume: SPACING * SPACING * SPACING,
-            },
-            obstacles: &[],
-        },
+        &common::lattice_frame(
+            &camera(),
+            Aabb::new(Vec3::ZERO, TANK),
+            &positions,
+            particles.len(),
+            SPACING,
+        ),
     )
 }
 

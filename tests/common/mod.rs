@@ -93,3 +93,26 @@ pub fn storage(ctx: &GpuContext, data: &[glam::Vec4]) -> wgpu::Buffer {
             usage: wgpu::BufferUsages::STORAGE,
         })
 }
+
+/// A frame of fixed particles at `positions` (`count` of them, on a lattice of `spacing`) in
+/// `container`, with nothing else in the tank.
+pub fn lattice_frame<'a>(
+    camera: &'a tidepool::render::camera::OrbitCamera,
+    container: tidepool::sim::Aabb,
+    positions: &'a wgpu::Buffer,
+    count: usize,
+    spacing: f32,
+) -> tidepool::render::Frame<'a> {
+    tidepool::render::Frame {
+        camera,
+        container,
+        particles: tidepool::sim::ParticleBuffers::one(positions, positions),
+        count: count as u32,
+        particle_radius: 0.5 * spacing,
+        field: tidepool::render::volume::FieldSource {
+            h: 2.0 * spacing,
+            particle_volume: spacing * spacing * spacing,
+        },
+        obstacles: &[],
+    }
+}
