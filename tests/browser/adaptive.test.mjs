@@ -95,6 +95,9 @@ test('on SwiftShader adaptive quality lowers step by step to its floor, keeping 
     sim.setParam('filter_iterations', 3);
     // A short window (a setting), so a few-fps adapter gets through the ladder quickly.
     sim.setParam('quality_window', 0.5);
+    // 60 fps, not auto: under load SwiftShader's frames can come slowly enough for auto to
+    // read a 30 Hz display, and the ladder is what this test is about.
+    sim.setParam('target_fps', '60');
     return { params: sim.params(), quality: sim.stats().quality, tilt: sim.stats().tilt, count: sim.particleCount() };
   });
   // A desktop starts with tilt off.

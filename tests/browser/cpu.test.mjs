@@ -6,7 +6,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { PNG } from 'pngjs';
 import {
-  serve, launch, TIMEOUT, PHONE, watchErrors, openApp, waitFrames, readParticles, ensureArtifacts,
+  serve, launch, freshPage, TIMEOUT, PHONE, watchErrors, openApp, waitFrames, readParticles, ensureArtifacts,
 } from './harness.mjs';
 
 const env = {};
@@ -25,12 +25,7 @@ after(async () => {
   await env.unthreaded?.close();
 });
 
-async function page(t, options = {}) {
-  const context = await env.browser.newContext(options);
-  t.after(() => context.close());
-  const p = await context.newPage();
-  return { context, page: p, errors: watchErrors(p) };
-}
+const page = (t, options = {}) => freshPage(t, env, options);
 
 function meanY(particles) {
   let sum = 0;

@@ -100,6 +100,9 @@ test('three lost devices within a minute stop the app and say so', TIMEOUT, asyn
 test('200 rebuilds and 200 resizes leave the JS heap and the live GPU buffers flat', TIMEOUT, async (t) => {
   const { page, errors } = await freshPage(t, env, { viewport: { width: 800, height: 600 } });
   assert.equal(await openApp(page, env.server.url, '?particles=1000&embed'), 'running');
+  // Paused, a frame only draws; and a small canvas draws fast on SwiftShader. The render
+  // targets are re-made at every size all the same.
+  await page.evaluate(() => window.tidepool.pause());
   const cycle = (n) => page.evaluate(async (rounds) => {
     const sim = window.tidepool;
     const canvas = document.getElementById('tp-canvas');
@@ -109,11 +112,13 @@ test('200 rebuilds and 200 resizes leave the JS heap and the live GPU buffers fl
       sim.setParam('particles', i % 2 ? 1000 : 2500);
     }
     sim.setParam('particles', 1000);
+    canvas.style.height = '90px';
     for (let i = 0; i < rounds; i++) {
-      canvas.style.width = `${300 + (i % 9) * 40}px`;
+      canvas.style.width = `${120 + (i % 9) * 20}px`;
       await frame();
     }
     canvas.style.width = '';
+    canvas.style.height = '';
     await frame();
   }, n);
   await cycle(5);

@@ -140,10 +140,22 @@ export function watchErrors(page) {
   return errors;
 }
 
+// Playwright's 30 s default for an action is too short here: a screenshot waits for two
+// alike frames, one frame at the software adapter's particle cap takes seconds, and CI's
+// machine may run at half this one's speed.
+const ACTION_TIMEOUT_MS = 120_000;
+
+// A browser context whose actions wait up to ACTION_TIMEOUT_MS.
+export async function newContext(browser, options = {}) {
+  const context = await browser.newContext(options);
+  context.setDefaultTimeout(ACTION_TIMEOUT_MS);
+  return context;
+}
+
 // A fresh context and page on a shared browser, closed when test `t` ends, with the page's
 // console and page errors collected.
 export async function freshPage(t, env, options = {}) {
-  const context = await env.browser.newContext(options);
+  const context = await newContext(env.browser, options);
   t.after(() => context.close());
   const page = await context.newPage();
   return { context, page, errors: watchErrors(page) };

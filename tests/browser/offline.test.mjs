@@ -122,12 +122,14 @@ test('a new build is a new worker whose cache replaces the old one', TIMEOUT, as
   // A changed file, and the worker written again as the build's hook writes it.
   fs.appendFileSync(path.join(dir, 'manifest.webmanifest'), '\n');
   execFileSync('node', [path.join(ROOT, 'scripts/precache.mjs'), dir]);
+  // Paused, the water leaves SwiftShader's share of the CPU to the worker's install.
+  await page.evaluate(() => window.tidepool.pause());
   await page.evaluate(() => navigator.serviceWorker.getRegistration().then((r) => r.update()));
   // Until the new worker has filled its cache and deleted the old one.
-  const deadline = Date.now() + 60_000;
+  const deadline = Date.now() + 120_000;
   let caches = await cached(page, url);
   while (!(caches[old] === undefined && Object.values(caches).some((files) => files.length > 0))) {
-    assert.ok(Date.now() < deadline, `caches after a minute: ${JSON.stringify(caches)}`);
+    assert.ok(Date.now() < deadline, `caches after two minutes: ${JSON.stringify(caches)}`);
     await page.waitForTimeout(200);
     caches = await cached(page, url);
   }

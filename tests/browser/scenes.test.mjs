@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import http from 'node:http';
 import path from 'node:path';
-import { watchErrors, openApp, waitFrames, ensureArtifacts, TIMEOUT, sharedBrowser, freshPage } from './harness.mjs';
+import { watchErrors, openApp, waitFrames, ensureArtifacts, TIMEOUT, sharedBrowser, freshPage, newContext } from './harness.mjs';
 
 const env = sharedBrowser();
 
@@ -104,7 +104,7 @@ test('importing or dropping what is not a scene keeps the current one and says w
 
 test('embedded in an iframe on another origin, it renders and pauses when scrolled away', TIMEOUT, async (t) => {
   const share = await (async () => {
-    const context = await env.browser.newContext();
+    const context = await newContext(env.browser);
     const page = await context.newPage();
     await openApp(page, env.server.url, '?scene=drop&particles=600');
     const s = await page.evaluate(() => window.tidepool.shareString());
