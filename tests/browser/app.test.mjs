@@ -421,7 +421,8 @@ test('screen-space water and every debug view render without errors', TIMEOUT, a
 });
 
 // The benchmark's small plan for tests: two counts, one scale, every mode and solver.
-const SMALL_BENCH = { frames: 4, warmup: 2, particles: [600, 900], scales: [0.5] };
+// 8 measured frames: at 2 fps on a loaded machine, 4 let no render timing read back in time.
+const SMALL_BENCH = { frames: 8, warmup: 2, particles: [600, 900], scales: [0.5] };
 
 test('sim.benchmark times every render method and both solvers, then gives the settings back', TIMEOUT, async (t) => {
   const { page, errors } = await freshPage(t, env, { viewport: { width: 900, height: 600 } });

@@ -133,10 +133,16 @@ test('200 rebuilds and 200 resizes leave the JS heap and the live GPU buffers fl
   assert.deepEqual(errors, []);
 });
 
-test('creating and destroying 20 simulations in one page leaves nothing behind', TIMEOUT, async (t) => {
+// Each create compiles every pipeline afresh on SwiftShader (5–15 s): twice the others' limit.
+test('creating and destroying 20 simulations in one page leaves nothing behind', { timeout: 2 * TIMEOUT.timeout }, async (t) => {
   const { page, errors } = await freshPage(t, env, { viewport: { width: 800, height: 600 } });
   await page.addInitScript(countFrames);
   assert.equal(await openApp(page, env.server.url, '?particles=1000&embed'), 'running');
+  // The page's own water paused on a small canvas, its frames leave the CPU to the 20.
+  await page.evaluate(() => {
+    window.tidepool.pause();
+    document.getElementById('tp-canvas').style.cssText = 'width:160px;height:90px';
+  });
   const cycle = (n) => page.evaluate(async (rounds) => {
     const { Tidepool } = window.wasmBindings;
     const refusals = [];

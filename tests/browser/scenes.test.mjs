@@ -41,9 +41,10 @@ test('a hostile link shows a notice and the app runs', TIMEOUT, async (t) => {
   const { context, page, errors } = await freshPage(t, env, { viewport: { width: 900, height: 600 } });
   const hostile = encodeURIComponent('2.<img src=x onerror=alert(1)>');
   assert.equal(await openApp(page, env.server.url, `?s=${hostile}&particles=800`), 'running');
-  const toast = page.locator('#tp-toast');
-  await toast.waitFor({ state: 'visible' });
-  assert.match(await toast.innerText(), /damaged/);
+  // The notice's toast may have come and gone while a slow machine started the app: its
+  // text stays.
+  await page.waitForFunction(() => /damaged/.test(document.querySelector('#tp-toast').textContent));
+  assert.ok((await page.evaluate(() => window.tidepool.notices())).some((n) => /damaged/.test(n)));
   // Nothing from the link became markup.
   assert.equal(await page.locator('#tp-toast img').count(), 0);
   await waitFrames(page, 2);
