@@ -10,6 +10,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import zlib from 'node:zlib';
 import { serve, launch, openApp } from '../tests/browser/harness.mjs';
+import { pageFiles } from './page-files.mjs';
 
 const args = process.argv.slice(2);
 let loads = 7;
@@ -23,12 +24,10 @@ if (!(loads >= 1)) throw new Error('--loads takes a number of loads, at least 1'
 
 const kb = (n) => `${(n / 1000).toFixed(1)} KB`;
 function sizes(dir) {
-  const html = fs.readFileSync(path.join(dir, 'index.html'), 'utf8');
-  const named = (attr) => html.match(new RegExp(`${attr}="(?:\\./)?([^"]+)"`))?.[1];
+  const files = pageFiles(dir);
   const out = {};
-  for (const [kind, file] of [['wasm', named('data-tidepool-wasm')], ['js', named('data-tidepool-js')]]) {
-    if (!file) throw new Error(`${dir}/index.html names no ${kind} file`);
-    const bytes = fs.readFileSync(path.join(dir, file));
+  for (const kind of ['wasm', 'js']) {
+    const bytes = fs.readFileSync(path.join(dir, files[kind]));
     out[kind] = { raw: bytes.length, gz: zlib.gzipSync(bytes, { level: 9 }).length };
   }
   return out;

@@ -9,6 +9,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { minify } from 'terser';
 import { precache } from './precache.mjs';
+import { pageFiles } from './page-files.mjs';
 import { shortenImports } from './short-imports.mjs';
 
 // The module wasm-bindgen's glue is imported as, named after the crate.
@@ -23,12 +24,7 @@ if (!dir) {
 if (process.env.TRUNK_PROFILE === 'release') {
   const indexPath = path.join(dir, 'index.html');
   let html = fs.readFileSync(indexPath, 'utf8');
-  const named = (attr) => {
-    const file = html.match(new RegExp(`${attr}="(?:\\./)?([^"]+)"`))?.[1];
-    if (!file) throw new Error(`index.html names no ${attr}`);
-    return file;
-  };
-  const [glue, module] = [named('data-tidepool-js'), named('data-tidepool-wasm')];
+  const { js: glue, wasm: module } = pageFiles(dir);
   const source = fs.readFileSync(path.join(dir, glue), 'utf8');
   const wasm = fs.readFileSync(path.join(dir, module));
   const short = shortenImports(wasm, source, GLUE_MODULE);

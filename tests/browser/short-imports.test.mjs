@@ -6,6 +6,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
+import { pageFiles } from '../../scripts/page-files.mjs';
 import { shortenImports } from '../../scripts/short-imports.mjs';
 import { DIST } from './harness.mjs';
 
@@ -66,8 +67,7 @@ test('a glue that does not name an import exactly once is refused', () => {
 });
 
 test('the built page\'s module imports nothing from its glue by a long name', () => {
-  const html = fs.readFileSync(path.join(DIST, 'index.html'), 'utf8');
-  const wasm = html.match(/data-tidepool-wasm="(?:\.\/)?([^"]+)"/)[1];
+  const { wasm } = pageFiles(DIST);
   const imports = WebAssembly.Module.imports(new WebAssembly.Module(fs.readFileSync(path.join(DIST, wasm))));
   const long = imports.filter((i) => i.kind === 'function' && i.name.length > 4);
   assert.ok(imports.length > 100, `${imports.length} imports`);
