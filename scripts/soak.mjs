@@ -73,10 +73,10 @@ const actions = {
     await page.evaluate((p) => window.tidepool.setParam('scene', p), pick(presets));
   },
   async share() {
-    const same = await page.evaluate(() => {
-      const before = window.tidepool.shareString();
-      window.tidepool.loadShare(before);
-      return window.tidepool.shareString() === before;
+    const same = await page.evaluate(async () => {
+      const before = await window.tidepool.shareString();
+      await window.tidepool.loadShare(before);
+      return (await window.tidepool.shareString()) === before;
     });
     if (!same) errors.push('soak: a share round trip changed the scene');
   },

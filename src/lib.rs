@@ -3,6 +3,7 @@
 
 pub mod app;
 pub mod gpu;
+pub mod json;
 pub mod render;
 pub mod scene;
 pub mod settings;

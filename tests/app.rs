@@ -10,7 +10,7 @@ use glam::Vec2;
 use tidepool::app::startup::{Device, Options};
 use tidepool::app::{max_particles, App, AppError, Edit};
 use tidepool::scene::edit::{Handle, List, NewItem};
-use tidepool::scene::preset;
+use tidepool::scene::{preset, share};
 use tidepool::settings::Value;
 
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -56,10 +56,10 @@ fn with_link(json: &str) -> Options {
     let packed = miniz_oxide::deflate::compress_to_vec(base.to_string().as_bytes(), 6);
     use base64::Engine;
     Options {
-        link: Some(format!(
+        link: Some(share::decode(&format!(
             "2.{}",
             base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(packed)
-        )),
+        ))),
         particles: Some(800.0),
         ..Options::default()
     }
@@ -505,18 +505,15 @@ fn the_device_cap_holds_for_the_page_the_panel_and_links_and_a_url_needs_its_s()
         .unwrap_err();
     assert_eq!(e.js_name(), "SettingError");
     let before = a.scene();
-    let e = a
-        .load_link("https://example.org/tidepool/?scene=pool&ids=2.x")
-        .unwrap_err();
+    let e = App::link_in("https://example.org/tidepool/?scene=pool&ids=2.x").unwrap_err();
     assert_eq!(e.js_name(), "SceneError");
     assert!(e.to_string().contains("no s= parameter"), "{e}");
     assert_eq!(a.scene(), before, "a refused URL keeps the scene");
     let mut fountain = preset("fountain").unwrap();
     fountain.particles = Some(2_000_000);
-    let link = tidepool::scene::share::encode(&fountain);
-    let changes = a
-        .load_link(&format!("https://example.org/?ids=1.2&s={link}#top"))
-        .unwrap();
+    let link = share::encode(&fountain);
+    let found = App::link_in(&format!("https://example.org/?ids=1.2&s={link}#top")).unwrap();
+    let changes = a.load(share::decode(&found)).unwrap();
     assert!(changes.iter().any(|c| c.contains("at most")), "{changes:?}");
     assert_eq!(a.scene().emitters, fountain.emitters);
     assert!(a.simulation().capacity() <= cap);

@@ -164,7 +164,7 @@ fn the_app_runs_on_the_cpu_path_with_settings_links_and_sprites() {
     // A link to a scene with obstacles loads, and its look falls back in words.
     let mut pool = preset("pool").unwrap();
     pool.render.mode = tidepool::render::method::RenderMode::parse("ray-march").unwrap();
-    let notices = app.load_link(&share::encode(&pool)).unwrap();
+    let notices = app.load(share::decode(&share::encode(&pool))).unwrap();
     assert!(
         notices.iter().any(|n| n.contains("ray-march")),
         "{notices:?}"
@@ -180,7 +180,7 @@ fn a_link_asking_for_millions_gets_the_cpu_cap() {
     let mut scene = preset("dam-break").unwrap();
     scene.particles = Some(2_000_000);
     let app = start(Options {
-        link: Some(share::encode(&scene)),
+        link: Some(share::decode(&share::encode(&scene))),
         ..Options::default()
     });
     assert!(app.stats().particles <= host().budget_cap());

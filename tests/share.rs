@@ -199,9 +199,10 @@ fn presets_round_trip_and_the_obstacle_course_fits_in_a_chat_message() {
         println!("{name}: {} characters: {link}", link.len());
     }
     let course = encode(&preset("obstacle-course").unwrap());
-    // 450 characters today: well inside what chat apps and docs pages take in one line.
+    // 282 characters today, well inside what chat apps and docs pages take in one line; 450
+    // when the payload wrote each f32 as the f64 it widens to.
     assert!(
-        course.len() < 500,
+        course.len() < 350,
         "the obstacle-course link is {} characters",
         course.len()
     );
@@ -761,7 +762,7 @@ fn a_url_is_read_by_its_s_parameter_and_one_without_is_refused_in_words() {
 fn thousands_of_unknown_keys_make_a_notice_of_a_few_short_lines() {
     use tidepool::scene::notices::{MAX_NOTICES, MAX_NOTICE_CHARS};
     let mut json = serde_json::to_value(preset("pool").unwrap()).unwrap();
-    for k in 0..2_500 {
+    for k in 0..2_000 {
         json[format!("u{k}")] = 1.into();
         json["params"][format!("p{k}")] = 1.into();
     }

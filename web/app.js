@@ -299,7 +299,7 @@ function wirePanel(sim, refresh) {
   $('tp-step').addEventListener('click', step);
   $('tp-reset').addEventListener('click', reset);
   $('tp-share').addEventListener('click', async () => {
-    const url = shareUrl(sim.shareString());
+    const url = shareUrl(await sim.shareString());
     if (navigator.share) {
       try {
         await navigator.share({ title: 'Tidepool scene', url });
@@ -317,7 +317,7 @@ function wirePanel(sim, refresh) {
     $('tp-share-url').value = url;
   });
   $('tp-embed').addEventListener('click', async () => {
-    const url = shareUrl(sim.shareString(), { embed: true });
+    const url = shareUrl(await sim.shareString(), { embed: true });
     const snippet = `<iframe src="${url}" width="640" height="400" style="border:0" loading="lazy" allow="fullscreen" title="Tidepool fluid simulation"></iframe>`;
     $('tp-share-url').value = snippet;
     try {

@@ -1119,11 +1119,11 @@ impl App {
         scene
     }
 
-    /// Loads the scene of a share string, or of a URL holding one in its `s` parameter; a
-    /// URL without one is refused in words and the running scene stays.
-    pub fn load_link(&mut self, text: &str) -> Result<Vec<String>, AppError> {
-        let link = share::link_text(text).map_err(|why| SceneError::NoLink(format!("{why}.")))?;
-        self.load(share::decode(&link))
+    /// The share string in `text`: `text` itself, or the `s` parameter of a URL; a URL
+    /// without one is refused in words, so the running scene stays. Read it with
+    /// `share::decode` and [`App::load`] it.
+    pub fn link_in(text: &str) -> Result<String, AppError> {
+        Ok(share::link_text(text).map_err(|why| SceneError::NoLink(format!("{why}.")))?)
     }
 
     /// Replaces the running scene with one from a link or a file; returns what was changed

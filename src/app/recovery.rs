@@ -1,11 +1,13 @@
 //! Coming back from a lost GPU device: what of the running app a new device must restore
-//! (the scene from its share string — bodies, parameters, camera, render settings — and what
+//! (the scene — bodies, parameters, camera, render settings — and what
 //! a scene does not hold: the render scale and what adaptive quality lowered, the tool, tilt
 //! gravity, the quality settings, the pause), and when to give up.
 
 use super::quality::Controller;
 use super::startup::Options;
 use super::App;
+use crate::scene::share::Decoded;
+use crate::scene::Scene;
 use crate::settings::Value;
 use std::collections::VecDeque;
 
@@ -31,7 +33,7 @@ impl Losses {
 /// The app's state as a new device needs it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Restore {
-    pub share: String,
+    pub scene: Scene,
     /// The settings no scene holds, by name: the tool, tilt gravity, the quality settings.
     pub settings: Vec<(&'static str, Value)>,
     /// Adaptive quality as it stood, with the render scale and what it lowered.
@@ -51,7 +53,7 @@ const KEPT: [&str; 5] = [
 impl Restore {
     pub fn capture(app: &App) -> Self {
         Self {
-            share: crate::scene::share::encode(&app.scene()),
+            scene: app.scene(),
             settings: KEPT
                 .iter()
                 .filter_map(|&name| Some((name, app.settings().get(name)?)))
@@ -64,7 +66,10 @@ impl Restore {
     /// The start-up options that rebuild the scene.
     pub fn options(&self) -> Options {
         Options {
-            link: Some(self.share.clone()),
+            link: Some(Decoded {
+                scene: self.scene.clone(),
+                changes: Vec::new(),
+            }),
             ..Options::default()
         }
     }

@@ -20,8 +20,9 @@ pub const BUDGET_CAP_FACTOR: u32 = 4;
 pub struct Options {
     pub scene: Option<String>,
     pub particles: Option<f64>,
-    /// A share string (or a whole share URL); it wins over `scene`.
-    pub link: Option<String>,
+    /// A share link, read (`share::decode`, in the page `web::deflate::decode`); it wins
+    /// over `scene`, and its changes are start-up notices.
+    pub link: Option<share::Decoded>,
 }
 
 /// What the app knows of the device it runs on.
@@ -115,11 +116,10 @@ pub fn plan(options: &Options, device: &Device) -> Start {
             None
         }
     };
-    let scene = match (options.link.as_deref(), options.scene.as_deref()) {
-        (Some(link), _) => {
-            let decoded = share::decode(link);
-            notices.extend(decoded.changes);
-            decoded.scene
+    let scene = match (&options.link, options.scene.as_deref()) {
+        (Some(decoded), _) => {
+            notices.extend(decoded.changes.iter().cloned());
+            decoded.scene.clone()
         }
         (None, Some(s)) => preset(s).unwrap_or_else(|| {
             notices.push(format!(
@@ -215,7 +215,7 @@ mod tests {
         scene.particles = Some(1_000_000);
         let s = plan(
             &Options {
-                link: Some(share::encode(&scene)),
+                link: Some(share::decode(&share::encode(&scene))),
                 ..Options::default()
             },
             &phone(),

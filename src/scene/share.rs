@@ -7,6 +7,9 @@
 //! written as the shortest decimal that reads back as the same f32, so a scene survives a
 //! round trip exactly. Old versions stay readable: a payload is merged onto today's defaults,
 //! and fields a version did not have simply keep them.
+//!
+//! Natively `miniz_oxide` deflates; the page leaves that one step to the browser
+//! (`web::deflate`), through [`payload`], [`link_of`] and [`unpack`].
 
 use super::limits::{
     CAMERA_DISTANCE, CAMERA_PITCH, EXTENT, MAX_BODIES, MAX_NAME_CHARS, MIN_BOX, PARTICLES, RADIUS,
@@ -32,22 +35,42 @@ use serde_json::Value;
 pub const MAX_LINK_CHARS: usize = 16 * 1024;
 /// Most bytes a payload may inflate to (a deflate bomb stops here).
 pub const MAX_INFLATED: usize = 64 * 1024;
+/// Why a link's payload could not be inflated, when it is the payload's fault.
+pub const DAMAGED: &str =
+    "The link's scene data is truncated or damaged and could not be unpacked; showing the default scene.";
 /// Largest scene file the importer reads.
 pub const MAX_FILE_BYTES: usize = 4 * 1024 * 1024;
 
 const B64: base64::engine::GeneralPurpose = base64::engine::general_purpose::URL_SAFE_NO_PAD;
+/// What links are read with: a link cut short ends in a character whose spare bits are not
+/// zero, and the inflater, not the base64, should be the one to say it is truncated.
+const B64_READ: base64::engine::GeneralPurpose = base64::engine::GeneralPurpose::new(
+    &base64::alphabet::URL_SAFE,
+    base64::engine::GeneralPurposeConfig::new()
+        .with_decode_padding_mode(base64::engine::DecodePaddingMode::RequireNone)
+        .with_decode_allow_trailing_bits(true),
+);
 
 /// The share string of `scene`.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn encode(scene: &Scene) -> String {
-    let mut value = serde_json::to_value(scene).expect("a scene always serialises");
-    let defaults = serde_json::to_value(Scene::default()).expect("a scene always serialises");
+    link_of(&miniz_oxide::deflate::compress_to_vec(&payload(scene), 9))
+}
+
+/// The JSON a link of `scene` deflates: every entry equal to its default left out.
+pub fn payload(scene: &Scene) -> Vec<u8> {
+    let mut value = crate::json::to_value(scene).expect("a scene always serialises");
+    let defaults = crate::json::to_value(&Scene::default()).expect("a scene always serialises");
     strip_defaults(&mut value, &defaults);
     if let Value::Object(map) = &mut value {
         map.remove("version");
     }
-    let json = serde_json::to_vec(&value).expect("a value always serialises");
-    let packed = miniz_oxide::deflate::compress_to_vec(&json, 9);
-    format!("{SCENE_VERSION}.{}", B64.encode(packed))
+    serde_json::to_vec(&value).expect("a value always serialises")
+}
+
+/// The share string of a deflated [`payload`].
+pub fn link_of(deflated: &[u8]) -> String {
+    format!("{SCENE_VERSION}.{}", B64.encode(deflated))
 }
 
 /// Removes every entry equal to its default from the scene and from its parameter and
@@ -75,16 +98,84 @@ pub struct Decoded {
 
 /// Reads a share string, a whole URL holding one in its `s` parameter, or anything else.
 /// Never fails: what cannot be read is replaced by defaults, and `changes` says so.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn decode(text: &str) -> Decoded {
+    let link = unpack(text);
+    let inflated = link.deflated().ok_or(DAMAGED).and_then(|bytes| {
+        miniz_oxide::inflate::decompress_to_vec_with_limit(bytes, MAX_INFLATED).map_err(|_| DAMAGED)
+    });
+    link.read(inflated.map_err(String::from))
+}
+
+/// A link read as far as its deflated payload. Inflating that is left to the caller
+/// (natively `miniz_oxide`, in the page the browser's `DecompressionStream`), so the page's
+/// module carries no inflater.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Unpacked {
+    version: u32,
+    deflated: Option<Vec<u8>>,
+    changes: Vec<String>,
+}
+
+/// Reads `text` as [`decode`] does, up to the payload to inflate.
+pub fn unpack(text: &str) -> Unpacked {
     let mut changes = Vec::new();
-    let value = match link_text(text) {
-        Ok(link) => read_payload(&link, &mut changes),
+    let (version, deflated) = match link_text(text) {
+        Ok(link) => read_link(&link, &mut changes),
         Err(why) => {
             changes.push(format!("{why}; showing the default scene."));
-            None
+            (SCENE_VERSION, None)
         }
     };
-    finish(value, changes)
+    Unpacked {
+        version,
+        deflated,
+        changes,
+    }
+}
+
+impl Unpacked {
+    /// The payload to inflate; none when the link could not be read that far.
+    pub fn deflated(&self) -> Option<&[u8]> {
+        self.deflated.as_deref()
+    }
+
+    /// The scene from the inflated payload, or from why it could not be inflated (in
+    /// words); a payload larger than [`MAX_INFLATED`] is [`DAMAGED`].
+    pub fn read(self, inflated: Result<Vec<u8>, String>) -> Decoded {
+        let mut changes = self.changes;
+        if self.deflated.is_none() {
+            return finish(None, changes);
+        }
+        let json = match inflated {
+            Ok(json) if json.len() <= MAX_INFLATED => json,
+            Ok(_) => {
+                changes.push(DAMAGED.into());
+                return finish(None, changes);
+            }
+            Err(why) => {
+                changes.push(why);
+                return finish(None, changes);
+            }
+        };
+        // One JSON reader for links, files and the benchmark's options: from text.
+        let value = std::str::from_utf8(&json)
+            .ok()
+            .and_then(|text| serde_json::from_str::<Value>(text).ok());
+        match value {
+            Some(Value::Object(mut map)) => {
+                map.insert("version".into(), self.version.into());
+                finish(Some(Value::Object(map)), changes)
+            }
+            _ => {
+                changes.push(
+                    "The link's scene data is not a scene description; showing the default scene."
+                        .into(),
+                );
+                finish(None, changes)
+            }
+        }
+    }
 }
 
 /// The share string `text` holds: `text` itself when it is not a URL, else the `s`
@@ -159,7 +250,7 @@ fn finish(value: Option<Value>, mut changes: Vec<String>) -> Decoded {
 /// Checks a scene as a link or a file would be: what comes back is within limits, with the
 /// changes listed.
 pub fn check(scene: &Scene) -> Decoded {
-    finish(serde_json::to_value(scene).ok(), Vec::new())
+    finish(crate::json::to_value(scene).ok(), Vec::new())
 }
 
 /// What a link or file that could not be read at all shows instead.
@@ -193,7 +284,8 @@ pub fn from_json(text: &str) -> Result<Decoded, String> {
     Ok(finish(Some(value), changes))
 }
 
-fn read_payload(text: &str, changes: &mut Vec<String>) -> Option<Value> {
+/// The version and the deflated payload of a share string.
+fn read_link(text: &str, changes: &mut Vec<String>) -> (u32, Option<Vec<u8>>) {
     let mut text = text.trim();
     if text.len() > MAX_LINK_CHARS {
         changes.push(format!(
@@ -209,7 +301,7 @@ fn read_payload(text: &str, changes: &mut Vec<String>) -> Option<Value> {
         changes.push(
             "The link holds no scene (it has no version mark); showing the default scene.".into(),
         );
-        return None;
+        return (SCENE_VERSION, None);
     };
     let version = match version.parse::<u32>() {
         Ok(v) if v > SCENE_VERSION => {
@@ -228,41 +320,23 @@ fn read_payload(text: &str, changes: &mut Vec<String>) -> Option<Value> {
         }
         Ok(v) => v,
     };
-    let cleaned: String = payload
+    let mut cleaned: String = payload
         .chars()
         .filter(|c| !c.is_whitespace() && *c != '=')
         .collect();
-    let bytes = match B64.decode(cleaned.replace('+', "-").replace('/', "_")) {
-        Ok(b) => b,
+    // A last character alone in its group of four holds no whole byte: the link was cut
+    // short there.
+    if cleaned.len() % 4 == 1 {
+        cleaned.pop();
+    }
+    match B64_READ.decode(cleaned.replace('+', "-").replace('/', "_")) {
+        Ok(bytes) => (version, Some(bytes)),
         Err(_) => {
             changes.push(
                 "The link's scene data is damaged (not base64url); showing the default scene."
                     .into(),
             );
-            return None;
-        }
-    };
-    let json = match miniz_oxide::inflate::decompress_to_vec_with_limit(&bytes, MAX_INFLATED) {
-        Ok(j) => j,
-        Err(_) => {
-            changes.push(
-                "The link's scene data is truncated or damaged and could not be unpacked; showing the default scene."
-                    .into(),
-            );
-            return None;
-        }
-    };
-    match serde_json::from_slice::<Value>(&json) {
-        Ok(Value::Object(mut map)) => {
-            map.insert("version".into(), version.into());
-            Some(Value::Object(map))
-        }
-        _ => {
-            changes.push(
-                "The link's scene data is not a scene description; showing the default scene."
-                    .into(),
-            );
-            None
+            (version, None)
         }
     }
 }

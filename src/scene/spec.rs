@@ -234,7 +234,9 @@ impl Scene {
     }
 
     pub fn to_json(&self) -> String {
-        serde_json::to_string_pretty(self).expect("a scene always serialises")
+        crate::json::to_value(self)
+            .and_then(|v| serde_json::to_string_pretty(&v))
+            .expect("a scene always serialises")
     }
 
     /// The fluid boxes clipped to the container, refusing non-finite or far-out coordinates.

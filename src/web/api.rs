@@ -1,6 +1,7 @@
 //! The JS API: a `Tidepool` class over one canvas. The page's panel uses nothing else, so any
 //! host page can drive the simulator the same way (see the README).
 
+use super::deflate;
 use super::dom;
 use super::shell::Shell;
 use crate::app::benchmark::{chart, report::Report};
@@ -99,14 +100,18 @@ fn item(list: &str, index: f64) -> Result<(List, usize), JsValue> {
     Ok((list, index as usize))
 }
 
-fn read_options(options: &JsValue) -> Options {
+async fn read_options(options: &JsValue) -> Options {
     let get = |key: &str| js_sys::Reflect::get(options, &key.into()).ok();
     if options.is_undefined() || options.is_null() {
         return Options::default();
     }
+    let link = match get("link").and_then(|v| v.as_string()) {
+        Some(text) => Some(deflate::decode(&text).await),
+        None => None,
+    };
     Options {
         scene: get("scene").and_then(|v| v.as_string()),
-        link: get("link").and_then(|v| v.as_string()),
+        link,
         particles: get("particles").and_then(|v| {
             if v.is_undefined() || v.is_null() {
                 None
@@ -130,7 +135,7 @@ fn bench_options(options: &JsValue) -> Result<String, JsValue> {
 
 /// What `benchmark()` resolves to: the report, with its CSV, share text and chart.
 fn bench_result(report: &Report) -> JsValue {
-    let mut out = serde_json::to_value(report).unwrap_or_default();
+    let mut out = crate::json::to_value(report).unwrap_or_default();
     if let Some(map) = out.as_object_mut() {
         map.insert("csv".into(), report.csv().into());
         map.insert("share".into(), report.share_text().into());
@@ -431,7 +436,7 @@ impl Tidepool {
         dom::install_panic_hook();
         // The display's pace, timed while nothing is drawn yet.
         let cadence = dom::Cadence::start();
-        let mut shell = Shell::new(canvas.clone(), read_options(&options))
+        let mut shell = Shell::new(canvas.clone(), read_options(&options).await)
             .await
             .map_err(error)?;
         shell.app.set_power(Power {
@@ -602,19 +607,34 @@ impl Tidepool {
         Ok(self.app()?.scene().to_json())
     }
 
-    /// The share string of the running scene: put it in a URL as `?s=<string>`.
+    /// Resolves to the share string of the running scene: put it in a URL as `?s=<string>`.
     #[wasm_bindgen(js_name = shareString)]
-    pub fn share_string(&self) -> Result<String, JsValue> {
-        Ok(crate::scene::share::encode(&self.app()?.scene()))
+    pub fn share_string(&self) -> Result<js_sys::Promise, JsValue> {
+        let scene = self.app()?.scene();
+        Ok(wasm_bindgen_futures::future_to_promise(async move {
+            deflate::encode(&scene)
+                .await
+                .map(JsValue::from)
+                .map_err(|why| refused(format!("No share link: {why}.")))
+        }))
     }
 
     /// Loads a scene from a share string or a URL with one in its `s` parameter (a URL
-    /// without one is refused). Anything unreadable or out of range is replaced or clamped;
-    /// returns the list of what was changed, in words.
+    /// without one is refused and the scene stays). Anything unreadable or out of range is
+    /// replaced or clamped; resolves to the list of what was changed, in words.
     #[wasm_bindgen(js_name = loadShare)]
-    pub fn load_share(&self, text: &str) -> Result<JsValue, JsValue> {
-        let changes = self.app_mut()?.load_link(text).map_err(error)?;
-        Ok(to_js(&changes))
+    pub fn load_share(&self, text: &str) -> js_sys::Promise {
+        let link = match App::link_in(text) {
+            Ok(link) => link,
+            Err(e) => return js_sys::Promise::reject(&error(e)),
+        };
+        let inner = self.inner.clone();
+        wasm_bindgen_futures::future_to_promise(async move {
+            let decoded = deflate::decode(&link).await;
+            let mut shell = inner.shell.borrow_mut();
+            let app = &mut shell.as_mut().ok_or_else(destroyed)?.app;
+            Ok(to_js(&app.load(decoded).map_err(error)?))
+        })
     }
 
     /// Loads a scene from JSON (an exported file); like `loadShare`, returns what was changed.

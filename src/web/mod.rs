@@ -6,6 +6,8 @@
 #[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
 mod api;
 #[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
+mod deflate;
+#[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
 mod dom;
 #[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
 mod recover;

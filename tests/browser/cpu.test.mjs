@@ -81,7 +81,7 @@ test('without WebGPU the water runs on the CPU in a worker and WebGL2 draws it',
 
   // A share link round-trips through the CPU path.
   const link = await p.evaluate(() => window.tidepool.shareString());
-  await p.evaluate(() => window.tidepool.loadShare(window.tidepool.shareString()));
+  await p.evaluate(async () => window.tidepool.loadShare(await window.tidepool.shareString()));
   await waitFrames(p, 2);
   assert.equal(await p.evaluate(() => window.tidepool.params().solver), 'wcsph');
   assert.ok(link.length > 10);

@@ -5,6 +5,7 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import http from 'node:http';
 import path from 'node:path';
+import zlib from 'node:zlib';
 import { watchErrors, openApp, waitFrames, ensureArtifacts, TIMEOUT, sharedBrowser, freshPage, newContext } from './harness.mjs';
 
 const env = sharedBrowser();
@@ -58,6 +59,32 @@ test('a hostile link shows a notice and the app runs', TIMEOUT, async (t) => {
   assert.ok(changes.some((c) => c.includes('16')), changes.join(' | '));
   assert.ok(changes.some((c) => c.includes('particles')), changes.join(' | '));
   await waitFrames(page, 1);
+  assert.deepEqual(errors, []);
+});
+
+// The pool preset's link as `share::encode` writes it natively, with miniz_oxide
+// (`cargo test --test share -- --nocapture presets` prints it).
+const NATIVE_POOL = '3.hY7BCsMwDEP_RecwupXukF8ZZZgm2wKNHZIWBiX_Pi_tvQcd_CwhbWCKHhZJZIbBJLxQYJ9hN8TAsI_u0plDo0Gkb2N3vQdVP1aD17wGp_g8ctsjSkuiKfAbVk3XwSBRplj-tSWKLB_9PTO5sJZm6bUme3ZtWa0_';
+
+test('links are raw deflate both ways: the page reads a native link, any inflater reads the page\'s', TIMEOUT, async (t) => {
+  const { page, errors } = await freshPage(t, env, { viewport: { width: 800, height: 500 } });
+  assert.equal(await openApp(page, env.server.url, `?s=${NATIVE_POOL}&particles=600`), 'running');
+  const scene = JSON.parse(await page.evaluate(() => window.tidepool.exportScene()));
+  assert.equal(scene.name, 'pool');
+  assert.deepEqual(scene.container.max, [0.6, 0.5, 0.3]);
+  assert.deepEqual(await page.evaluate(() => window.tidepool.notices()), []);
+  // The page's own link, deflated by the browser's CompressionStream, inflated by node's zlib.
+  const link = await page.evaluate(() => window.tidepool.shareString());
+  const [version, payload] = link.split('.');
+  assert.equal(version, '3');
+  const json = JSON.parse(zlib.inflateRawSync(Buffer.from(payload, 'base64url')).toString());
+  assert.equal(json.name, 'pool');
+  assert.deepEqual(json.container.max, [0.6, 0.5, 0.3], 'f32s as their shortest decimals');
+  // Loading goes through the browser's DecompressionStream; a cut link says it was cut.
+  assert.deepEqual(await page.evaluate((l) => window.tidepool.loadShare(l), link), []);
+  const cut = await page.evaluate((l) => window.tidepool.loadShare(l), link.slice(0, link.length / 2));
+  assert.ok(cut.some((c) => c.includes('truncated')), cut.join(' | '));
+  await assert.rejects(page.evaluate(() => window.tidepool.loadShare('https://example.org/?scene=pool')), /no s= parameter/);
   assert.deepEqual(errors, []);
 });
 
