@@ -1,4 +1,5 @@
-//! Golden images: every render method draws fixed scenes offscreen on the native adapter
+//! Golden images: every render method (and the screen-space water once more, with
+//! anisotropic splats) draws fixed scenes offscreen on the native adapter
 //! (lavapipe on CI), and each image is compared with the reference committed under
 //! `tests/golden/`, so a change that alters the look fails here. The particles come from
 //! the CPU twin, which is deterministic, so only rendering can change the picture.
@@ -70,11 +71,19 @@ fn every_render_method_matches_its_golden_images() {
     let mut failures = Vec::new();
     for (scene_name, s) in &stills {
         let camera = s.camera(SIZE);
-        for mode in RenderMode::all() {
+        let looks = RenderMode::all()
+            .map(|mode| (mode, false, mode.name().to_string()))
+            .chain(std::iter::once((
+                RenderMode::default(),
+                true,
+                format!("{}-anisotropic", RenderMode::default().name()),
+            )));
+        for (mode, anisotropic, look) in looks {
             let mut renderer = Renderer::new(&ctx, FORMAT);
             renderer.style.mode = mode;
+            renderer.style.fluid.anisotropic = anisotropic;
             let image = s.draw(&ctx, &mut renderer, &camera, SIZE, FORMAT);
-            let name = format!("{scene_name}-{}", mode.name());
+            let name = format!("{scene_name}-{look}");
             offscreen::save_png(&format!("golden-{name}.png"), SIZE, &image);
             let path = golden(&name);
             if bless {

@@ -109,4 +109,6 @@ fn gpu_layout_matches_wgsl() {
     check_layout::<tidepool::render::uniforms::FluidUniforms>();
     check_layout::<tidepool::render::uniforms::FilterStep>();
     check_layout::<tidepool::render::uniforms::VolumeUniforms>();
+    check_layout::<tidepool::render::fluid::anisotropy::Ellipsoid>();
+    check_layout::<tidepool::render::fluid::anisotropy::AnisotropyParams>();
 }

@@ -128,6 +128,16 @@ impl GpuTimer {
         }
     }
 
+    /// Timestamp writes for a compute pass that begins the timed pass `pass`, which render
+    /// passes go on with.
+    pub fn compute_begins(&self, pass: usize) -> wgpu::ComputePassTimestampWrites<'_> {
+        wgpu::ComputePassTimestampWrites {
+            query_set: &self.queries,
+            beginning_of_pass_write_index: Some(self.base(0, pass)),
+            end_of_pass_write_index: None,
+        }
+    }
+
     /// Timestamp writes for a render pass that begins (`begin`) and/or ends (`end`) the
     /// timed pass `pass`: a timed pass may span several render passes.
     pub fn render_writes(

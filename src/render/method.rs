@@ -205,6 +205,11 @@ impl<'a> Stamps<'a> {
         self.0?.render_writes(pass + 1, begin, end)
     }
 
+    /// Timestamp writes for a compute pass that begins the method's timed pass `pass`.
+    pub fn compute_begins(self, pass: usize) -> Option<wgpu::ComputePassTimestampWrites<'a>> {
+        Some(self.0?.compute_begins(pass + 1))
+    }
+
     /// Timestamp writes for a compute pass that is the method's whole timed pass `pass`.
     pub fn compute(self, pass: usize) -> Option<wgpu::ComputePassTimestampWrites<'a>> {
         Some(self.0?.writes(0, pass + 1))

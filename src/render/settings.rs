@@ -64,7 +64,7 @@ const WATER: &str = "Water";
 const VOLUME: &str = "Volume";
 
 /// Every render setting, in panel order.
-pub const SETTINGS: [Setting; 14] = [
+pub const SETTINGS: [Setting; 15] = [
     choice(
         "render_mode",
         "Render mode",
@@ -125,6 +125,17 @@ pub const SETTINGS: [Setting; 14] = [
     .integer()
     .effect(crate::settings::Effect::Style)
     .help("separable smoothing iterations; 0 turns smoothing off"),
+    choice(
+        "anisotropy",
+        "Anisotropic splats",
+        WATER,
+        Toggle::Off.name(),
+        Toggle::names,
+    )
+    .help(
+        "each particle drawn as an ellipsoid shaped by its neighbours (Yu & Turk), so flat \
+         water is flat and sheets stay thin; needs the GPU solver",
+    ),
     choice(
         "thickness_resolution",
         "Thickness resolution",
@@ -203,6 +214,9 @@ pub struct FluidStyle {
     pub filter_radius: f32,
     /// Separable smoothing iterations; 0 turns smoothing off.
     pub filter_iterations: u32,
+    /// Ellipsoids from the neighbours' spread ([`super::fluid::anisotropy`]) in place of
+    /// spheres, where the solver lists neighbours.
+    pub anisotropic: bool,
     pub thickness: ThicknessResolution,
     /// Water colour, linear RGB.
     pub water_colour: [f32; 3],
@@ -245,6 +259,7 @@ impl Default for Style {
                 filter: Filter::DEFAULT,
                 filter_radius: 0.0,
                 filter_iterations: 0,
+                anisotropic: false,
                 thickness: ThicknessResolution::DEFAULT,
                 water_colour: [0.0; 3],
                 absorption: 0.0,
@@ -286,6 +301,7 @@ impl Style {
             "filter" => text(f.filter.name()),
             "filter_radius" => n(f.filter_radius),
             "filter_iterations" => Some(Value::Number(f64::from(f.filter_iterations))),
+            "anisotropy" => text(Toggle::of(f.anisotropic).name()),
             "thickness_resolution" => text(f.thickness.name()),
             "water_colour" => text(&format_colour(f.water_colour)),
             "absorption" => n(f.absorption),
@@ -311,6 +327,7 @@ impl Style {
             "filter" => f.filter = Filter::parse(text()?)?,
             "filter_radius" => f.filter_radius = number()? as f32,
             "filter_iterations" => f.filter_iterations = number()? as u32,
+            "anisotropy" => f.anisotropic = Toggle::parse(text()?)?.on(),
             "thickness_resolution" => f.thickness = ThicknessResolution::parse(text()?)?,
             "water_colour" => f.water_colour = parse_colour(name, text()?)?,
             "absorption" => f.absorption = number()? as f32,

@@ -4,15 +4,20 @@ use super::colormap::STOPS;
 use super::volume::{FIELD_SCALE, MAX_REACH_SAMPLES};
 use super::BACKGROUND;
 use crate::gpu::shader::{wgsl, Files, ShaderModuleSource};
-use crate::sim::shaders::OBSTACLES;
+use crate::sim::shaders::{COMMON as SIM_COMMON, OBSTACLES};
 
 fn prelude() -> String {
+    use super::fluid::anisotropy::{MAX_STRETCH, MIN_NEIGHBOURS, SMOOTHING, SWEEPS};
     let [r, g, b] = BACKGROUND;
     format!(
         "{}const COLORMAP_STOPS: u32 = {STOPS}u;\n\
          const BACKGROUND: vec3<f32> = vec3<f32>({r:?}, {g:?}, {b:?});\n\
          const FIELD_SCALE: f32 = {FIELD_SCALE:?};\n\
-         const MAX_REACH_SAMPLES: f32 = {MAX_REACH_SAMPLES:?};\n",
+         const MAX_REACH_SAMPLES: f32 = {MAX_REACH_SAMPLES:?};\n\
+         const ANISOTROPY_MIN_NEIGHBOURS: u32 = {MIN_NEIGHBOURS}u;\n\
+         const ANISOTROPY_MAX_STRETCH: f32 = {MAX_STRETCH:?};\n\
+         const ANISOTROPY_SMOOTHING: f32 = {SMOOTHING:?};\n\
+         const ANISOTROPY_SWEEPS: u32 = {SWEEPS}u;\n",
         crate::sim::constants::wgsl_prelude()
     )
 }
@@ -49,6 +54,10 @@ pub const COMPOSITE: ShaderModuleSource = module(
 pub const PARTICLES: ShaderModuleSource = module(
     "particles",
     &[VIEW, IMPOSTOR, wgsl!("render/particles.wgsl")],
+);
+pub const ANISOTROPY: ShaderModuleSource = module(
+    "anisotropy",
+    &[SIM_COMMON, wgsl!("render/fluid/anisotropy.wgsl")],
 );
 pub const FLUID_SPLAT: ShaderModuleSource = module(
     "fluid splat",
@@ -150,6 +159,7 @@ pub const ALL: &[ShaderModuleSource] = &[
     CONTAINER,
     COMPOSITE,
     PARTICLES,
+    ANISOTROPY,
     FLUID_SPLAT,
     SMOOTH_BILATERAL,
     SMOOTH_NARROW_RANGE,

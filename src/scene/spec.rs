@@ -10,6 +10,7 @@ use crate::render::settings::{
     format_colour, parse_colour, Filter, FluidStyle, ThicknessResolution, VolumeStyle,
 };
 use crate::render::Style;
+use crate::settings::Toggle;
 use crate::sim::emitter::Emitter;
 use crate::sim::{
     check_container, check_obstacles, smoothing_range, Aabb, InitialState, MovingWall, Obstacle,
@@ -88,6 +89,7 @@ pub struct RenderSpec {
     pub filter: Filter,
     pub filter_radius: f32,
     pub filter_iterations: u32,
+    pub anisotropy: Toggle,
     /// The `thickness_resolution` setting as its scale: 0.25, 0.5 or 1.
     pub thickness_scale: f32,
     /// `#rrggbb`.
@@ -100,13 +102,14 @@ pub struct RenderSpec {
 
 impl RenderSpec {
     /// The render setting each field is, in field order.
-    pub const FIELDS: [(&'static str, &'static str); 12] = [
+    pub const FIELDS: [(&'static str, &'static str); 13] = [
         ("mode", "render_mode"),
         ("colormap", "colormap"),
         ("speed_range", "speed_range"),
         ("filter", "filter"),
         ("filter_radius", "filter_radius"),
         ("filter_iterations", "filter_iterations"),
+        ("anisotropy", "anisotropy"),
         ("thickness_scale", "thickness_resolution"),
         ("water_colour", "water_colour"),
         ("absorption", "absorption"),
@@ -124,6 +127,7 @@ impl RenderSpec {
             filter: f.filter,
             filter_radius: f.filter_radius,
             filter_iterations: f.filter_iterations,
+            anisotropy: Toggle::of(f.anisotropic),
             thickness_scale: f.thickness.scale(),
             water_colour: format_colour(f.water_colour),
             absorption: f.absorption,
@@ -146,6 +150,7 @@ impl RenderSpec {
                 filter: self.filter,
                 filter_radius: self.filter_radius,
                 filter_iterations: self.filter_iterations,
+                anisotropic: self.anisotropy.on(),
                 thickness: ThicknessResolution::nearest(f64::from(self.thickness_scale)),
                 water_colour: parse_colour("water_colour", &self.water_colour)
                     .unwrap_or(default.fluid.water_colour),

@@ -91,6 +91,19 @@ pub struct ParticleBuffers<'a> {
     pub positions: [&'a wgpu::Buffer; 2],
     pub velocities: [&'a wgpu::Buffer; 2],
     pub current: usize,
+    /// The solver's neighbour lists of the current particles, where it has them.
+    pub neighbours: Option<Neighbours<'a>>,
+}
+
+/// Each particle's neighbours as the solver's last substep listed them
+/// (`shaders/sim/neighbour_list.wgsl`: entry 0 at `i` the count, entry k at
+/// `k·list_stride + i` the k-th), for the particles it listed: indices below the uniforms'
+/// `particle_count`, in the order the current positions hold them.
+#[derive(Clone, Copy, Debug)]
+pub struct Neighbours<'a> {
+    /// The solver's uniforms (`SimParams`): `particle_count`, `list_stride`, `h`.
+    pub params: &'a wgpu::Buffer,
+    pub list: &'a wgpu::Buffer,
 }
 
 impl<'a> ParticleBuffers<'a> {
@@ -100,6 +113,7 @@ impl<'a> ParticleBuffers<'a> {
             positions: [positions; 2],
             velocities: [velocities; 2],
             current: 0,
+            neighbours: None,
         }
     }
 }

@@ -19,7 +19,7 @@ mod simulation;
 pub mod state;
 pub mod timing;
 
-pub use backend::{Backend, ParticleBuffers, PendingState, Substeps};
+pub use backend::{Backend, Neighbours, ParticleBuffers, PendingState, Substeps};
 pub use error::SimError;
 pub use params::{Params, Solver, SortMethod, StepPlan};
 pub use pick::{PendingPick, Ray};

@@ -3,7 +3,7 @@
 use super::constants::wgsl_prelude;
 use crate::gpu::shader::{wgsl, Files, ShaderModuleSource};
 
-const COMMON: (&str, &str) = wgsl!("sim/common.wgsl");
+pub(crate) const COMMON: (&str, &str) = wgsl!("sim/common.wgsl");
 const NEIGHBOURS: (&str, &str) = wgsl!("sim/neighbours.wgsl");
 pub(crate) const OBSTACLES: (&str, &str) = wgsl!("sim/obstacles.wgsl");
 const COLLIDE: (&str, &str) = wgsl!("sim/collide.wgsl");

@@ -116,3 +116,65 @@ pub fn lattice_frame<'a>(
         obstacles: &[],
     }
 }
+
+/// Neighbour lists as `shaders/sim/list.wgsl` writes them, by brute force: entry 0 (at i)
+/// the count, itself included; entry k (at k·stride + i, stride the particle count) the
+/// k-th particle within `h`; a crowded particle's count is MAX_NEIGHBOURS + 1 and its entries
+/// are not written.
+pub fn neighbour_lists(points: &[glam::Vec4], h: f32) -> Vec<u32> {
+    use tidepool::sim::constants::MAX_NEIGHBOURS;
+    let stride = points.len();
+    let mut list = vec![0u32; stride * (MAX_NEIGHBOURS as usize + 1)];
+    for (i, p) in points.iter().enumerate() {
+        let mut count = 0usize;
+        for (j, q) in points.iter().enumerate() {
+            if (q.truncate() - p.truncate()).length_squared() < h * h {
+                count += 1;
+                if count <= MAX_NEIGHBOURS as usize {
+                    list[count * stride + i] = j as u32;
+                }
+            }
+        }
+        list[i] = count.min(MAX_NEIGHBOURS as usize + 1) as u32;
+    }
+    list
+}
+
+/// `list` for `count` particles on the GPU, with the solver uniforms a pass over it reads
+/// (`particle_count`, `list_stride`, `h`): (uniforms, list).
+pub fn listed_buffers(
+    ctx: &GpuContext,
+    list: &[u32],
+    count: usize,
+    h: f32,
+) -> (wgpu::Buffer, wgpu::Buffer) {
+    use wgpu::util::DeviceExt;
+    let uniforms = tidepool::sim::layout::SimParams {
+        particle_count: count as u32,
+        list_stride: count as u32,
+        h,
+        inv_h: 1.0 / h,
+        h2: h * h,
+        ..Default::default()
+    };
+    let buffer = |label, contents: &[u8], usage| {
+        ctx.device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage,
+            })
+    };
+    (
+        buffer(
+            "sim params",
+            bytemuck::bytes_of(&uniforms),
+            wgpu::BufferUsages::UNIFORM,
+        ),
+        buffer(
+            "neighbour list",
+            bytemuck::cast_slice(list),
+            wgpu::BufferUsages::STORAGE,
+        ),
+    )
+}

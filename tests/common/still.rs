@@ -17,6 +17,8 @@ pub struct Still {
     /// Positions (id in w) and velocities as the renderer reads them.
     pub pos: Vec<Vec4>,
     pub vel: Vec<Vec4>,
+    /// Neighbour lists as the GPU solver writes them, for the anisotropic splats.
+    pub list: Vec<u32>,
 }
 
 pub fn still(name: &str, particles: u32, frames: u32) -> Still {
@@ -28,7 +30,7 @@ pub fn still(name: &str, particles: u32, frames: u32) -> Still {
         sim.step(1.0 / 60.0);
     }
     let state = crate::common::read(&sim);
-    let pos = state
+    let pos: Vec<Vec4> = state
         .particles
         .iter()
         .map(|p| p.position.extend(p.id as f32))
@@ -38,10 +40,12 @@ pub fn still(name: &str, particles: u32, frames: u32) -> Still {
         .iter()
         .map(|p| p.velocity.extend(0.0))
         .collect();
+    let field = tidepool::render::volume::FieldSource::of(&sim);
     Still {
         scene,
         spacing: setup.state.spacing,
-        field: tidepool::render::volume::FieldSource::of(&sim),
+        list: crate::common::neighbour_lists(&pos, field.h),
+        field,
         pos,
         vel,
     }
@@ -66,6 +70,8 @@ impl Still {
             crate::common::storage(ctx, &self.pos),
             crate::common::storage(ctx, &self.vel),
         );
+        let (params, list) =
+            crate::common::listed_buffers(ctx, &self.list, self.pos.len(), self.field.h);
         crate::offscreen::draw(
             ctx,
             renderer,
@@ -74,7 +80,13 @@ impl Still {
             &Frame {
                 camera,
                 container: self.scene.container.aabb(),
-                particles: ParticleBuffers::one(&positions, &velocities),
+                particles: ParticleBuffers {
+                    neighbours: Some(tidepool::sim::Neighbours {
+                        params: &params,
+                        list: &list,
+                    }),
+                    ..ParticleBuffers::one(&positions, &velocities)
+                },
                 count: self.pos.len() as u32,
                 particle_radius: 0.5 * self.spacing,
                 field: self.field,

@@ -23,6 +23,9 @@ pub struct Args {
     /// Draw without the water's shadow and caustics on the floor.
     #[arg(long)]
     no_shadows: bool,
+    /// Draw the screen-space water's particles as ellipsoids (anisotropic splats).
+    #[arg(long)]
+    anisotropy: bool,
     /// Write the last frame of each method as DIR/render-<method>.png.
     #[arg(long, value_name = "DIR")]
     images: Option<std::path::PathBuf>,
@@ -93,6 +96,7 @@ pub fn run(args: Args) -> Result<(), String> {
         let mut renderer = Renderer::new(&ctx, format);
         renderer.style.mode = mode;
         renderer.style.shadows = !args.no_shadows;
+        renderer.style.fluid.anisotropic = args.anisotropy;
         renderer.set_profiling(true);
         let mut sums: Vec<(&'static str, f64)> = Vec::new();
         for frame in 0..frames + 2 {

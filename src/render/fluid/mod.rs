@@ -4,12 +4,13 @@
 //!
 //! | pass        | reads                              | writes |
 //! |-------------|------------------------------------|--------|
-//! | fluid depth | particle positions                 | raw view distance (nearest surface), splat depth |
-//! | thickness   | particle positions; thickness      | thickness (additive chords), blurred x then y |
+//! | fluid depth | particle positions (anisotropic: the solver's neighbour lists, then their ellipsoids) | (ellipsoids,) raw view distance (nearest surface), splat depth |
+//! | thickness   | particle positions or ellipsoids; thickness | thickness (additive chords), blurred x then y |
 //! | smoothing   | raw, then smoothed                 | smoothed view distance (x then y, then y then x, …) |
 //! | normals     | smoothed                           | view-space normals |
 //! | shade       | scene colour and depth, smoothed, normals, thickness, raw | the output target |
 
+pub mod anisotropy;
 pub mod targets;
 
 use super::method::{Method, MethodFrame, RenderMethod};
@@ -18,6 +19,7 @@ use super::settings::{DebugView, Style};
 use super::shaders;
 use super::uniforms::{FluidUniforms, ViewUniforms};
 use crate::gpu::{bind_group, buffers, uniform, GpuContext};
+use anisotropy::Anisotropy;
 use std::sync::Arc;
 use targets::Targets;
 use wgpu::BindingResource as R;
@@ -42,9 +44,57 @@ const DEPTH_RANGE: f32 = 2.5;
 /// Refraction offset per metre of thickness, UV units.
 const REFRACTION: f32 = 0.15;
 
-struct Pipelines {
+/// The depth and thickness splats, each particle its sphere or (anisotropic) its ellipsoid.
+struct Splats {
     depth: wgpu::RenderPipeline,
     thickness: wgpu::RenderPipeline,
+}
+
+impl Splats {
+    fn new(device: &wgpu::Device, (vertex, depth, thickness): (&str, &str, &str)) -> Self {
+        let splat = shaders::FLUID_SPLAT.create(device);
+        Self {
+            depth: Draw {
+                vertex,
+                fragment: depth,
+                ..Draw::new(&splat, targets::DEPTH).depth(Depth::Test(wgpu::CompareFunction::Less))
+            }
+            .pipeline(device),
+            thickness: Draw {
+                vertex,
+                fragment: thickness,
+                blend: Some(ADD),
+                ..Draw::new(&splat, targets::THICKNESS)
+            }
+            .pipeline(device),
+        }
+    }
+
+    const SPHERES: (&'static str, &'static str, &'static str) =
+        ("vs_main", "fs_depth", "fs_thickness");
+    const ELLIPSOIDS: (&'static str, &'static str, &'static str) = (
+        "vs_ellipsoid",
+        "fs_depth_ellipsoid",
+        "fs_thickness_ellipsoid",
+    );
+
+    /// Its (depth, thickness) groups over `buffer` at `binding`.
+    fn groups(
+        &self,
+        device: &wgpu::Device,
+        view: &wgpu::Buffer,
+        (binding, buffer): (u32, &wgpu::Buffer),
+    ) -> (wgpu::BindGroup, wgpu::BindGroup) {
+        let entries = buffers(&[(0, view), (binding, buffer)]);
+        (
+            group(device, &self.depth, &entries),
+            group(device, &self.thickness, &entries),
+        )
+    }
+}
+
+struct Pipelines {
+    spheres: Splats,
     /// Per [`super::settings::Filter`], in its order.
     smooth: [wgpu::RenderPipeline; 2],
     blur: wgpu::RenderPipeline,
@@ -55,22 +105,11 @@ struct Pipelines {
 impl Pipelines {
     fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
         use targets::{DEPTH, NORMALS, THICKNESS};
-        let splat = shaders::FLUID_SPLAT.create(device);
         let fullscreen = |source: crate::gpu::shader::ShaderModuleSource, format| {
             Draw::fullscreen(&source.create(device), format).pipeline(device)
         };
         Self {
-            depth: Draw {
-                fragment: "fs_depth",
-                ..Draw::new(&splat, DEPTH).depth(Depth::Test(wgpu::CompareFunction::Less))
-            }
-            .pipeline(device),
-            thickness: Draw {
-                fragment: "fs_thickness",
-                blend: Some(ADD),
-                ..Draw::new(&splat, THICKNESS)
-            }
-            .pipeline(device),
+            spheres: Splats::new(device, Splats::SPHERES),
             smooth: [
                 fullscreen(shaders::SMOOTH_BILATERAL, DEPTH),
                 fullscreen(shaders::SMOOTH_NARROW_RANGE, DEPTH),
@@ -103,6 +142,10 @@ pub struct FluidSurface {
     /// The splats' (depth, thickness) groups over each of the solver's two position
     /// buffers, re-made when it allocates new ones.
     splats: Cached<wgpu::Buffer, [(wgpu::BindGroup, wgpu::BindGroup); 2]>,
+    /// Anisotropic splats: the compute pass, their pipelines and groups over its
+    /// ellipsoids, made on the first frame that draws them.
+    anisotropy: Option<(Anisotropy, Arc<Splats>)>,
+    ellipsoids: Cached<wgpu::Buffer, (wgpu::BindGroup, wgpu::BindGroup)>,
 }
 
 /// The buffers and sampler every frame binds.
@@ -137,6 +180,8 @@ impl FluidSurface {
             targets: None,
             groups: Cached::default(),
             splats: Cached::default(),
+            anisotropy: None,
+            ellipsoids: Cached::default(),
         }
     }
 }
@@ -219,20 +264,6 @@ impl Bindings {
             ),
         }
     }
-
-    /// The depth and thickness splats' groups over `positions`.
-    fn splats(
-        &self,
-        device: &wgpu::Device,
-        p: &Pipelines,
-        positions: &wgpu::Buffer,
-    ) -> (wgpu::BindGroup, wgpu::BindGroup) {
-        let entries = buffers(&[(0, &self.linear_view), (2, positions)]);
-        (
-            group(device, &p.depth, &entries),
-            group(device, &p.thickness, &entries),
-        )
-    }
 }
 
 /// The material's uniforms for a surface drawn at the output's size: what every surface
@@ -301,9 +332,47 @@ impl RenderMethod for FluidSurface {
             .groups
             .get(&scene.colour_view, || bind.groups(device, p, t, scene));
         let b = f.frame.particles;
-        let (depth_group, thickness_group) = &self.splats.get(b.positions[0], || {
-            [0, 1].map(|c| bind.splats(device, p, b.positions[c]))
-        })[b.current];
+        let count = f.frame.count;
+        // Ellipsoids where the style asks for them and the solver listed the neighbours.
+        let shapes = match b.neighbours {
+            Some(n) if f.style.fluid.anisotropic && count > 0 => {
+                let (anisotropy, _) = self.anisotropy.get_or_insert_with(|| {
+                    let splats = f.ctx.shared("fluid ellipsoid splats", |d| {
+                        Splats::new(d, Splats::ELLIPSOIDS)
+                    });
+                    (Anisotropy::new(f.ctx), splats)
+                });
+                // The compute pass opens the timed "fluid depth" pass.
+                let stamps = f.stamps.compute_begins(0);
+                anisotropy
+                    .encode(
+                        f.ctx,
+                        (f.encoder, stamps),
+                        n,
+                        (b.positions, b.current),
+                        count,
+                    )
+                    .cloned()
+            }
+            _ => None,
+        };
+        let (splats, (depth_group, thickness_group)) = match (&shapes, &self.anisotropy) {
+            (Some(shapes), Some((_, splats))) => (
+                &**splats,
+                self.ellipsoids.get(shapes, || {
+                    splats.groups(device, &bind.linear_view, (3, shapes))
+                }),
+            ),
+            _ => (
+                &p.spheres,
+                &self.splats.get(b.positions[0], || {
+                    [0, 1].map(|c| {
+                        p.spheres
+                            .groups(device, &bind.linear_view, (2, b.positions[c]))
+                    })
+                })[b.current],
+            ),
+        };
         let splat_radius = f.frame.particle_radius * SPLAT_SCALE;
         let linear = ViewUniforms {
             encode_srgb: 0,
@@ -319,7 +388,6 @@ impl RenderMethod for FluidSurface {
         let u = fluid_uniforms(f, t, splat_radius);
         queue.write_buffer(&bind.fluid, 0, bytemuck::bytes_of(&u));
 
-        let count = f.frame.count;
         let zero = wgpu::Color::TRANSPARENT;
         let [r, gr, b] = super::BACKGROUND.map(f64::from);
         let background = wgpu::Color {
@@ -357,13 +425,13 @@ impl RenderMethod for FluidSurface {
                 zero,
                 Some(DepthOps::Clear(&t.splat_depth.view, false)),
             ),
-            (0, true, true),
-            (&p.depth, depth_group, 6, count),
+            (0, shapes.is_none(), true),
+            (&splats.depth, depth_group, 6, count),
         );
         pass(
             ("thickness", &t.thickness.view, zero, None),
             (1, true, false),
-            (&p.thickness, thickness_group, 6, count),
+            (&splats.thickness, thickness_group, 6, count),
         );
         pass(
             ("thickness blur x", &t.thickness_temp.view, zero, None),

@@ -53,6 +53,8 @@ pub struct GpuBackend {
     timer: Option<GpuTimer>,
     profiling: bool,
     allocations: u32,
+    /// Whether a substep has listed the neighbours of the particles loaded last.
+    listed: bool,
 }
 
 /// The per-particle buffers, sized for a capacity, and the bind groups over them.
@@ -62,7 +64,7 @@ struct Particles {
     vel: [crate::gpu::Buffer; 2],
     /// PBF's third position buffer, then its vorticity; only the bind groups use it.
     _scratch: crate::gpu::Buffer,
-    _list: crate::gpu::Buffer,
+    list: crate::gpu::Buffer,
     density: crate::gpu::Buffer,
     recovered: crate::gpu::Buffer,
     sort: GpuSort,
@@ -116,7 +118,7 @@ impl Particles {
             pos,
             vel,
             _scratch: scratch,
-            _list: list,
+            list,
             density,
             recovered,
             sort,
@@ -165,6 +167,7 @@ impl GpuBackend {
             }),
             profiling: false,
             allocations: 1,
+            listed: false,
             device,
         };
         backend.upload(state);
@@ -174,6 +177,7 @@ impl GpuBackend {
     /// Writes `state` as the particles, ids in order.
     fn upload(&mut self, state: &InitialState) {
         self.cur = 0;
+        self.listed = false;
         let p = &self.particles;
         // The id rides in pos.w as an exact float (ids < 2²⁴ by MAX_PARTICLES).
         self.queue.write_buffer(
@@ -302,6 +306,7 @@ impl Backend for GpuBackend {
         for s in 0..substeps {
             self.encode_substep(&mut encoder, frame.params, timed.then_some(s));
             self.cur = 1 - self.cur;
+            self.listed = true;
         }
         if timed {
             if let Some(t) = self.timer.as_mut() {
@@ -356,6 +361,10 @@ impl Backend for GpuBackend {
             positions: [&p.pos[0], &p.pos[1]],
             velocities: [&p.vel[0], &p.vel[1]],
             current: self.cur,
+            neighbours: self.listed.then_some(super::backend::Neighbours {
+                params: &self.uniforms,
+                list: &p.list,
+            }),
         })
     }
 
