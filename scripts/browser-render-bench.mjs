@@ -1,10 +1,11 @@
 // Measures every render method in headless Chromium (SwiftShader WebGPU) at canvas sizes of
 // your choice: GPU ms per render pass (the app's timestamp stats, averaged over samples) and
 // fps, with the simulation running. Build dist/ first (trunk build --release --offline), then:
-//   node scripts/browser-render-bench.mjs [particles] [WxH,...] [seconds] [modes]
+//   node scripts/browser-render-bench.mjs [particles] [WxH,...] [seconds] [modes] [settings]
 // Defaults: 16000 particles, 1280x720,585x1266, 12 s per method after a 6 s warm-up. The page
 // runs as an embed (no panel) at device pixel ratio 1 and render scale 1, so the canvas is
-// the given size. `modes` (comma-separated) limits the methods; TIDEPOOL_DIST=DIR measures
+// the given size. `modes` (comma-separated) limits the methods, `settings` (name=value,
+// comma-separated, as `setParam` takes them) sets more before each run; TIDEPOOL_DIST=DIR measures
 // another build (say, the previous commit's, beside this one's). Prints a Markdown table row
 // per run; nothing is asserted.
 
@@ -14,6 +15,7 @@ const particles = Number(process.argv[2] ?? 16000);
 const sizes = (process.argv[3] ?? '1280x720,585x1266').split(',').map((s) => s.split('x').map(Number));
 const seconds = Number(process.argv[4] ?? 12);
 const only = process.argv[5]?.split(',');
+const settings = (process.argv[6] ?? '').split(',').filter(Boolean).map((kv) => kv.split('='));
 const warmup = 6;
 const server = await serve(process.env.TIDEPOOL_DIST);
 const browser = await launch();
@@ -26,6 +28,7 @@ for (const [width, height] of sizes) {
   page.setDefaultTimeout((warmup + seconds + 300) * 1000);
   if (await openApp(page, server.url, `?embed&particles=${particles}`) !== 'running') throw new Error('the app did not start');
   await page.evaluate(() => window.tidepool.setParam('render_scale', 1));
+  for (const [name, value] of settings) await page.evaluate(([n, v]) => window.tidepool.setParam(n, v), [name, value]);
   const spec = await page.evaluate(() => window.tidepool.paramSpecs().find((s) => s.name === 'render_mode'));
   const skip = new Set(spec.unavailable.map((u) => u.option));
   for (const mode of spec.options.filter((m) => !skip.has(m) && (!only || only.includes(m)))) {

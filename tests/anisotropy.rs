@@ -200,25 +200,7 @@ fn tilt_from_flat(renderer: &mut Renderer, ctx: &GpuContext, s: &Listed, anisotr
     };
     let format = wgpu::TextureFormat::Rgba8UnormSrgb;
     offscreen::draw(ctx, renderer, (W, W), format, &frame);
-    let texture = renderer
-        .method()
-        .unwrap()
-        .intermediates()
-        .into_iter()
-        .find(|(n, _)| *n == "normals")
-        .unwrap()
-        .1;
-    let halves: Vec<u16> = offscreen::read_texture(ctx, texture, 8);
-    let normals: Vec<Vec3> = halves
-        .chunks(4)
-        .map(|c| {
-            Vec3::new(
-                offscreen::half(c[0]),
-                offscreen::half(c[1]),
-                offscreen::half(c[2]),
-            )
-        })
-        .collect();
+    let normals = offscreen::read_normals(ctx, renderer);
     let up = camera.view().transform_vector3(Vec3::Y);
     let water = |x: u32, y: u32| normals[(y * W + x) as usize].length() > 0.5;
     let (mut sum, mut count) = (0.0f64, 0u32);

@@ -75,37 +75,12 @@ fn render(filter: Filter, iterations: u32, debug: DebugView) -> Image {
     Image {
         colour,
         depth: read_depth(&ctx, &renderer, "smoothed depth"),
-        normals: read_normals(&ctx, &renderer),
+        normals: offscreen::read_normals(&ctx, &renderer),
     }
 }
 
-fn intermediate<'a>(renderer: &'a Renderer, name: &str) -> &'a wgpu::Texture {
-    renderer
-        .method()
-        .unwrap()
-        .intermediates()
-        .into_iter()
-        .find(|(n, _)| *n == name)
-        .map(|(_, t)| t)
-        .unwrap()
-}
-
 fn read_depth(ctx: &tidepool::gpu::GpuContext, renderer: &Renderer, name: &str) -> Vec<f32> {
-    offscreen::read_texture(ctx, intermediate(renderer, name), 4)
-}
-
-fn read_normals(ctx: &tidepool::gpu::GpuContext, renderer: &Renderer) -> Vec<Vec3> {
-    let halves: Vec<u16> = offscreen::read_texture(ctx, intermediate(renderer, "normals"), 8);
-    halves
-        .chunks(4)
-        .map(|c| {
-            Vec3::new(
-                offscreen::half(c[0]),
-                offscreen::half(c[1]),
-                offscreen::half(c[2]),
-            )
-        })
-        .collect()
+    offscreen::read_texture(ctx, offscreen::intermediate(renderer, name), 4)
 }
 
 /// Distance, m, from the ball's centre to the camera ray through each pixel.
@@ -289,7 +264,12 @@ fn screen_space_normals_have_no_seams_inside_the_water() {
         let colour = s.draw(&ctx, &mut renderer, &camera, SEAM_SIZE, format);
         offscreen::save_png(&format!("seams-{preset}-{frames}.png"), SEAM_SIZE, &colour);
         let raw = read_depth(&ctx, &renderer, "fluid depth");
-        let share = seam_share(&raw, &read_normals(&ctx, &renderer), SEAM_SIZE, s.spacing);
+        let share = seam_share(
+            &raw,
+            &offscreen::read_normals(&ctx, &renderer),
+            SEAM_SIZE,
+            s.spacing,
+        );
         println!(
             "{what}: {:.3}% of interior pixels on a seam, {:.3}% before",
             100.0 * share,

@@ -408,6 +408,18 @@ test('screen-space water and every debug view render without errors', TIMEOUT, a
   const p = await page.evaluate(() => window.tidepool.params());
   assert.equal(p.filter, 'narrow-range');
   assert.equal(p.water_colour, '#2a8f6a');
+  // Anisotropic splats from the panel, on the water as it stands (paused): the solver's
+  // neighbour lists become ellipsoids, and the picture changes.
+  await page.evaluate(() => window.tidepool.pause());
+  await waitFrames(page, 2);
+  const spheres = await page.locator('#tp-canvas').screenshot();
+  await page.locator('#tp-p-anisotropy').selectOption('on');
+  await waitFrames(page, 2);
+  const ellipsoids = await page.locator('#tp-canvas').screenshot();
+  fs.writeFileSync(path.join(dir, 'browser-screen-space-anisotropic.png'), ellipsoids);
+  assert.equal(await page.evaluate(() => window.tidepool.params().anisotropy), 'on');
+  assert.notEqual(ellipsoids.toString('base64'), spheres.toString('base64'), 'ellipsoids look like spheres');
+  await page.evaluate(() => window.tidepool.resume());
   // Per-pass render times where the adapter has timestamp queries.
   await page.waitForFunction(() => {
     const s = window.tidepool.stats();

@@ -75,3 +75,24 @@ pub fn draw(
     ctx.wait_idle();
     read_texture(ctx, &target, 4)
 }
+
+/// The current render method's intermediate texture called `name`.
+pub fn intermediate<'a>(renderer: &'a tidepool::render::Renderer, name: &str) -> &'a wgpu::Texture {
+    renderer
+        .method()
+        .unwrap()
+        .intermediates()
+        .into_iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, t)| t)
+        .unwrap()
+}
+
+/// The screen-space water's view-space normals, one per pixel (zero where there is none).
+pub fn read_normals(ctx: &GpuContext, renderer: &tidepool::render::Renderer) -> Vec<glam::Vec3> {
+    let halves: Vec<u16> = read_texture(ctx, intermediate(renderer, "normals"), 8);
+    halves
+        .chunks(4)
+        .map(|c| glam::Vec3::new(half(c[0]), half(c[1]), half(c[2])))
+        .collect()
+}

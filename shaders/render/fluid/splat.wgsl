@@ -20,6 +20,15 @@ struct DepthOut {
     @builtin(frag_depth) depth: f32,
 }
 
+// The depth target's entry for the nearest surface at view-space `p`.
+fn depth_out(p: vec3<f32>) -> DepthOut {
+    let clip = view.proj * vec4<f32>(p, 1.0);
+    var out: DepthOut;
+    out.distance = -p.z;
+    out.depth = clip.z / clip.w;
+    return out;
+}
+
 @fragment
 fn fs_depth(in: Splat) -> DepthOut {
     let dir = normalize(in.on_quad);
@@ -27,12 +36,7 @@ fn fs_depth(in: Splat) -> DepthOut {
     if (hit.y < 0.0) {
         discard;
     }
-    let p = dir * hit.x;
-    let clip = view.proj * vec4<f32>(p, 1.0);
-    var out: DepthOut;
-    out.distance = -p.z;
-    out.depth = clip.z / clip.w;
-    return out;
+    return depth_out(dir * hit.x);
 }
 
 @fragment
@@ -109,12 +113,7 @@ fn fs_depth_ellipsoid(in: EllipsoidSplat) -> DepthOut {
     if (hit.y < 0.0) {
         discard;
     }
-    let p = dir * hit.x;
-    let clip = view.proj * vec4<f32>(p, 1.0);
-    var out: DepthOut;
-    out.distance = -p.z;
-    out.depth = clip.z / clip.w;
-    return out;
+    return depth_out(dir * hit.x);
 }
 
 @fragment
