@@ -408,13 +408,15 @@ test('screen-space water and every debug view render without errors', TIMEOUT, a
   const p = await page.evaluate(() => window.tidepool.params());
   assert.equal(p.filter, 'narrow-range');
   assert.equal(p.water_colour, '#2a8f6a');
-  // Anisotropic splats from the panel, on the water as it stands (paused): the solver's
-  // neighbour lists become ellipsoids, and the picture changes.
+  // Anisotropic splats from the panel, on the water as it stands (paused, so the frames
+  // only draw and the simulation's frame count stands still): the solver's neighbour lists
+  // become ellipsoids, and the picture changes.
+  const drawn = () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
   await page.evaluate(() => window.tidepool.pause());
-  await waitFrames(page, 2);
+  await drawn();
   const spheres = await page.locator('#tp-canvas').screenshot();
-  await page.locator('#tp-p-anisotropy').selectOption('on');
-  await waitFrames(page, 2);
+  await page.locator('#tp-p-anisotropy').check();
+  await drawn();
   const ellipsoids = await page.locator('#tp-canvas').screenshot();
   fs.writeFileSync(path.join(dir, 'browser-screen-space-anisotropic.png'), ellipsoids);
   assert.equal(await page.evaluate(() => window.tidepool.params().anisotropy), 'on');
