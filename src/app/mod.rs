@@ -1123,7 +1123,7 @@ impl App {
     /// without one is refused in words, so the running scene stays. Read it with
     /// `share::decode` and [`App::load`] it.
     pub fn link_in(text: &str) -> Result<String, AppError> {
-        Ok(share::link_text(text).map_err(|why| SceneError::NoLink(format!("{why}.")))?)
+        share::link_text(text).map_err(|why| SceneError::NoLink(format!("{why}.")).into())
     }
 
     /// Replaces the running scene with one from a link or a file; returns what was changed

@@ -156,6 +156,8 @@ pub const ELLIPSOID_BYTES: u64 = std::mem::size_of::<Ellipsoid>() as u64;
 pub struct Anisotropy {
     pipeline: Arc<wgpu::ComputePipeline>,
     params: crate::gpu::Buffer,
+    /// The count `params` holds, so a frame uploads it only when it changed.
+    count: u32,
     shapes: Option<crate::gpu::Buffer>,
     /// Over each of the solver's two position buffers.
     groups: [Cached<[wgpu::Buffer; 3], wgpu::BindGroup>; 2],
@@ -169,6 +171,7 @@ impl Anisotropy {
                 compute_pipeline(device, &module, "main")
             }),
             params: uniform(&ctx.device, "anisotropy", &AnisotropyParams::default()),
+            count: AnisotropyParams::default().count,
             shapes: None,
             groups: Default::default(),
         }
@@ -189,22 +192,27 @@ impl Anisotropy {
     ) -> Option<&wgpu::Buffer> {
         let device = &ctx.device;
         let bytes = u64::from(count.max(1)) * ELLIPSOID_BYTES;
-        if bytes > device.limits().max_storage_buffer_binding_size {
+        let most = device.limits().max_storage_buffer_binding_size;
+        if bytes > most {
             return None;
         }
         if self.shapes.as_ref().is_none_or(|b| b.size() < bytes) {
-            // Room to grow, so an emitter's particles do not re-make it every frame.
-            self.shapes = Some(storage(device, "ellipsoids", bytes * 2));
+            // Room to grow, so an emitter's particles do not re-make it every frame, within
+            // what one binding may hold.
+            self.shapes = Some(storage(device, "ellipsoids", (bytes * 2).min(most)));
         }
         let shapes = self.shapes.as_ref()?;
-        ctx.queue.write_buffer(
-            &self.params,
-            0,
-            bytemuck::bytes_of(&AnisotropyParams {
-                count,
-                ..AnisotropyParams::default()
-            }),
-        );
+        if count != self.count {
+            ctx.queue.write_buffer(
+                &self.params,
+                0,
+                bytemuck::bytes_of(&AnisotropyParams {
+                    count,
+                    ..AnisotropyParams::default()
+                }),
+            );
+            self.count = count;
+        }
         let key = [
             positions[current].clone(),
             neighbours.list.clone(),
