@@ -50,29 +50,24 @@ struct Listed {
     points: Vec<Vec4>,
     list: Vec<u32>,
     positions: wgpu::Buffer,
-    list_buffer: wgpu::Buffer,
-    params: wgpu::Buffer,
+    buffers: common::Listed,
 }
 
 fn listed(ctx: &GpuContext) -> Listed {
     let points = slab();
     let list = common::neighbour_lists(&points, H);
-    let (params, list_buffer) = common::listed_buffers(ctx, &list, points.len(), H);
+    let buffers = common::listed_buffers(ctx, &list, points.len(), H);
     Listed {
         positions: common::storage(ctx, &points),
         points,
         list,
-        list_buffer,
-        params,
+        buffers,
     }
 }
 
 impl Listed {
     fn neighbours(&self) -> Neighbours<'_> {
-        Neighbours {
-            params: &self.params,
-            list: &self.list_buffer,
-        }
+        self.buffers.neighbours()
     }
 }
 

@@ -206,6 +206,7 @@ fn render_bench_times_every_method_pass_by_pass() {
         "2",
         "--frames",
         "1",
+        "--whitewater",
         "--json",
     ]);
     let rows = report["rows"].as_array().unwrap();
@@ -216,7 +217,11 @@ fn render_bench_times_every_method_pass_by_pass() {
         row["passes"].as_array().unwrap().len()
     };
     // The shared scene pass, then the method's own.
-    assert_eq!(passes("screen-space"), 6);
+    assert_eq!(passes("screen-space"), 7);
+    let screen = rows.iter().find(|r| r["mode"] == "screen-space").unwrap();
+    let whitewater = screen["passes"].as_array().unwrap().last().unwrap();
+    assert_eq!(whitewater[0], "whitewater");
+    assert!(whitewater[1].as_f64().unwrap() > 0.0, "its passes ran");
     assert_eq!(passes("particles"), 2);
     for row in rows {
         assert!(row["total_ms"].as_f64().unwrap() > 0.0);

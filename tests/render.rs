@@ -52,6 +52,7 @@ fn render_scene(
             particle_radius: 0.5 * state.spacing,
             field: tidepool::render::volume::FieldSource::of(&solver),
             obstacles: solver.obstacles(),
+            time: solver.time(),
         },
     );
     if format == wgpu::TextureFormat::Bgra8Unorm {

@@ -111,4 +111,6 @@ fn gpu_layout_matches_wgsl() {
     check_layout::<tidepool::render::uniforms::VolumeUniforms>();
     check_layout::<tidepool::render::fluid::anisotropy::Ellipsoid>();
     check_layout::<tidepool::render::fluid::anisotropy::AnisotropyParams>();
+    check_layout::<tidepool::render::fluid::whitewater::Diffuse>();
+    check_layout::<tidepool::render::fluid::whitewater::WhitewaterParams>();
 }

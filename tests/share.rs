@@ -463,7 +463,8 @@ fn limits() -> Vec<(String, tidepool::settings::Range, Setter)> {
                 "absorption" => r.absorption = x,
                 "volume_resolution" if x >= 0.0 => r.volume_resolution = x as u32,
                 "march_steps" if x >= 0.0 => r.march_steps = x as u32,
-                "volume_resolution" | "march_steps" => {}
+                "whitewater_budget" if x >= 0.0 => r.whitewater_budget = x as u32,
+                "volume_resolution" | "march_steps" | "whitewater_budget" => {}
                 "iso_level" => r.iso_level = x,
                 other => panic!("the test does not know the render setting {other}"),
             }

@@ -90,6 +90,7 @@ fn draw(ctx: &tidepool::gpu::GpuContext, mode: &str, debug: DebugView) -> Drawn 
             particle_radius: 0.5 * SPACING,
             field: field(),
             obstacles: &[],
+            time: 0.0,
         },
     );
     Drawn { pixels, renderer }

@@ -871,6 +871,7 @@ impl App {
                 particle_radius: 0.5 * self.sim.spacing(),
                 field: crate::render::volume::FieldSource::of(&self.sim),
                 obstacles: self.sim.obstacles(),
+                time: self.sim.time(),
             },
         );
         ctx.queue.submit([encoder.finish()]);

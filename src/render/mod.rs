@@ -58,6 +58,8 @@ pub struct Frame<'a> {
     /// What the density volume is splatted with.
     pub field: volume::FieldSource,
     pub obstacles: &'a [Obstacle],
+    /// Simulated seconds so far: what the whitewater advances by between frames.
+    pub time: f64,
 }
 
 /// Draws frames into targets of one format, with whichever method the style names.

@@ -121,6 +121,35 @@ pub fn begin<'e>(
     depth: Option<DepthOps<'_>>,
     timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
 ) -> wgpu::RenderPass<'e> {
+    start(
+        encoder,
+        (label, target, wgpu::LoadOp::Clear(clear)),
+        depth,
+        timestamps,
+    )
+}
+
+/// A render pass that draws over what `target` holds, without depth.
+pub fn begin_over<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    label: &str,
+    target: &wgpu::TextureView,
+    timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+) -> wgpu::RenderPass<'e> {
+    start(
+        encoder,
+        (label, target, wgpu::LoadOp::Load),
+        None,
+        timestamps,
+    )
+}
+
+fn start<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    (label, target, load): (&str, &wgpu::TextureView, wgpu::LoadOp<wgpu::Color>),
+    depth: Option<DepthOps<'_>>,
+    timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+) -> wgpu::RenderPass<'e> {
     let depth_stencil_attachment = depth.map(|d| {
         let (view, load, store) = match d {
             DepthOps::Clear(view, store) => (view, wgpu::LoadOp::Clear(1.0), store),
@@ -146,7 +175,7 @@ pub fn begin<'e>(
             depth_slice: None,
             resolve_target: None,
             ops: wgpu::Operations {
-                load: wgpu::LoadOp::Clear(clear),
+                load,
                 store: wgpu::StoreOp::Store,
             },
         })],

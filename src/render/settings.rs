@@ -64,7 +64,7 @@ const WATER: &str = "Water";
 const VOLUME: &str = "Volume";
 
 /// Every render setting, in panel order.
-pub const SETTINGS: [Setting; 15] = [
+pub const SETTINGS: [Setting; 17] = [
     choice(
         "render_mode",
         "Render mode",
@@ -136,6 +136,30 @@ pub const SETTINGS: [Setting; 15] = [
         "each particle drawn as an ellipsoid shaped by its neighbours (Yu & Turk), so flat \
          water is flat and sheets stay thin; needs the GPU solver",
     ),
+    choice(
+        "whitewater",
+        "Whitewater",
+        WATER,
+        Toggle::Off.name(),
+        Toggle::names,
+    )
+    .help(
+        "spray, foam and bubbles where the water breaks, traps air or moves fast (Ihmsen et \
+         al.), drawn over the surface; needs the GPU solver",
+    ),
+    number(
+        "whitewater_budget",
+        "Whitewater budget",
+        WATER,
+        "particles",
+        8192.0,
+        (256.0, 65536.0),
+    )
+    .slider(1024.0, 32768.0)
+    .step(256.0)
+    .integer()
+    .effect(crate::settings::Effect::Style)
+    .help("most spray, foam and bubble particles alive at once; past it the oldest go"),
     choice(
         "thickness_resolution",
         "Thickness resolution",
@@ -217,6 +241,11 @@ pub struct FluidStyle {
     /// Ellipsoids from the neighbours' spread ([`super::fluid::anisotropy`]) in place of
     /// spheres, where the solver lists neighbours.
     pub anisotropic: bool,
+    /// Spray, foam and bubbles ([`super::fluid::whitewater`]), where the solver lists
+    /// neighbours.
+    pub whitewater: bool,
+    /// Most diffuse particles alive at once.
+    pub whitewater_budget: u32,
     pub thickness: ThicknessResolution,
     /// Water colour, linear RGB.
     pub water_colour: [f32; 3],
@@ -260,6 +289,8 @@ impl Default for Style {
                 filter_radius: 0.0,
                 filter_iterations: 0,
                 anisotropic: false,
+                whitewater: false,
+                whitewater_budget: 0,
                 thickness: ThicknessResolution::DEFAULT,
                 water_colour: [0.0; 3],
                 absorption: 0.0,
@@ -302,6 +333,8 @@ impl Style {
             "filter_radius" => n(f.filter_radius),
             "filter_iterations" => Some(Value::Number(f64::from(f.filter_iterations))),
             "anisotropy" => text(Toggle::of(f.anisotropic).name()),
+            "whitewater" => text(Toggle::of(f.whitewater).name()),
+            "whitewater_budget" => Some(Value::Number(f64::from(f.whitewater_budget))),
             "thickness_resolution" => text(f.thickness.name()),
             "water_colour" => text(&format_colour(f.water_colour)),
             "absorption" => n(f.absorption),
@@ -328,6 +361,8 @@ impl Style {
             "filter_radius" => f.filter_radius = number()? as f32,
             "filter_iterations" => f.filter_iterations = number()? as u32,
             "anisotropy" => f.anisotropic = Toggle::parse(text()?)?.on(),
+            "whitewater" => f.whitewater = Toggle::parse(text()?)?.on(),
+            "whitewater_budget" => f.whitewater_budget = number()? as u32,
             "thickness_resolution" => f.thickness = ThicknessResolution::parse(text()?)?,
             "water_colour" => f.water_colour = parse_colour(name, text()?)?,
             "absorption" => f.absorption = number()? as f32,

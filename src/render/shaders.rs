@@ -4,10 +4,11 @@ use super::colormap::STOPS;
 use super::volume::{FIELD_SCALE, MAX_REACH_SAMPLES};
 use super::BACKGROUND;
 use crate::gpu::shader::{wgsl, Files, ShaderModuleSource};
-use crate::sim::shaders::{COMMON as SIM_COMMON, OBSTACLES};
+use crate::sim::shaders::{COMMON as SIM_COMMON, NEIGHBOURS, OBSTACLES};
 
 fn prelude() -> String {
     use super::fluid::anisotropy::{MAX_STRETCH, MIN_NEIGHBOURS, SMOOTHING, SWEEPS};
+    use super::fluid::whitewater as ww;
     let [r, g, b] = BACKGROUND;
     format!(
         "{}const COLORMAP_STOPS: u32 = {STOPS}u;\n\
@@ -17,8 +18,20 @@ fn prelude() -> String {
          const ANISOTROPY_MIN_NEIGHBOURS: u32 = {MIN_NEIGHBOURS}u;\n\
          const ANISOTROPY_MAX_STRETCH: f32 = {MAX_STRETCH:?};\n\
          const ANISOTROPY_SMOOTHING: f32 = {SMOOTHING:?};\n\
-         const ANISOTROPY_SWEEPS: u32 = {SWEEPS}u;\n",
-        crate::sim::constants::wgsl_prelude()
+         const ANISOTROPY_SWEEPS: u32 = {SWEEPS}u;\n\
+         const WHITEWATER_SURFACE: f32 = {:?};\n\
+         const WHITEWATER_FACING: f32 = {:?};\n\
+         const WHITEWATER_MAX_SPAWN: u32 = {}u;\n\
+         const WHITEWATER_SPREAD: f32 = {:?};\n\
+         const WHITEWATER_SPRAY_BELOW: u32 = {}u;\n\
+         const WHITEWATER_BUBBLE_ABOVE: u32 = {}u;\n",
+        crate::sim::constants::wgsl_prelude(),
+        ww::SURFACE,
+        ww::FACING,
+        ww::MAX_SPAWN,
+        ww::SPREAD,
+        ww::SPRAY_BELOW,
+        ww::BUBBLE_ABOVE,
     )
 }
 
@@ -58,6 +71,25 @@ pub const PARTICLES: ShaderModuleSource = module(
 pub const ANISOTROPY: ShaderModuleSource = module(
     "anisotropy",
     &[SIM_COMMON, wgsl!("render/fluid/anisotropy.wgsl")],
+);
+const WHITEWATER_COMMON: (&str, &str) = wgsl!("render/fluid/whitewater_common.wgsl");
+pub const WHITEWATER: ShaderModuleSource = module(
+    "whitewater",
+    &[
+        SIM_COMMON,
+        NEIGHBOURS,
+        WHITEWATER_COMMON,
+        wgsl!("render/fluid/whitewater.wgsl"),
+    ],
+);
+pub const WHITEWATER_SPRITES: ShaderModuleSource = module(
+    "whitewater sprites",
+    &[
+        VIEW,
+        IMPOSTOR,
+        WHITEWATER_COMMON,
+        wgsl!("render/fluid/whitewater_sprites.wgsl"),
+    ],
 );
 pub const FLUID_SPLAT: ShaderModuleSource = module(
     "fluid splat",
@@ -160,6 +192,8 @@ pub const ALL: &[ShaderModuleSource] = &[
     COMPOSITE,
     PARTICLES,
     ANISOTROPY,
+    WHITEWATER,
+    WHITEWATER_SPRITES,
     FLUID_SPLAT,
     SMOOTH_BILATERAL,
     SMOOTH_NARROW_RANGE,

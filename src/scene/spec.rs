@@ -90,6 +90,8 @@ pub struct RenderSpec {
     pub filter_radius: f32,
     pub filter_iterations: u32,
     pub anisotropy: Toggle,
+    pub whitewater: Toggle,
+    pub whitewater_budget: u32,
     /// The `thickness_resolution` setting as its scale: 0.25, 0.5 or 1.
     pub thickness_scale: f32,
     /// `#rrggbb`.
@@ -102,7 +104,7 @@ pub struct RenderSpec {
 
 impl RenderSpec {
     /// The render setting each field is, in field order.
-    pub const FIELDS: [(&'static str, &'static str); 13] = [
+    pub const FIELDS: [(&'static str, &'static str); 15] = [
         ("mode", "render_mode"),
         ("colormap", "colormap"),
         ("speed_range", "speed_range"),
@@ -110,6 +112,8 @@ impl RenderSpec {
         ("filter_radius", "filter_radius"),
         ("filter_iterations", "filter_iterations"),
         ("anisotropy", "anisotropy"),
+        ("whitewater", "whitewater"),
+        ("whitewater_budget", "whitewater_budget"),
         ("thickness_scale", "thickness_resolution"),
         ("water_colour", "water_colour"),
         ("absorption", "absorption"),
@@ -128,6 +132,8 @@ impl RenderSpec {
             filter_radius: f.filter_radius,
             filter_iterations: f.filter_iterations,
             anisotropy: Toggle::of(f.anisotropic),
+            whitewater: Toggle::of(f.whitewater),
+            whitewater_budget: f.whitewater_budget,
             thickness_scale: f.thickness.scale(),
             water_colour: format_colour(f.water_colour),
             absorption: f.absorption,
@@ -151,6 +157,8 @@ impl RenderSpec {
                 filter_radius: self.filter_radius,
                 filter_iterations: self.filter_iterations,
                 anisotropic: self.anisotropy.on(),
+                whitewater: self.whitewater.on(),
+                whitewater_budget: self.whitewater_budget,
                 thickness: ThicknessResolution::nearest(f64::from(self.thickness_scale)),
                 water_colour: parse_colour("water_colour", &self.water_colour)
                     .unwrap_or(default.fluid.water_colour),

@@ -104,6 +104,9 @@ pub struct Neighbours<'a> {
     /// The solver's uniforms (`SimParams`): `particle_count`, `list_stride`, `h`.
     pub params: &'a wgpu::Buffer,
     pub list: &'a wgpu::Buffer,
+    /// The grid the lists were walked on: key k owns sorted slots `offsets[k]..offsets[k + 1]`
+    /// (`SimParams`' `grid_origin`, `grid_dims`).
+    pub offsets: &'a wgpu::Buffer,
 }
 
 impl<'a> ParticleBuffers<'a> {

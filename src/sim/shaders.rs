@@ -4,7 +4,7 @@ use super::constants::wgsl_prelude;
 use crate::gpu::shader::{wgsl, Files, ShaderModuleSource};
 
 pub(crate) const COMMON: (&str, &str) = wgsl!("sim/common.wgsl");
-const NEIGHBOURS: (&str, &str) = wgsl!("sim/neighbours.wgsl");
+pub(crate) const NEIGHBOURS: (&str, &str) = wgsl!("sim/neighbours.wgsl");
 pub(crate) const OBSTACLES: (&str, &str) = wgsl!("sim/obstacles.wgsl");
 const COLLIDE: (&str, &str) = wgsl!("sim/collide.wgsl");
 const NEIGHBOUR_LIST: (&str, &str) = wgsl!("sim/neighbour_list.wgsl");

@@ -425,8 +425,18 @@ test('screen-space water and every debug view render without errors', TIMEOUT, a
   // Per-pass render times where the adapter has timestamp queries.
   await page.waitForFunction(() => {
     const s = window.tidepool.stats();
-    return !s.timestamps || (s.renderGpuMs && s.renderGpuMs.length === 6);
+    return !s.timestamps || (s.renderGpuMs && s.renderGpuMs.length === 7);
   }, null, { timeout: 60_000 });
+  // Whitewater from the panel: its passes run, and are timed, while the water moves.
+  await page.locator('#tp-p-whitewater').check();
+  assert.equal(await page.evaluate(() => window.tidepool.params().whitewater), 'on');
+  await page.waitForFunction(() => {
+    const s = window.tidepool.stats();
+    const pass = (s.renderGpuMs ?? []).find(([name]) => name === 'whitewater');
+    return !s.timestamps || (pass && pass[1] > 0);
+  }, null, { timeout: 60_000 });
+  await waitFrames(page, 2);
+  fs.writeFileSync(path.join(dir, 'browser-screen-space-whitewater.png'), await page.locator('#tp-canvas').screenshot());
   const png = PNG.sync.read(shots.get('none'));
   const colours = new Set();
   for (let i = 0; i < png.data.length; i += 4) colours.add((png.data[i] >> 3) << 10 | (png.data[i + 1] >> 3) << 5 | (png.data[i + 2] >> 3));

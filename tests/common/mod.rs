@@ -114,6 +114,7 @@ pub fn lattice_frame<'a>(
             particle_volume: spacing * spacing * spacing,
         },
         obstacles: &[],
+        time: 0.0,
     }
 }
 
@@ -140,22 +141,62 @@ pub fn neighbour_lists(points: &[glam::Vec4], h: f32) -> Vec<u32> {
     list
 }
 
-/// `list` for `count` particles on the GPU, with the solver uniforms a pass over it reads
-/// (`particle_count`, `list_stride`, `h`): (uniforms, list).
-pub fn listed_buffers(
+/// The solver's neighbour structure on the GPU for `count` particles with lists `list`:
+/// the uniforms a pass over it reads (`particle_count`, `list_stride`, `h`, the grid), the
+/// lists, and a grid of one cell holding every particle, which a walk over it visits whole.
+pub struct Listed {
+    pub params: wgpu::Buffer,
+    pub list: wgpu::Buffer,
+    pub offsets: wgpu::Buffer,
+}
+
+impl Listed {
+    pub fn neighbours(&self) -> tidepool::sim::Neighbours<'_> {
+        tidepool::sim::Neighbours {
+            params: &self.params,
+            list: &self.list,
+            offsets: &self.offsets,
+        }
+    }
+}
+
+/// The one-cell grid of [`Listed`], as the CPU twins walk it.
+pub fn one_cell() -> tidepool::sim::grid::Grid {
+    tidepool::sim::grid::Grid {
+        origin: glam::Vec3::ZERO,
+        inv_cell: 0.0,
+        dims: glam::UVec3::ONE,
+    }
+}
+
+pub fn listed_buffers(ctx: &GpuContext, list: &[u32], count: usize, h: f32) -> Listed {
+    listed_with(
+        ctx,
+        list,
+        count,
+        tidepool::sim::layout::SimParams {
+            h,
+            inv_h: 1.0 / h,
+            h2: h * h,
+            ..Default::default()
+        },
+    )
+}
+
+/// [`listed_buffers`] with the rest of the uniforms from `uniforms`.
+pub fn listed_with(
     ctx: &GpuContext,
     list: &[u32],
     count: usize,
-    h: f32,
-) -> (wgpu::Buffer, wgpu::Buffer) {
+    uniforms: tidepool::sim::layout::SimParams,
+) -> Listed {
     use wgpu::util::DeviceExt;
     let uniforms = tidepool::sim::layout::SimParams {
         particle_count: count as u32,
         list_stride: count as u32,
-        h,
-        inv_h: 1.0 / h,
-        h2: h * h,
-        ..Default::default()
+        grid_origin: [0.0; 4],
+        grid_dims: [1, 1, 1, 0],
+        ..uniforms
     };
     let buffer = |label, contents: &[u8], usage| {
         ctx.device
@@ -165,16 +206,21 @@ pub fn listed_buffers(
                 usage,
             })
     };
-    (
-        buffer(
+    Listed {
+        params: buffer(
             "sim params",
             bytemuck::bytes_of(&uniforms),
             wgpu::BufferUsages::UNIFORM,
         ),
-        buffer(
+        list: buffer(
             "neighbour list",
             bytemuck::cast_slice(list),
             wgpu::BufferUsages::STORAGE,
         ),
-    )
+        offsets: buffer(
+            "one cell",
+            bytemuck::cast_slice(&[0u32, count as u32]),
+            wgpu::BufferUsages::STORAGE,
+        ),
+    }
 }

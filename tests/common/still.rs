@@ -70,8 +70,7 @@ impl Still {
             crate::common::storage(ctx, &self.pos),
             crate::common::storage(ctx, &self.vel),
         );
-        let (params, list) =
-            crate::common::listed_buffers(ctx, &self.list, self.pos.len(), self.field.h);
+        let listed = crate::common::listed_buffers(ctx, &self.list, self.pos.len(), self.field.h);
         crate::offscreen::draw(
             ctx,
             renderer,
@@ -81,16 +80,14 @@ impl Still {
                 camera,
                 container: self.scene.container.aabb(),
                 particles: ParticleBuffers {
-                    neighbours: Some(tidepool::sim::Neighbours {
-                        params: &params,
-                        list: &list,
-                    }),
+                    neighbours: Some(listed.neighbours()),
                     ..ParticleBuffers::one(&positions, &velocities)
                 },
                 count: self.pos.len() as u32,
                 particle_radius: 0.5 * self.spacing,
                 field: self.field,
                 obstacles: &self.scene.obstacles,
+                time: 0.0,
             },
         )
     }

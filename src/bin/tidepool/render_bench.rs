@@ -26,6 +26,10 @@ pub struct Args {
     /// Draw the screen-space water's particles as ellipsoids (anisotropic splats).
     #[arg(long)]
     anisotropy: bool,
+    /// Draw the screen-space water's whitewater; the water then moves on a 60th of a second
+    /// between drawn frames, and the screen-space view draws the settling frames too.
+    #[arg(long)]
+    whitewater: bool,
     /// Write the last frame of each method as DIR/render-<method>.png.
     #[arg(long, value_name = "DIR")]
     images: Option<std::path::PathBuf>,
@@ -78,10 +82,6 @@ pub fn run(args: Args) -> Result<(), String> {
     scene.particles = Some(args.particles);
     let setup = scene.setup().map_err(|e| e.to_string())?;
     let mut solver = Simulation::gpu(&ctx, &setup).map_err(|e| e.to_string())?;
-    for _ in 0..args.settle {
-        solver.step(1.0 / 60.0);
-    }
-    solver.wait_idle();
     let format = wgpu::TextureFormat::Rgba8UnormSrgb;
     let (target, view) = tidepool::gpu::texture(
         &ctx.device,
@@ -91,37 +91,61 @@ pub fn run(args: Args) -> Result<(), String> {
         wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
     );
     let camera = OrbitCamera::framing(solver.container(), size.0 as f32 / size.1 as f32);
+    let mut renderers: Vec<Renderer> = RenderMode::all()
+        .map(|mode| {
+            let mut renderer = Renderer::new(&ctx, format);
+            renderer.style.mode = mode;
+            renderer.style.shadows = !args.no_shadows;
+            renderer.style.fluid.anisotropic = args.anisotropy;
+            renderer.style.fluid.whitewater = args.whitewater;
+            renderer.set_profiling(true);
+            renderer
+        })
+        .collect();
+    let draw = |renderer: &mut Renderer, solver: &mut Simulation| -> Result<(), String> {
+        let particles = solver
+            .gpu_buffers()
+            .ok_or("the GPU simulation has no buffers")?;
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        renderer.render(
+            &ctx,
+            &mut encoder,
+            &view,
+            size,
+            &Frame {
+                camera: &camera,
+                container: solver.container(),
+                particles,
+                count: solver.particle_count(),
+                particle_radius: 0.5 * solver.spacing(),
+                field: tidepool::render::volume::FieldSource::of(solver),
+                obstacles: solver.obstacles(),
+                time: solver.time(),
+            },
+        );
+        ctx.queue.submit([encoder.finish()]);
+        renderer.after_submit();
+        // Whitewater is shed by moving water, so the water moves on between its frames.
+        if args.whitewater {
+            solver.step(1.0 / 60.0);
+        }
+        solver.wait_idle();
+        Ok(())
+    };
+    for _ in 0..args.settle {
+        if args.whitewater {
+            // The screen-space view draws the settling frames, so whitewater gathers.
+            draw(&mut renderers[RenderMode::default().index()], &mut solver)?;
+        } else {
+            solver.step(1.0 / 60.0);
+        }
+    }
+    solver.wait_idle();
     let mut rows = Vec::new();
-    for mode in RenderMode::all() {
-        let mut renderer = Renderer::new(&ctx, format);
-        renderer.style.mode = mode;
-        renderer.style.shadows = !args.no_shadows;
-        renderer.style.fluid.anisotropic = args.anisotropy;
-        renderer.set_profiling(true);
+    for (mode, renderer) in RenderMode::all().zip(&mut renderers) {
         let mut sums: Vec<(&'static str, f64)> = Vec::new();
         for frame in 0..frames + 2 {
-            let particles = solver
-                .gpu_buffers()
-                .ok_or("the GPU simulation has no buffers")?;
-            let mut encoder = ctx.device.create_command_encoder(&Default::default());
-            renderer.render(
-                &ctx,
-                &mut encoder,
-                &view,
-                size,
-                &Frame {
-                    camera: &camera,
-                    container: solver.container(),
-                    particles,
-                    count: solver.particle_count(),
-                    particle_radius: 0.5 * solver.spacing(),
-                    field: tidepool::render::volume::FieldSource::of(&solver),
-                    obstacles: solver.obstacles(),
-                },
-            );
-            ctx.queue.submit([encoder.finish()]);
-            renderer.after_submit();
-            solver.wait_idle();
+            draw(renderer, &mut solver)?;
             let t = renderer.timings().ok_or("no render timings came back")?;
             if frame < 2 {
                 continue;

@@ -9,9 +9,11 @@
 //! | smoothing   | raw, then smoothed                 | smoothed view distance (x then y, then y then x, …) |
 //! | normals     | smoothed                           | view-space normals |
 //! | shade       | scene colour and depth, smoothed, normals, thickness, raw | the output target |
+//! | whitewater  | the solver's positions, velocities, neighbour lists and grid; scene depth, smoothed | diffuse particles, their sprites over the output |
 
 pub mod anisotropy;
 pub mod targets;
+pub mod whitewater;
 
 use super::method::{Method, MethodFrame, RenderMethod};
 use super::pipeline::{begin, draw, filter_steps, Cached, Depth, DepthOps, Draw, ADD};
@@ -23,6 +25,7 @@ use anisotropy::Anisotropy;
 use std::sync::Arc;
 use targets::Targets;
 use wgpu::BindingResource as R;
+use whitewater::{FluidBuffers, Whitewater};
 
 pub const METHOD: Method = Method {
     name: "screen-space",
@@ -32,7 +35,14 @@ pub const METHOD: Method = Method {
 };
 
 /// Timed passes, in order (after the scene pass).
-pub const PASSES: [&str; 5] = ["fluid depth", "thickness", "smoothing", "normals", "shade"];
+pub const PASSES: [&str; 6] = [
+    "fluid depth",
+    "thickness",
+    "smoothing",
+    "normals",
+    "shade",
+    "whitewater",
+];
 
 /// Drawn radius of a fluid splat relative to the particle view's sphere: a little larger,
 /// so neighbouring spheres always overlap into one surface.
@@ -146,6 +156,9 @@ pub struct FluidSurface {
     /// ellipsoids, made on the first frame that draws them.
     anisotropy: Option<(Anisotropy, Arc<Splats>)>,
     ellipsoids: Cached<wgpu::Buffer, (wgpu::BindGroup, wgpu::BindGroup)>,
+    /// While the style asks for whitewater: the budget it was made for, and it.
+    whitewater: Option<(u32, Whitewater)>,
+    format: wgpu::TextureFormat,
 }
 
 /// The buffers and sampler every frame binds.
@@ -182,6 +195,8 @@ impl FluidSurface {
             splats: Cached::default(),
             anisotropy: None,
             ellipsoids: Cached::default(),
+            whitewater: None,
+            format,
         }
     }
 }
@@ -475,6 +490,56 @@ impl RenderMethod for FluidSurface {
             (4, true, true),
             (&p.shade, &g.shade, 3, 1),
         );
+        let budget = f.style.fluid.whitewater_budget;
+        let particles = f.frame.particles;
+        let Some(n) = particles
+            .neighbours
+            .filter(|_| f.style.fluid.whitewater && count > 0)
+        else {
+            self.whitewater = None;
+            // An empty pass keeps the timed pass's stamps written.
+            drop(f.encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("whitewater"),
+                timestamp_writes: stamps.compute(5),
+            }));
+            return;
+        };
+        if self
+            .whitewater
+            .as_ref()
+            .is_none_or(|(made, _)| *made != budget)
+        {
+            self.whitewater = Some((budget, Whitewater::new(f.ctx, self.format, budget)));
+        }
+        let Some((_, whitewater)) = self.whitewater.as_mut() else {
+            return;
+        };
+        let fluid = FluidBuffers {
+            neighbours: n,
+            positions: particles.positions[particles.current],
+            velocities: particles.velocities[particles.current],
+            count,
+        };
+        whitewater.step(
+            f.ctx,
+            (f.encoder, stamps.compute_begins(5)),
+            &fluid,
+            f.frame.time,
+        );
+        whitewater.draw(
+            device,
+            f.encoder,
+            (output, stamps.writes(5, false, true)),
+            &bind.out_view,
+            (&t.smoothed.view, &scene.depth_view),
+        );
+    }
+
+    fn buffers(&self) -> Vec<(&'static str, &wgpu::Buffer)> {
+        self.whitewater
+            .iter()
+            .map(|(_, w)| ("diffuse particles", w.diffuse()))
+            .collect()
     }
 
     fn intermediates(&self) -> Vec<(&'static str, &wgpu::Texture)> {

@@ -364,6 +364,7 @@ impl Backend for GpuBackend {
             neighbours: self.listed.then_some(super::backend::Neighbours {
                 params: &self.uniforms,
                 list: &p.list,
+                offsets: &p.sort.offsets,
             }),
         })
     }
