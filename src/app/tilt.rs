@@ -39,9 +39,11 @@ pub fn device_down(beta: Option<f64>, gamma: Option<f64>) -> Option<Vec3> {
     if !(beta.is_finite() && gamma.is_finite() && beta.abs() <= 180.0 && gamma.abs() <= 90.0) {
         return None;
     }
-    let (sb, cb) = beta.to_radians().sin_cos();
-    let (sg, cg) = gamma.to_radians().sin_cos();
-    Some(Vec3::new((cb * sg) as f32, -sb as f32, (-cb * cg) as f32))
+    // f32 trigonometry: the page then carries no f64 sine (a sensor's degrees are far
+    // coarser than f32).
+    let (sb, cb) = (beta as f32).to_radians().sin_cos();
+    let (sg, cg) = (gamma as f32).to_radians().sin_cos();
+    Some(Vec3::new(cb * sg, -sb, -cb * cg))
 }
 
 /// `down` in the device's frame, seen in the screen's frame when the browser has turned its
@@ -51,8 +53,7 @@ pub fn screen_down(down: Vec3, angle: f64) -> Option<Vec3> {
     if !(angle.is_finite() && angle.abs() <= 360.0) {
         return None;
     }
-    let (s, c) = angle.to_radians().sin_cos();
-    let (s, c) = (s as f32, c as f32);
+    let (s, c) = (angle as f32).to_radians().sin_cos();
     Some(Vec3::new(
         c * down.x - s * down.y,
         s * down.x + c * down.y,
@@ -158,7 +159,7 @@ impl Tilt {
         } else {
             0.0
         };
-        let keep = (-dt / SMOOTHING_S).exp() as f32;
+        let keep = (-(dt / SMOOTHING_S) as f32).exp();
         let now = self.smoothed.unwrap_or(scene) * keep + target * (1.0 - keep);
         self.smoothed = Some(now);
         // Halfway through a turn right over, the blend can pass near zero: then the reading

@@ -78,7 +78,10 @@ pub struct MovingWall {
 impl MovingWall {
     /// The container at time `t` for a tank whose rest shape is `rest`.
     pub fn container_at(&self, rest: Aabb, t: f64) -> Aabb {
-        let phase = (std::f64::consts::TAU * t / f64::from(self.period)).sin() as f32;
+        // The whole turns are dropped in f64, so the f32 sine keeps its precision however
+        // long the scene has run.
+        let turn = (t / f64::from(self.period)).fract() as f32;
+        let phase = (std::f32::consts::TAU * turn).sin();
         let mut c = rest;
         let axis = self.axis.min(2);
         // Never closer to the opposite wall than a tenth of the tank.

@@ -231,7 +231,15 @@ fn ticks(max: f64) -> (f64, f64) {
         1.0
     };
     let raw = max / 5.0;
-    let pow = 10f64.powf(raw.log10().floor());
+    // The power of ten at or below `raw`, by steps rather than log10 and powf, which would
+    // bring f64 logarithms into the page for one axis.
+    let mut pow = 1.0;
+    while pow > raw {
+        pow /= 10.0;
+    }
+    while pow * 10.0 <= raw {
+        pow *= 10.0;
+    }
     let step = [1.0, 2.0, 5.0, 10.0]
         .iter()
         .map(|m| m * pow)
@@ -241,11 +249,12 @@ fn ticks(max: f64) -> (f64, f64) {
 }
 
 fn tick_text(t: f64, step: f64) -> String {
-    let decimals = if step >= 1.0 {
-        0
-    } else {
-        (-step.log10().floor()) as usize
-    };
+    let mut decimals = 0;
+    let mut scaled = step;
+    while scaled < 1.0 - 1e-9 && decimals < 12 {
+        scaled *= 10.0;
+        decimals += 1;
+    }
     format!("{t:.decimals$}")
 }
 
