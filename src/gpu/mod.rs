@@ -16,7 +16,7 @@ pub use readback::{read_buffer, read_texture, Readback};
 pub use timer::{GpuTimer, PassTimings};
 pub use track::{Buffer, Texture};
 pub use util::{
-    bind_buffers, bind_group, buffers, compute_pipeline, dispatch, groups, storage, texture,
+    bind_buffers, bind_group, buffers, compute_pipeline, dispatch, groups, grown, storage, texture,
     uniform,
 };
 

@@ -69,6 +69,25 @@ pub fn storage(device: &wgpu::Device, label: &str, bytes: u64) -> Buffer {
     )
 }
 
+/// The storage buffer in `slot`, replaced only when it holds fewer than `bytes`: by one with
+/// room to double, so a count that creeps up (an emitter's) does not re-make it every frame,
+/// within what one binding may hold; `None` where `bytes` is more than that.
+pub fn grown<'a>(
+    slot: &'a mut Option<Buffer>,
+    device: &wgpu::Device,
+    label: &str,
+    bytes: u64,
+) -> Option<&'a Buffer> {
+    let most = device.limits().max_storage_buffer_binding_size;
+    if bytes > most {
+        return None;
+    }
+    if slot.as_ref().is_none_or(|b| b.size() < bytes) {
+        *slot = Some(storage(device, label, (bytes * 2).min(most)));
+    }
+    slot.as_ref()
+}
+
 pub fn uniform<T: Pod>(device: &wgpu::Device, label: &str, value: &T) -> Buffer {
     Buffer::init(
         device,

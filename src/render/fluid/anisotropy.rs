@@ -6,7 +6,7 @@
 //! and [`ellipsoids`] its CPU twin.
 
 use crate::gpu::layout::gpu_struct;
-use crate::gpu::{bind_group, compute_pipeline, dispatch, groups, storage, uniform, GpuContext};
+use crate::gpu::{bind_group, compute_pipeline, dispatch, groups, grown, uniform, GpuContext};
 use crate::render::pipeline::Cached;
 use crate::sim::constants::{MAX_NEIGHBOURS, WORKGROUP_SIZE};
 use crate::sim::Neighbours;
@@ -192,16 +192,7 @@ impl Anisotropy {
     ) -> Option<&wgpu::Buffer> {
         let device = &ctx.device;
         let bytes = u64::from(count.max(1)) * ELLIPSOID_BYTES;
-        let most = device.limits().max_storage_buffer_binding_size;
-        if bytes > most {
-            return None;
-        }
-        if self.shapes.as_ref().is_none_or(|b| b.size() < bytes) {
-            // Room to grow, so an emitter's particles do not re-make it every frame, within
-            // what one binding may hold.
-            self.shapes = Some(storage(device, "ellipsoids", (bytes * 2).min(most)));
-        }
-        let shapes = self.shapes.as_ref()?;
+        let shapes = grown(&mut self.shapes, device, "ellipsoids", bytes)?;
         if count != self.count {
             ctx.queue.write_buffer(
                 &self.params,

@@ -404,11 +404,11 @@ impl RenderMethod for FluidSurface {
         queue.write_buffer(&bind.fluid, 0, bytemuck::bytes_of(&u));
 
         let zero = wgpu::Color::TRANSPARENT;
-        let [r, gr, b] = super::BACKGROUND.map(f64::from);
+        let [red, green, blue] = super::BACKGROUND.map(f64::from);
         let background = wgpu::Color {
-            r,
-            g: gr,
-            b,
+            r: red,
+            g: green,
+            b: blue,
             a: 1.0,
         };
 
@@ -491,8 +491,7 @@ impl RenderMethod for FluidSurface {
             (&p.shade, &g.shade, 3, 1),
         );
         let budget = f.style.fluid.whitewater_budget;
-        let particles = f.frame.particles;
-        let Some(n) = particles
+        let Some(n) = b
             .neighbours
             .filter(|_| f.style.fluid.whitewater && count > 0)
         else {
@@ -504,20 +503,18 @@ impl RenderMethod for FluidSurface {
             }));
             return;
         };
-        if self
-            .whitewater
-            .as_ref()
-            .is_none_or(|(made, _)| *made != budget)
-        {
-            self.whitewater = Some((budget, Whitewater::new(f.ctx, self.format, budget)));
-        }
-        let Some((_, whitewater)) = self.whitewater.as_mut() else {
-            return;
+        let whitewater = match &mut self.whitewater {
+            Some((made, w)) if *made == budget => w,
+            slot => {
+                &mut slot
+                    .insert((budget, Whitewater::new(f.ctx, self.format, budget)))
+                    .1
+            }
         };
         let fluid = FluidBuffers {
             neighbours: n,
-            positions: particles.positions[particles.current],
-            velocities: particles.velocities[particles.current],
+            positions: b.positions[b.current],
+            velocities: b.velocities[b.current],
             count,
         };
         whitewater.step(

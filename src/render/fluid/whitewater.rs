@@ -10,7 +10,10 @@
 //! grows with the splash.
 
 use crate::gpu::layout::gpu_struct;
-use crate::gpu::{bind_group, compute_pipeline, dispatch, groups, storage, uniform, GpuContext};
+use crate::gpu::{
+    bind_buffers, bind_group, compute_pipeline, dispatch, groups, grown, storage, uniform,
+    GpuContext,
+};
 use crate::render::pipeline::{Cached, Draw};
 use crate::sim::constants::{MAX_NEIGHBOURS, WORKGROUP_SIZE};
 use crate::sim::grid::Grid;
@@ -392,10 +395,6 @@ impl Whitewater {
         u64::from(capacity.max(1)).min(most) as u32
     }
 
-    pub fn capacity(&self) -> u32 {
-        self.capacity
-    }
-
     /// The ring, for tests.
     pub fn diffuse(&self) -> &wgpu::Buffer {
         &self.diffuse
@@ -428,19 +427,15 @@ impl Whitewater {
         };
         self.last = Some((time, fluid.positions.clone()));
         let bytes = u64::from(fluid.count.max(1)) * 16;
-        if self.surface.as_ref().is_none_or(|b| b.size() < bytes) {
-            let most = device.limits().max_storage_buffer_binding_size;
-            self.surface = Some(storage(device, "fluid surface", (bytes * 2).min(most)));
-        }
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("whitewater"),
             timestamp_writes,
         });
-        let (Some(surface), true) = (&self.surface, elapsed > 0.0 && fluid.count > 0) else {
+        // More particles than one binding holds: no whitewater rather than a fault.
+        let Some(surface) = grown(&mut self.surface, device, "fluid surface", bytes) else {
             return;
         };
-        if surface.size() < bytes {
-            // More particles than one binding holds: no whitewater rather than a fault.
+        if elapsed <= 0.0 || fluid.count == 0 {
             return;
         }
         self.seed = self.seed.wrapping_add(1);
@@ -463,31 +458,47 @@ impl Whitewater {
         ];
         let (p, diffuse, head, uniforms) =
             (&self.pipelines, &self.diffuse, &self.head, &self.params);
+        // Each entry point's implied layout holds only the bindings it uses.
         let group = self.step_group.get(&key, || {
-            let entries = [
-                (0, n.params.as_entire_binding()),
-                (1, n.offsets.as_entire_binding()),
-                (2, fluid.positions.as_entire_binding()),
-                (3, fluid.velocities.as_entire_binding()),
-                (4, n.list.as_entire_binding()),
-                (5, surface.as_entire_binding()),
-                (6, diffuse.as_entire_binding()),
-                (7, head.as_entire_binding()),
-                (8, uniforms.as_entire_binding()),
-            ];
-            // Each entry point's implied layout holds only the bindings it uses.
-            let make = |pipeline: &wgpu::ComputePipeline, used: &[u32]| {
-                let entries: Vec<_> = entries
-                    .iter()
-                    .filter(|(b, _)| used.contains(b))
-                    .cloned()
-                    .collect();
-                bind_group(device, &pipeline.get_bind_group_layout(0), &entries)
-            };
+            let (pos, vel) = (fluid.positions, fluid.velocities);
             [
-                make(&p.surface, &[0, 2, 4, 5, 8]),
-                make(&p.spawn, &[0, 2, 3, 4, 5, 6, 7, 8]),
-                make(&p.advect, &[0, 1, 2, 3, 6, 8]),
+                bind_buffers(
+                    device,
+                    &p.surface,
+                    &[
+                        (0, n.params),
+                        (2, pos),
+                        (4, n.list),
+                        (5, surface),
+                        (8, uniforms),
+                    ],
+                ),
+                bind_buffers(
+                    device,
+                    &p.spawn,
+                    &[
+                        (0, n.params),
+                        (2, pos),
+                        (3, vel),
+                        (4, n.list),
+                        (5, surface),
+                        (6, diffuse),
+                        (7, head),
+                        (8, uniforms),
+                    ],
+                ),
+                bind_buffers(
+                    device,
+                    &p.advect,
+                    &[
+                        (0, n.params),
+                        (1, n.offsets),
+                        (2, pos),
+                        (3, vel),
+                        (6, diffuse),
+                        (8, uniforms),
+                    ],
+                ),
             ]
         });
         let fluid_groups = groups(fluid.count, WORKGROUP_SIZE);
