@@ -108,9 +108,10 @@ fn the_gpu_passes_match_their_cpu_twins() {
     let n = points.len();
     let list = common::neighbour_lists(&points, H);
     let listed = common::listed_with(&ctx, &list, n, uniforms());
+    // Both of the solver's sets hold this state: it swaps them every substep.
     let (positions, vel) = (
-        common::storage(&ctx, &points),
-        common::storage(&ctx, &velocities),
+        [0, 1].map(|_| common::storage(&ctx, &points)),
+        [0, 1].map(|_| common::storage(&ctx, &velocities)),
     );
     let fluid = Fluid {
         positions: &points,
@@ -131,20 +132,21 @@ fn the_gpu_passes_match_their_cpu_twins() {
     let capacity = 1 << 16;
     let format = wgpu::TextureFormat::Rgba8UnormSrgb;
     let mut ww = Whitewater::new(&ctx, format, capacity);
-    let buffers = FluidBuffers {
-        neighbours: listed.neighbours(),
-        positions: &positions,
-        velocities: &vel,
-        count: n as u32,
-    };
-    let step = |ww: &mut Whitewater, time: f64| {
+    let step = |ww: &mut Whitewater, time: f64, current: usize| {
+        let buffers = FluidBuffers {
+            neighbours: listed.neighbours(),
+            positions: [&positions[0], &positions[1]],
+            velocities: [&vel[0], &vel[1]],
+            current,
+            count: n as u32,
+        };
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
         ww.step(&ctx, (&mut encoder, None), &buffers, time);
         ctx.queue.submit([encoder.finish()]);
     };
     // The first frame only notes the time: nothing has moved yet.
-    step(&mut ww, 0.0);
-    step(&mut ww, FRAME);
+    step(&mut ww, 0.0, 0);
+    step(&mut ww, FRAME, 0);
 
     let surface: Vec<Vec4> = read(&ctx, ww.surface().unwrap(), n);
     let twin = surface_normals(&fluid);
@@ -188,8 +190,8 @@ fn the_gpu_passes_match_their_cpu_twins() {
     let first = alive(&ring);
     assert_same_particles(&first, &expected);
 
-    // The next frame moves those and sheds more.
-    step(&mut ww, 2.0 * FRAME);
+    // The next frame, after an odd number of substeps, moves those and sheds more.
+    step(&mut ww, 2.0 * FRAME, 1);
     let surface: Vec<Vec4> = read(&ctx, ww.surface().unwrap(), n);
     let mut expected = first.clone();
     expected.extend(spawn(&params(2), &fluid, &surface));
@@ -214,7 +216,7 @@ fn the_gpu_passes_match_their_cpu_twins() {
     );
 
     // Time going back (a restart) empties the ring.
-    step(&mut ww, 0.0);
+    step(&mut ww, 0.0, 0);
     let ring: Vec<Diffuse> = read(&ctx, ww.diffuse(), capacity as usize);
     assert!(alive(&ring).is_empty());
 }

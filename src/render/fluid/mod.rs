@@ -513,8 +513,9 @@ impl RenderMethod for FluidSurface {
         };
         let fluid = FluidBuffers {
             neighbours: n,
-            positions: b.positions[b.current],
-            velocities: b.velocities[b.current],
+            positions: b.positions,
+            velocities: b.velocities,
+            current: b.current,
             count,
         };
         whitewater.step(

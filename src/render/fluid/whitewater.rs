@@ -318,8 +318,10 @@ pub fn advect(p: &WhitewaterParams, fluid: &Fluid<'_>, g: &FluidGrid<'_>, d: Dif
 /// The solver's buffers a stepped frame reads.
 pub struct FluidBuffers<'a> {
     pub neighbours: Neighbours<'a>,
-    pub positions: &'a wgpu::Buffer,
-    pub velocities: &'a wgpu::Buffer,
+    /// The solver's two sets, which swap every substep, and which holds the current state.
+    pub positions: [&'a wgpu::Buffer; 2],
+    pub velocities: [&'a wgpu::Buffer; 2],
+    pub current: usize,
     pub count: u32,
 }
 
@@ -341,10 +343,12 @@ pub struct Whitewater {
     diffuse: crate::gpu::Buffer,
     capacity: u32,
     surface: Option<crate::gpu::Buffer>,
-    step_group: Cached<StepKey, [wgpu::BindGroup; 3]>,
+    /// Per current set of the solver's.
+    step_groups: [Cached<StepKey, [wgpu::BindGroup; 3]>; 2],
     draw_group: Cached<(wgpu::Buffer, wgpu::TextureView, wgpu::TextureView), wgpu::BindGroup>,
-    /// The simulated time of the last frame, and the positions buffer it read: a restart
-    /// (time going back) or new buffers (a new scene) clear the ring.
+    /// The simulated time of the last frame, and the solver's first positions buffer then: a
+    /// restart (time going back) or new buffers (a new scene) clear the ring. Which of the
+    /// two sets is current changes with every substep, so it says nothing.
     last: Option<(f64, wgpu::Buffer)>,
     seed: u32,
 }
@@ -382,7 +386,7 @@ impl Whitewater {
             ),
             capacity,
             surface: None,
-            step_group: Cached::default(),
+            step_groups: Default::default(),
             draw_group: Cached::default(),
             last: None,
             seed: 0,
@@ -419,13 +423,13 @@ impl Whitewater {
     ) {
         let device = &ctx.device;
         let elapsed = match &self.last {
-            Some((t, buffer)) if buffer == fluid.positions && time >= *t => (time - t) as f32,
+            Some((t, buffer)) if buffer == fluid.positions[0] && time >= *t => (time - t) as f32,
             _ => {
                 encoder.clear_buffer(&self.diffuse, 0, None);
                 0.0
             }
         };
-        self.last = Some((time, fluid.positions.clone()));
+        self.last = Some((time, fluid.positions[0].clone()));
         let bytes = u64::from(fluid.count.max(1)) * 16;
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("whitewater"),
@@ -451,16 +455,19 @@ impl Whitewater {
         let key = [
             n.params.clone(),
             n.offsets.clone(),
-            fluid.positions.clone(),
-            fluid.velocities.clone(),
+            fluid.positions[fluid.current].clone(),
+            fluid.velocities[fluid.current].clone(),
             n.list.clone(),
             (**surface).clone(),
         ];
         let (p, diffuse, head, uniforms) =
             (&self.pipelines, &self.diffuse, &self.head, &self.params);
         // Each entry point's implied layout holds only the bindings it uses.
-        let group = self.step_group.get(&key, || {
-            let (pos, vel) = (fluid.positions, fluid.velocities);
+        let group = self.step_groups[fluid.current].get(&key, || {
+            let (pos, vel) = (
+                fluid.positions[fluid.current],
+                fluid.velocities[fluid.current],
+            );
             [
                 bind_buffers(
                     device,
