@@ -57,7 +57,8 @@ fn with_link(json: &str) -> Options {
     use base64::Engine;
     Options {
         link: Some(share::decode(&format!(
-            "2.{}",
+            "{}.{}",
+            tidepool::scene::SCENE_VERSION,
             base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(packed)
         ))),
         particles: Some(800.0),

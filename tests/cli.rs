@@ -115,6 +115,10 @@ fn simulate_writes_csv_and_sidecar() {
             "0.025",
             "--out",
             csv.to_str().unwrap(),
+            "--probe",
+            "height:0.1,0.15",
+            "--probe",
+            "pressure:0.1,0.02,0.15",
         ];
         args.extend_from_slice(engine);
         let out = tidepool(&args);
@@ -125,7 +129,7 @@ fn simulate_writes_csv_and_sidecar() {
         );
         let text = std::fs::read_to_string(&csv).unwrap();
         let mut lines = text.lines();
-        assert_eq!(lines.next(), Some("time,id,x,y,z,vx,vy,vz"));
+        assert_eq!(lines.next(), Some("time,id,x,y,z,vx,vy,vz,rho,p"));
         let rows: Vec<Vec<f64>> = lines
             .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
             .collect();
@@ -136,12 +140,53 @@ fn simulate_writes_csv_and_sidecar() {
         assert!(times.len() >= 3, "snapshots at {times:?}");
         assert!(rows
             .iter()
-            .all(|r| r.len() == 8 && r.iter().all(|v| v.is_finite())));
+            .all(|r| r.len() == 10 && r.iter().all(|v| v.is_finite())));
+        // The gauges: every frame, the column's height over its middle and the pressure near
+        // its foot, ρ0·g·(0.3 − 0.02) to start with.
+        let probes = std::fs::read_to_string(dir.join("run-probes.csv")).unwrap();
+        let mut lines = probes.lines();
+        assert_eq!(
+            lines.next(),
+            Some("time,height(0.1,0.15),pressure(0.1,0.02,0.15)")
+        );
+        let readings: Vec<Vec<f64>> = lines
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        assert!(readings.len() >= 3, "{} frames of gauges", readings.len());
+        let first = &readings[0];
+        assert!((first[1] - 0.3).abs() < 0.03, "height {}", first[1]);
         let meta: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
         assert_eq!(meta["scene"]["name"], "dam-break");
         assert!(meta["dt"].as_f64().unwrap() > 0.0);
         assert!(meta["adapter"].as_str().is_some());
+    }
+}
+
+#[test]
+fn simulate_refuses_probes_it_cannot_read() {
+    for (probe, says) in [
+        ("depth:1,2", "height:x,z or pressure:x,y,z"),
+        ("height:1,nan", "height:x,z or pressure:x,y,z"),
+        ("height:9,0.1", "outside the tank"),
+    ] {
+        let out = tidepool(&[
+            "simulate",
+            "--scene",
+            "pool",
+            "--particles",
+            "300",
+            "--seconds",
+            "0.02",
+            "--probe",
+            probe,
+            "--probes",
+            "/dev/null",
+            "--cpu",
+        ]);
+        assert!(!out.status.success(), "{probe} was accepted");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says), "{probe}: {err}");
     }
 }
 

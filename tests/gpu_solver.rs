@@ -154,7 +154,9 @@ fn density_matches_brute_force_far_from_origin() {
 }
 
 /// The GPU solver and its twin from `state`, `substeps` substeps of the largest dt apart:
-/// positions agree to 10⁻⁴·h, velocities to 10⁻³ relative.
+/// positions agree to 10⁻⁴·h, velocities to 10⁻³ relative. PBF runs a fixed 8 iterations
+/// (no tolerance): where the tolerance would stop them, rounding could stop one backend an
+/// iteration before the other (`iterations_stop_where_the_twin_stops` holds the decision).
 fn twins_agree(
     ctx: &tidepool::gpu::GpuContext,
     state: &InitialState,
@@ -162,6 +164,12 @@ fn twins_agree(
     substeps: u32,
     what: &str,
 ) {
+    let params = &Params {
+        iterations: 8,
+        density_tolerance: 0.0,
+        density_tolerance_max: 0.0,
+        ..params.clone()
+    };
     let mut gpu = on_gpu(ctx, state, params);
     let mut cpu = on_cpu(state, params);
     let (dx, dv) = twins_apart(&mut gpu, &mut cpu, substeps, params.max_dt());
@@ -194,7 +202,8 @@ fn gpu_substep_matches_cpu_twin() {
 }
 
 /// At 3.5 spacings a particle has about 180 neighbours, far more than its list holds: the
-/// GPU walks the grid for it instead and must still agree with the twin.
+/// GPU walks the grid for it instead and must still agree with the twin. So many neighbours
+/// need twice the default relaxation for PBF's iterations to converge.
 #[test]
 fn crowded_particles_match_the_cpu_twin() {
     let ctx = common::gpu();
@@ -221,6 +230,7 @@ fn crowded_particles_match_the_cpu_twin() {
         let params = Params {
             solver,
             smoothing_radius: h,
+            relaxation: 2.0,
             ..params.clone()
         };
         twins_agree(&ctx, &state, &params, 2, &format!("{solver:?}"));
@@ -338,4 +348,45 @@ fn an_injected_nan_is_recovered_by_both_solvers() {
             );
         }
     }
+}
+
+/// PBF's iterations stop where the twin's do: on the dam break as it starts, the GPU applies
+/// as many iterations as the twin (or one fewer or more, where rounding puts the compression
+/// a hair either side of the tolerance), stops short of the cap, and says so in its
+/// statistics, which come back a frame later without stalling it.
+#[test]
+fn iterations_stop_where_the_twin_stops() {
+    let ctx = common::gpu();
+    let mut scene = preset("dam-break").unwrap();
+    scene.particles = Some(3000);
+    let (state, params) = scene.build().unwrap();
+    let mut gpu = on_gpu(&ctx, &state, &params);
+    let mut cpu = on_cpu(&state, &params);
+    for frame in 0..6 {
+        gpu.step(1.0 / 60.0);
+        cpu.step(1.0 / 60.0);
+        gpu.wait_idle();
+        read(&gpu);
+        let (g, c) = (gpu.solve(), cpu.solve().unwrap());
+        println!("frame {frame}: GPU {g:?}, twin {c:?}");
+        let g = g.expect("the GPU's statistics came back");
+        assert_eq!(g.substeps, c.substeps);
+        assert!(
+            g.iterations.abs_diff(c.iterations) <= g.substeps,
+            "frame {frame}: {} iterations on the GPU, {} on the twin",
+            g.iterations,
+            c.iterations
+        );
+        assert_eq!(g.capped, 0, "frame {frame}: the GPU stopped at the cap");
+        assert!(g.error[0] <= params.density_tolerance * 0.01);
+        assert!((g.error[1] - c.error[1]).abs() < 0.005);
+    }
+    // WCSPH has no iterations to tell of.
+    let wcsph = Params {
+        solver: Solver::Wcsph,
+        ..params
+    };
+    let mut w = on_gpu(&ctx, &state, &wcsph);
+    w.step(1.0 / 60.0);
+    assert_eq!(w.solve(), None);
 }

@@ -105,6 +105,7 @@ fn gpu_layout_matches_wgsl() {
     check_layout::<PickParams>();
     check_layout::<tidepool::sim::layout::Obstacles>();
     check_layout::<tidepool::sim::layout::ObstacleGpu>();
+    check_layout::<tidepool::sim::gpu::solve::SolveState>();
     check_layout::<tidepool::render::uniforms::ViewUniforms>();
     check_layout::<tidepool::render::uniforms::FluidUniforms>();
     check_layout::<tidepool::render::uniforms::FilterStep>();

@@ -281,12 +281,17 @@ fn a_link_in_an_older_format_still_opens() {
         base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(packed)
     );
     let d = decode(&link);
-    assert!(d.changes.is_empty(), "{:?}", d.changes);
     assert_eq!(d.scene.name, "old tank");
     assert_eq!(d.scene.params.viscosity, 3.0);
     assert!(d.scene.obstacles.is_empty() && d.scene.emitters.is_empty());
     assert!(d.scene.build().is_ok());
     assert_eq!(d.scene.params.solver, Solver::Wcsph, "format 1 ran WCSPH");
+    // It moves as it did: the stiffness then was k in a pressure term half the SPH gradient.
+    assert_eq!(d.scene.params.stiffness, 200.0);
+    assert_eq!(d.scene.params.near_stiffness, 5.0);
+    let said = d.changes.join(" ");
+    assert!(said.contains("stiffness is halved (400 → 200"), "{said}");
+    assert!(said.contains("walls pushed back"), "{said}");
 }
 
 /// Links and files made before the solver choice ran WCSPH and still do; today's run PBF
@@ -300,18 +305,27 @@ fn scenes_open_with_the_solver_they_were_made_with() {
     assert_eq!(decode(&link).scene.params.solver, Solver::Pbf);
     let (_, payload) = link.split_once('.').unwrap();
     let old = decode(&format!("2.{payload}"));
-    assert!(old.changes.is_empty(), "{:?}", old.changes);
+    assert_eq!(old.changes.len(), 2, "{:?}", old.changes);
     assert_eq!(old.scene.params.solver, Solver::Wcsph);
     assert_eq!(
         Scene {
             params: Params {
                 solver: Solver::Wcsph,
+                stiffness: 0.5 * scene.params.stiffness,
+                near_stiffness: 0.5 * scene.params.near_stiffness,
                 ..scene.params.clone()
             },
             ..scene.clone()
         },
         old.scene
     );
+    // Made with PBF before the walls pushed back: the same parameters, and a word on why the
+    // water moves differently.
+    let three = decode(&format!("3.{payload}"));
+    assert_eq!(three.scene, scene);
+    assert_eq!(three.changes.len(), 1, "{:?}", three.changes);
+    assert!(three.changes[0].contains("walls pushed back"));
+    assert!(decode(&link).changes.is_empty());
     // An old link that chose a solver keeps it.
     let mut chose = scene.clone();
     chose.params.solver = Solver::Pbf;
@@ -322,6 +336,13 @@ fn scenes_open_with_the_solver_they_were_made_with() {
     let file = tidepool::scene::share::from_json(&json.to_string()).unwrap();
     assert_eq!(file.scene.params.solver, Solver::Pbf);
     assert_eq!(file.scene.params.iterations, 7);
+    assert!(
+        file.changes
+            .iter()
+            .any(|c| c.contains("its 7 is now the most it runs")),
+        "{:?}",
+        file.changes
+    );
     json.as_object_mut().unwrap().remove("params");
     let file = tidepool::scene::share::from_json(&json.to_string()).unwrap();
     assert_eq!(file.scene.params.solver, Solver::Wcsph);

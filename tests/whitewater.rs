@@ -402,7 +402,7 @@ fn still_water_sheds_nothing_and_a_dam_break_sheds_in_its_splash() {
 
     let mut dam = tidepool::scene::preset("dam-break").unwrap();
     dam.particles = Some(3000);
-    let frames = solver_frames(&ctx, &dam, 60);
+    let frames = solver_frames(&ctx, &dam, 75);
     for (t, d) in frames.iter().step_by(6) {
         let kinds: Vec<usize> = (0..3)
             .map(|k| d.iter().filter(|p| p.kind() == k).count())
@@ -412,7 +412,7 @@ fn still_water_sheds_nothing_and_a_dam_break_sheds_in_its_splash() {
             d.len()
         );
     }
-    // The front reaches the far wall at about 0.65 s: the run-up along the floor sheds a
+    // The front reaches the far wall at about 1.05 s: the run-up along the floor sheds a
     // little, the impact most.
     let run_up = frames[35].1.len();
     let (_, last) = frames.last().unwrap();

@@ -1,7 +1,6 @@
 // Collision with the container and the static obstacles, shared by WCSPH's integrate pass
 // and PBF's constraint iterations, and the swept test of predictions and corrections.
-
-@group(0) @binding(9) var<uniform> obstacles: Obstacles;
+// Needs `obstacles` (obstacle_block.wgsl).
 
 // A box's extent for the inside tests: a face on or past a tank wall reaches on beyond it,
 // so a particle on the floor under a box standing there is inside the box, not on its face.

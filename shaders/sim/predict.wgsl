@@ -14,6 +14,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let x = pos[i];
     let v0 = vel[i].xyz;
+    // w carries PBF's pressure to the next substep's warm start.
+    let carried = vel[i].w;
     var v = v0 + external_accel(x.xyz, v0) * params.dt;
     var p = x.xyz + v * params.dt;
     // A step into an obstacle ends on its surface and slides along it; the velocity follows,
@@ -23,7 +25,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         p = slide(x.xyz, v * params.dt, hit);
         v = (p - x.xyz) * params.inv_dt;
     }
-    vel[i] = vec4<f32>(v, 0.0);
+    vel[i] = vec4<f32>(v, carried);
     // w carries the particle id as an exact float through every reorder.
     pred_out[i] = vec4<f32>(p, x.w);
     keys[i] = cell_key(cell_of(p));

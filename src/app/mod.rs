@@ -104,6 +104,8 @@ pub struct App {
     /// Wall time gathered over frames that waited for a backend elsewhere, s.
     waited: f64,
     timings: Option<crate::gpu::PassTimings>,
+    /// What PBF's iterations did over the latest frame that came back.
+    solve: Option<crate::sim::Solve>,
     render_timings: Option<crate::gpu::PassTimings>,
     /// What was changed from the options the page asked for, in words.
     notices: Vec<String>,
@@ -395,6 +397,7 @@ impl App {
             drawing: (1, 1),
             waited: 0.0,
             timings: None,
+            solve: None,
             render_timings: None,
             notices,
             device,
@@ -545,6 +548,7 @@ impl App {
         if let Some(t) = self.sim.timings() {
             self.timings = Some(t);
         }
+        self.solve = self.sim.solve();
         if let Engine::Gpu(g) = &mut self.engine {
             self.render_timings = g.renderer.timings();
         }
@@ -1316,8 +1320,10 @@ impl App {
             particles: self.sim.particle_count(),
             sim_time: self.sim.time(),
             solver: self.sim.params().solver.name(),
-            iterations: (self.sim.params().solver == crate::sim::Solver::Pbf)
+            iterations: self.solve.map(|s| s.mean_iterations()),
+            iteration_cap: (self.sim.params().solver == crate::sim::Solver::Pbf)
                 .then_some(self.sim.params().iterations),
+            density_error: self.solve.map(|s| s.error),
             substeps: plan.substeps,
             dt: plan.dt,
             slowed: plan.slowed || self.realtime < 0.95 * f64::from(self.sim.params().time_scale),

@@ -89,8 +89,13 @@ pub struct Stats {
     pub sim_time: f64,
     /// `pbf` or `wcsph`.
     pub solver: &'static str,
-    /// PBF's Jacobi iterations per substep; none for WCSPH.
-    pub iterations: Option<u32>,
+    /// PBF's Jacobi iterations per substep over the latest frame that came back (they stop
+    /// at the density tolerance); none for WCSPH.
+    pub iterations: Option<f32>,
+    /// PBF's most iterations per substep; none for WCSPH.
+    pub iteration_cap: Option<u32>,
+    /// PBF's mean and largest compression (ρ/ρ0 − 1) when its iterations stopped.
+    pub density_error: Option<[f32; 2]>,
     pub substeps: u32,
     pub dt: f32,
     /// True when simulated time runs slower than wall time (the device cannot keep up).

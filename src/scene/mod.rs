@@ -10,5 +10,5 @@ pub mod share;
 mod spec;
 
 pub use error::SceneError;
-pub use presets::{preset, DAM_COLUMN, PRESETS};
+pub use presets::{preset, DAM_COLUMN, PRESETS, SPHERIC_COLUMN, SPHERIC_TANK};
 pub use spec::{BoxSpec, CameraSpec, RenderSpec, Scene, SphereSpec, SCENE_VERSION};

@@ -5,7 +5,7 @@ use crate::sim::emitter::Emitter;
 use crate::sim::{MovingWall, Obstacle, Params};
 use glam::Vec3;
 
-pub const PRESETS: [&str; 7] = [
+pub const PRESETS: [&str; 9] = [
     "dam-break",
     "double-dam-break",
     "drop",
@@ -13,10 +13,16 @@ pub const PRESETS: [&str; 7] = [
     "fountain",
     "obstacle-course",
     "pool",
+    "deep-tank",
+    "spheric-2",
 ];
 
 /// Height (and length) of the dam-break water column, m.
 pub const DAM_COLUMN: f32 = 0.3;
+/// The SPHERIC test 2 tank (x along it from the wall behind the box, y up) and the height of
+/// its water column, m.
+pub const SPHERIC_TANK: [f32; 3] = [3.22, 1.0, 1.0];
+pub const SPHERIC_COLUMN: f32 = 0.55;
 
 fn tank(max: [f32; 3]) -> BoxSpec {
     BoxSpec { min: [0.0; 3], max }
@@ -118,6 +124,31 @@ pub fn preset(name: &str) -> Option<Scene> {
         "pool" => Scene {
             container: tank([0.6, 0.5, 0.3]),
             fluid: vec![water([0.0; 3], [0.6, 0.2, 0.3])],
+            ..base
+        },
+        // A metre of still water, forty-odd particles deep, with a ball of water dropped in:
+        // the converged solver holds it still, then rings with the splash.
+        "deep-tank" => Scene {
+            container: tank([0.5, 1.5, 0.3]),
+            fluid: vec![water([0.0; 3], [0.5, 1.0, 0.3])],
+            fluid_spheres: vec![SphereSpec {
+                centre: [0.25, 1.3, 0.15],
+                radius: 0.1,
+            }],
+            particles: Some(12_000),
+            ..base
+        },
+        // SPHERIC benchmark test 2 (Kleefsman et al. 2005): a 0.55 m column released
+        // against a box, in MARIN's 3.22 m tank; `tests/physics.rs` holds its water heights to
+        // the measured ones.
+        "spheric-2" => Scene {
+            container: tank(SPHERIC_TANK),
+            fluid: vec![water([1.992, 0.0, 0.0], [3.22, SPHERIC_COLUMN, 1.0])],
+            obstacles: vec![Obstacle::Box {
+                min: Vec3::new(0.6635, 0.0, 0.2985),
+                max: Vec3::new(0.8245, 0.161, 0.7015),
+            }],
+            particles: Some(20_000),
             ..base
         },
         _ => return None,

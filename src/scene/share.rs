@@ -236,7 +236,7 @@ fn percent_decode(text: &str) -> String {
 fn finish(value: Option<Value>, mut changes: Vec<String>) -> Decoded {
     let scene = match value {
         Some(mut v) => {
-            super::spec::upgrade(&mut v);
+            changes.extend(super::spec::upgrade(&mut v));
             sanitize(v, &mut changes)
         }
         None => fallback(),

@@ -4,9 +4,10 @@
 //! substeps to whichever backend it has.
 
 use super::error::SimError;
+use super::fluid::Fluid;
 use super::params::Params;
 use super::pick::{PendingPick, Ray};
-use super::state::{Aabb, Fluid, InitialState, Obstacle, ParticleState, Pointer};
+use super::state::{Aabb, InitialState, Obstacle, ParticleState, Pointer};
 use crate::gpu::PassTimings;
 use glam::Vec3;
 
@@ -80,6 +81,41 @@ pub trait Backend {
     /// Something the user should hear about how it runs (a worker left on one thread), once.
     fn take_notice(&mut self) -> Option<String> {
         None
+    }
+    /// What PBF's iterations did over the latest frame it knows of (the GPU's come back a
+    /// frame or two late); none for WCSPH.
+    fn solve(&mut self) -> Option<Solve> {
+        None
+    }
+}
+
+/// What PBF's convergent iterations did over one frame's substeps.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Solve {
+    pub substeps: u32,
+    /// Jacobi iterations applied, summed over the substeps.
+    pub iterations: u32,
+    /// Substeps that stopped at the iteration cap rather than the tolerance.
+    pub capped: u32,
+    /// The mean and largest compression (ρ/ρ0 − 1, never below 0) the last substep
+    /// measured last.
+    pub error: [f32; 2],
+}
+
+impl Solve {
+    /// This frame's so far followed by one more substep's.
+    pub fn then(self, next: Solve) -> Solve {
+        Solve {
+            substeps: self.substeps + next.substeps,
+            iterations: self.iterations + next.iterations,
+            capped: self.capped + next.capped,
+            error: next.error,
+        }
+    }
+
+    /// Iterations per substep.
+    pub fn mean_iterations(&self) -> f32 {
+        self.iterations as f32 / self.substeps.max(1) as f32
     }
 }
 

@@ -24,6 +24,26 @@ pub const PULL_DAMPING: f32 = 6.0;
 /// constraint that explodes (a particle pressed into a crowd) moves at most this far.
 pub const MAX_CORRECTION: f32 = 0.25;
 
+/// Share of the last substep's multipliers PBF starts the next one from (rescaled to the new
+/// dt): the water's weight is mostly carried over instead of rebuilt, which Jacobi
+/// iterations do a layer or two at a time. Half, as DFSPH warm-starts (Bender & Koschier
+/// 2015): the multipliers of iterations that moved the particles are a noisy guess at the
+/// next substep's, and with much more of it a 0.5 m column of still water starts to boil.
+pub const WARM_START: f32 = 0.5;
+
+/// How hard the solids push on a particle, in units of its own multiplier (PBF) or pressure
+/// (WCSPH) on their kernel gradient ∇Γ. 1 is the solids' share of the density constraint's
+/// own gradient (Akinci et al. 2012), conservative, but under pressure it pulls the water's
+/// first layer onto the wall (13% of a 26-layer tank's particles end within a tenth of a
+/// spacing of one); 2 mirrors the pressure onto the solids, which balances an even pressure
+/// exactly but is not the gradient of any energy and keeps still water moving (7% of
+/// √(gD) in that tank). Halfway, the layer keeps its distance and the water settles.
+pub const BOUNDARY_PUSH: f32 = 1.5;
+
+/// Compression (ρ/ρ0 − 1) in units of this per particle, as PBF's convergence test sums it:
+/// whole numbers add up the same in any order, so the GPU and the twin decide alike.
+pub const ERROR_SCALE: f32 = 1e4;
+
 /// Neighbours a particle's list holds; a particle with more walks the grid instead. About
 /// 1.5 times the ~33 neighbours at `h` = 2 spacings (the presets'), room for compression; from
 /// `h` ≈ 2.2 spacings on, most lists overflow and the passes walk the grid as before.
@@ -35,8 +55,10 @@ pub const MAX_OBSTACLES: u32 = 16;
 /// Bytes of one particle attribute (`vec4<f32>`) in a storage buffer.
 pub const VEC4_BYTES: u64 = 16;
 
-/// WGSL declarations of the constants above, prepended to every shader module.
+/// WGSL declarations of the constants above and the boundary table's sizes, prepended to
+/// every shader module.
 pub fn wgsl_prelude() -> String {
+    use super::boundary::{ADHESION_NODES, TABLE_NODES};
     format!(
         "const WORKGROUP_SIZE: u32 = {WORKGROUP_SIZE}u;\n\
          const SCAN_THREADS: u32 = {SCAN_THREADS}u;\n\
@@ -45,7 +67,11 @@ pub fn wgsl_prelude() -> String {
          const PULL_DAMPING: f32 = {PULL_DAMPING:?};\n\
          const MAX_CORRECTION: f32 = {MAX_CORRECTION:?};\n\
          const MAX_NEIGHBOURS: u32 = {MAX_NEIGHBOURS}u;\n\
-         const MAX_OBSTACLES: u32 = {MAX_OBSTACLES}u;\n"
+         const MAX_OBSTACLES: u32 = {MAX_OBSTACLES}u;\n\
+         const ERROR_SCALE: f32 = {ERROR_SCALE:?};\n\
+         const BOUNDARY_PUSH: f32 = {BOUNDARY_PUSH:?};\n\
+         const TABLE_NODES: u32 = {TABLE_NODES}u;\n\
+         const ADHESION_NODES: u32 = {ADHESION_NODES}u;\n"
     )
 }
 

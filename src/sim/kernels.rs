@@ -95,6 +95,63 @@ pub fn lattice_gradient_sum(spacing: f32, h: f32) -> f32 {
     })
 }
 
+/// What the SPH gradient Σ_j (m/ρ0) (f_j − f_i) ∇W_ij of a linear field f makes of its
+/// slope on a cubic lattice of `spacing` (m = ρ0 / lattice sum): not 1, since the lattice's
+/// sum is not the integral (0.89 at h = 2 spacings).
+pub fn lattice_gradient_gain(spacing: f32, h: f32) -> f32 {
+    let k = KernelCoefficients::new(h);
+    let sum = lattice_density_sum(spacing, h);
+    let reach = (h / spacing).ceil() as i32;
+    let mut moment = 0.0f64;
+    for z in -reach..=reach {
+        for y in -reach..=reach {
+            for x in -reach..=reach {
+                let r = spacing * ((x * x + y * y + z * z) as f32).sqrt();
+                let q = 1.0 - r * k.inv_h;
+                if r == 0.0 || q <= 0.0 {
+                    continue;
+                }
+                let dy = spacing * y as f32;
+                moment += f64::from(k.density_grad * q * dy * dy / r);
+            }
+        }
+    }
+    (-moment / f64::from(sum)) as f32
+}
+
+/// The shares of [`lattice_density_sum`] from sites at least one spacing beyond one wall,
+/// either of two and any of three (offsets −1 or less on z; on x or y; on x, y or z): what a
+/// site of the lattice's first layer half a spacing from a flat wall, an edge and a corner
+/// misses, were the lattice to go on through them.
+pub fn lattice_deficits(spacing: f32, h: f32) -> (f32, f32, f32) {
+    let k = KernelCoefficients::new(h);
+    let reach = (h / spacing).ceil() as i32;
+    let (mut all, mut plane, mut edge, mut corner) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    for z in -reach..=reach {
+        for y in -reach..=reach {
+            for x in -reach..=reach {
+                let r = spacing * ((x * x + y * y + z * z) as f32).sqrt();
+                let w = f64::from(k.density_kernel(r));
+                all += w;
+                if z <= -1 {
+                    plane += w;
+                }
+                if x <= -1 || y <= -1 {
+                    edge += w;
+                }
+                if x <= -1 || y <= -1 || z <= -1 {
+                    corner += w;
+                }
+            }
+        }
+    }
+    (
+        (plane / all) as f32,
+        (edge / all) as f32,
+        (corner / all) as f32,
+    )
+}
+
 fn lattice_sum(spacing: f32, h: f32, w: impl Fn(f32) -> f32) -> f32 {
     let reach = (h / spacing).ceil() as i32;
     let mut sum = 0.0f64;
@@ -147,6 +204,13 @@ mod tests {
             let fd = (k.near_kernel(r + e) - k.near_kernel(r - e)) / (2.0 * e);
             assert!((fd - k.near_grad * q * q).abs() / fd.abs() < 1e-2);
         }
+    }
+
+    #[test]
+    fn the_gradient_gain_approaches_one_on_a_fine_lattice() {
+        let gain = lattice_gradient_gain(0.01, 0.02);
+        assert!((gain - 0.892).abs() < 0.002, "{gain}");
+        assert!((lattice_gradient_gain(0.01, 0.05) - 1.0).abs() < 0.03);
     }
 
     #[test]

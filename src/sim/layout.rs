@@ -1,10 +1,11 @@
 //! The solver's uniform structs shared with WGSL (see [`crate::gpu::layout`]).
 
-use super::constants::{table_size, MAX_OBSTACLES};
+use super::constants::{table_size, MAX_OBSTACLES, WARM_START};
+use super::fluid::Fluid;
 use super::grid::Grid;
 use super::kernels::KernelCoefficients;
 use super::params::Params;
-use super::state::{Aabb, Fluid, Obstacle, Pointer};
+use super::state::{Aabb, Obstacle, Pointer};
 use crate::gpu::layout::gpu_struct;
 use glam::Vec3;
 
@@ -53,7 +54,27 @@ gpu_struct! {
         pub vorticity: f32,
         /// Distance between a particle's neighbour-list entries: the buffers' capacity.
         pub list_stride: u32,
+        /// The solids' fit to the lattice (`boundary::Calibration`).
+        pub boundary_offset: f32,
+        pub boundary_edge: f32,
+        pub boundary_corner: f32,
+        /// The walls' friction rate, 1/s.
+        pub wall_friction: f32,
+        /// The walls' pull at contact, m/s².
+        pub adhesion: f32,
+        /// Akinci's surface tension γ.
+        pub surface_tension: f32,
+        /// PBF: the mean and largest compression (ρ/ρ0 − 1) at which iterations stop.
+        pub tolerance: f32,
+        pub tolerance_max: f32,
+        /// PBF: most iterations per substep.
+        pub max_iterations: u32,
+        /// PBF: the share of the last substep's pressure the next one starts from.
+        pub warm_start: f32,
+        /// 1 over the lattice's gradient gain (`Fluid::pressure_gain`).
+        pub pressure_gain: f32,
         pub _pad0: u32,
+        pub _pad1: u32,
         /// xyz: the grid's min corner, m; w: 1 / cell width.
         pub grid_origin: [f32; 4],
         /// xyz: cells per axis.
@@ -199,6 +220,17 @@ impl SimParams {
             scorr_inv_q: 1.0 / (1.0 - params.scorr_radius),
             vorticity: params.vorticity,
             list_stride: capacity,
+            boundary_offset: fluid.boundary.offset,
+            boundary_edge: fluid.boundary.edge,
+            boundary_corner: fluid.boundary.corner,
+            wall_friction: params.wall_friction,
+            adhesion: params.adhesion,
+            surface_tension: params.surface_tension,
+            tolerance: params.density_tolerance * 0.01,
+            tolerance_max: params.density_tolerance_max * 0.01,
+            max_iterations: params.iterations,
+            warm_start: WARM_START,
+            pressure_gain: fluid.pressure_gain,
             grid_origin: grid.origin.extend(grid.inv_cell).to_array(),
             grid_dims: grid.dims.extend(0).to_array(),
             pointer_accel: pointer.map_or(0.0, |p| {
@@ -220,6 +252,15 @@ impl SimParams {
             Vec3::from_slice(&self.box_min[..3]),
             Vec3::from_slice(&self.box_max[..3]),
         )
+    }
+
+    /// The solids' fit to the lattice these uniforms carry.
+    pub fn calibration(&self) -> crate::sim::boundary::Calibration {
+        crate::sim::boundary::Calibration {
+            offset: self.boundary_offset,
+            edge: self.boundary_edge,
+            corner: self.boundary_corner,
+        }
     }
 
     /// The grid these uniforms carry.

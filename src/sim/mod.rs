@@ -2,16 +2,19 @@
 //! GPU passes and their CPU twin).
 
 mod backend;
+pub mod boundary;
 pub mod constants;
 pub mod cpu;
 pub mod emitter;
 mod error;
+pub mod fluid;
 pub mod gpu;
 pub mod grid;
 pub mod kernels;
 pub mod layout;
 pub mod params;
 pub mod pick;
+pub mod probe;
 pub mod remote;
 mod setup;
 pub mod shaders;
@@ -19,7 +22,7 @@ mod simulation;
 pub mod state;
 pub mod timing;
 
-pub use backend::{Backend, Neighbours, ParticleBuffers, PendingState, Substeps};
+pub use backend::{Backend, Neighbours, ParticleBuffers, PendingState, Solve, Substeps};
 pub use error::SimError;
 pub use params::{Params, Solver, SortMethod, StepPlan};
 pub use pick::{PendingPick, Ray};

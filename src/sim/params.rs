@@ -27,6 +27,9 @@ named! {
     }
 }
 
+/// Most Jacobi iterations PBF may run per substep: every one is encoded, and those after the
+/// solver has converged are skipped on the GPU.
+pub const MAX_ITERATIONS: u32 = 100;
 /// Most substeps one frame may run; past it simulated time runs slower than wall time.
 pub const MAX_SUBSTEPS: u32 = 64;
 /// Longest frame the solver integrates at once, s: a stalled tab must not make one huge step.
@@ -40,7 +43,7 @@ const fn gravity(name: &'static str, label: &'static str, default: f64) -> Setti
 }
 
 /// Every solver parameter, the push/pull tool's two included, in panel order.
-pub const SETTINGS: [Setting; 24] = [
+pub const SETTINGS: [Setting; 29] = [
     gravity("gravity_x", "Gravity x", 0.0).help("gravitational acceleration, x"),
     gravity("gravity_y", "Gravity y", -9.81).help("gravitational acceleration, y (up)"),
     gravity("gravity_z", "Gravity z", 0.0).help("gravitational acceleration, z"),
@@ -99,7 +102,36 @@ pub const SETTINGS: [Setting; 24] = [
         .help("XSPH smoothing rate; each substep blends rate·dt"),
     number("damping", "Wall damping", "Fluid", "", 0.3, (0.0, 1.0))
         .step(0.01)
-        .help("WCSPH: share of normal velocity kept (reversed) at a wall (PBF stops at walls)"),
+        .help(
+            "WCSPH: share of normal velocity kept (reversed) by a particle the walls' pressure \
+             did not stop",
+        ),
+    number(
+        "wall_friction",
+        "Wall friction",
+        "Fluid",
+        "1/s",
+        0.0,
+        (0.0, 1e3),
+    )
+    .slider(0.0, 50.0)
+    .step(0.5)
+    .help("rate at which the walls slow the water sliding along them; 0 lets it slip freely"),
+    number("adhesion", "Adhesion", "Fluid", "m/s²", 0.0, (0.0, 100.0))
+        .slider(0.0, 20.0)
+        .step(0.1)
+        .help("pull of the walls on the water touching them (Akinci et al. 2013); 0 is off"),
+    number(
+        "surface_tension",
+        "Surface tension",
+        "Fluid",
+        "",
+        0.0,
+        (0.0, 10.0),
+    )
+    .slider(0.0, 1.0)
+    .step(0.01)
+    .help("Akinci et al. (2013)'s γ: cohesion and curvature that round the water off; 0 is off"),
     number("vorticity", "Vorticity", "Fluid", "m/s", 0.01, (0.0, 10.0))
         .slider(0.0, 0.2)
         .step(0.005)
@@ -115,11 +147,40 @@ pub const SETTINGS: [Setting; 24] = [
     .help(
         "pbf: incompressible, a few substeps a frame; wcsph: the seed's weakly compressible model",
     ),
-    number("iterations", "Iterations", "Solver", "", 6.0, (1.0, 20.0))
-        .step(1.0)
-        .integer()
-        .help("PBF: Jacobi iterations of the density constraint per substep"),
-    number("relaxation", "Relaxation", "Solver", "", 0.1, (1e-4, 10.0))
+    number(
+        "iterations",
+        "Max iterations",
+        "Solver",
+        "",
+        50.0,
+        (1.0, MAX_ITERATIONS as f64),
+    )
+    .step(1.0)
+    .integer()
+    .help("PBF: most Jacobi iterations of the density constraint per substep"),
+    number(
+        "density_tolerance",
+        "Density tolerance",
+        "Solver",
+        "%",
+        0.5,
+        (0.0, 100.0),
+    )
+    .slider(0.05, 5.0)
+    .step(0.05)
+    .help("PBF: iterations stop once the mean compression is below this"),
+    number(
+        "density_tolerance_max",
+        "Density tolerance (max)",
+        "Solver",
+        "%",
+        2.0,
+        (0.0, 100.0),
+    )
+    .slider(0.1, 20.0)
+    .step(0.1)
+    .help("PBF: …and the most compressed particle's is below this"),
+    number("relaxation", "Relaxation", "Solver", "", 1.0, (1e-4, 10.0))
         .slider(0.001, 1.0)
         .step(0.001)
         .help("PBF: constraint relaxation ε as a share of the rest lattice's Σ‖∇C‖²"),
@@ -232,6 +293,12 @@ pub struct Params {
     /// velocity difference into a particle's velocity.
     pub viscosity: f32,
     pub damping: f32,
+    /// Rate at which the walls damp the velocity along them, 1/s.
+    pub wall_friction: f32,
+    /// The walls' pull at contact, m/s².
+    pub adhesion: f32,
+    /// Akinci's cohesion and curvature coefficient γ, in their units.
+    pub surface_tension: f32,
     pub substeps: u32,
     pub time_scale: f32,
     pub max_speed: f32,
@@ -241,8 +308,12 @@ pub struct Params {
     pub interaction_strength: f32,
     pub sort: SortMethod,
     pub solver: Solver,
-    /// PBF: Jacobi iterations per substep.
+    /// PBF: most Jacobi iterations per substep.
     pub iterations: u32,
+    /// PBF: mean compression, %, below which the iterations stop (with the max's).
+    pub density_tolerance: f32,
+    /// PBF: the most compressed particle's, %.
+    pub density_tolerance_max: f32,
     /// PBF: ε in λ = −C / (Σ|∇C|² + ε), as a share of the rest lattice's Σ|∇C|².
     pub relaxation: f32,
     /// PBF: `k` in s_corr = −k·h²·(W(r)/W(Δq))⁴.
@@ -277,6 +348,9 @@ impl Params {
             "near_stiffness" => Real(&mut self.near_stiffness),
             "viscosity" => Real(&mut self.viscosity),
             "damping" => Real(&mut self.damping),
+            "wall_friction" => Real(&mut self.wall_friction),
+            "adhesion" => Real(&mut self.adhesion),
+            "surface_tension" => Real(&mut self.surface_tension),
             "substeps" => Whole(&mut self.substeps),
             "time_scale" => Real(&mut self.time_scale),
             "max_speed" => Real(&mut self.max_speed),
@@ -286,6 +360,8 @@ impl Params {
             "sort" => Sort(&mut self.sort),
             "solver" => Solver(&mut self.solver),
             "iterations" => Whole(&mut self.iterations),
+            "density_tolerance" => Real(&mut self.density_tolerance),
+            "density_tolerance_max" => Real(&mut self.density_tolerance_max),
             "relaxation" => Real(&mut self.relaxation),
             "scorr" => Real(&mut self.scorr),
             "scorr_radius" => Real(&mut self.scorr_radius),
@@ -352,6 +428,18 @@ impl Params {
         acoustic.min(force)
     }
 
+    /// What a read-back pressure is under these parameters (`gain` is
+    /// `Fluid::pressure_gain`).
+    pub fn pressure_model(&self, gain: f32) -> PressureModel {
+        PressureModel {
+            solver: self.solver,
+            stiffness: self.stiffness,
+            rest_density: self.rest_density,
+            tension: self.tension,
+            gain,
+        }
+    }
+
     /// How one frame of `frame_seconds` wall time is split into substeps.
     pub fn plan(&self, frame_seconds: f32) -> StepPlan {
         let wall = if frame_seconds.is_finite() {
@@ -383,6 +471,9 @@ impl Default for Params {
             near_stiffness: 0.0,
             viscosity: 0.0,
             damping: 0.0,
+            wall_friction: 0.0,
+            adhesion: 0.0,
+            surface_tension: 0.0,
             substeps: 0,
             time_scale: 0.0,
             max_speed: 0.0,
@@ -392,6 +483,8 @@ impl Default for Params {
             sort: SortMethod::DEFAULT,
             solver: Solver::DEFAULT,
             iterations: 0,
+            density_tolerance: 0.0,
+            density_tolerance_max: 0.0,
             relaxation: 0.0,
             scorr: 0.0,
             scorr_radius: 0.0,
@@ -403,6 +496,36 @@ impl Default for Params {
                 .unwrap_or_else(|e| unreachable!("the default of {} is valid: {e}", s.name));
         }
         p
+    }
+}
+
+/// How a particle's pressure follows from what a solver keeps of it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PressureModel {
+    solver: Solver,
+    stiffness: f32,
+    rest_density: f32,
+    tension: f32,
+    gain: f32,
+}
+
+impl PressureModel {
+    /// The pressure of a particle of `density` (kg/m³), Pa: WCSPH's equation of state;
+    /// PBF's from the multipliers its iterations applied, `kinematic` = −Σλ/dt² (m²/s²), the
+    /// pressure over ρ0 that would have moved the particle as far in one step through the
+    /// lattice's SPH gradient.
+    pub fn of(&self, density: f32, kinematic: f32) -> f32 {
+        match self.solver {
+            Solver::Pbf => self.rest_density * kinematic / self.gain,
+            Solver::Wcsph => {
+                let p = self.stiffness * (density - self.rest_density);
+                if p < 0.0 {
+                    p * self.tension
+                } else {
+                    p
+                }
+            }
+        }
     }
 }
 

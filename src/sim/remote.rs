@@ -7,12 +7,13 @@
 //! The wire is a JSON header plus one `f32` array for the particles, so a frame of
 //! particles crosses as one transferable `Float32Array`.
 
-use super::backend::{Backend, PendingState, Substeps};
+use super::backend::{Backend, PendingState, Solve, Substeps};
 use super::cpu::CpuBackend;
 use super::error::SimError;
+use super::fluid::Fluid;
 use super::params::Params;
 use super::pick::{nearest_hit, PendingPick, Ray};
-use super::state::{Aabb, Fluid, InitialState, Obstacle, Particle, ParticleState, Pointer};
+use super::state::{Aabb, InitialState, Obstacle, Particle, ParticleState, Pointer};
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
@@ -228,8 +229,8 @@ impl Command {
     }
 }
 
-/// A finished frame: the particles after it, how long its substeps took, and on how many
-/// threads they ran.
+/// A finished frame: the particles after it, how long its substeps took, on how many
+/// threads they ran, and what PBF's iterations did.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Reply {
     pub epoch: u32,
@@ -237,37 +238,56 @@ pub struct Reply {
     pub velocities: Vec<Vec3>,
     pub ms: f32,
     pub threads: u32,
+    pub solve: Option<Solve>,
 }
 
 impl Reply {
-    /// `[epoch, ms, threads, count, positions…, velocities…]`: one array, so it can be
-    /// transferred.
+    /// `[epoch, ms, threads, count, solve substeps, iterations, capped, mean error, largest
+    /// error, positions…, velocities…]`: one array, so it can be transferred.
     pub fn encode(&self) -> Vec<f32> {
+        let s = self.solve.unwrap_or_default();
         let mut out = vec![
             self.epoch as f32,
             self.ms,
             self.threads as f32,
             self.positions.len() as f32,
+            s.substeps as f32,
+            s.iterations as f32,
+            s.capped as f32,
+            s.error[0],
+            s.error[1],
         ];
         out.extend(flatten(&self.positions, &self.velocities));
         out
     }
 
     pub fn decode(data: &[f32]) -> Result<Self, String> {
-        let [epoch, ms, threads, count, bulk @ ..] = data else {
+        let [epoch, ms, threads, count, substeps, iterations, capped, mean, largest, bulk @ ..] =
+            data
+        else {
             return Err("a reply without its header".into());
         };
         let whole = |x: f32| x.is_finite() && x >= 0.0 && x <= u32::MAX as f32;
-        if !(whole(*count) && whole(*epoch) && whole(*threads)) {
+        if !([epoch, threads, count, substeps, iterations, capped]
+            .iter()
+            .all(|x| whole(**x)))
+        {
             return Err("a reply with a broken header".into());
         }
         let (positions, velocities) = unflatten(bulk, *count as usize)?;
+        let error = |x: f32| if x.is_finite() { x } else { 0.0 };
         Ok(Self {
             epoch: *epoch as u32,
             positions,
             velocities,
             ms: if ms.is_finite() { *ms } else { 0.0 },
             threads: *threads as u32,
+            solve: (*substeps > 0.0).then(|| Solve {
+                substeps: *substeps as u32,
+                iterations: *iterations as u32,
+                capped: *capped as u32,
+                error: [error(*mean), error(*largest)],
+            }),
         })
     }
 }
@@ -363,6 +383,7 @@ impl Server {
                     velocities,
                     ms,
                     threads: rayon::current_num_threads() as u32,
+                    solve: self.backend.solve(),
                 })
             }
         }
@@ -404,6 +425,8 @@ pub struct RemoteBackend {
     in_flight: bool,
     /// Wall milliseconds the last frame's substeps took over there.
     last_ms: f32,
+    /// What PBF's iterations did in it.
+    last_solve: Option<Solve>,
 }
 
 impl RemoteBackend {
@@ -420,6 +443,7 @@ impl RemoteBackend {
             epoch: 0,
             in_flight: false,
             last_ms: 0.0,
+            last_solve: None,
         }
     }
 
@@ -432,6 +456,7 @@ impl RemoteBackend {
             Ok(reply) if reply.epoch == self.epoch => {
                 self.in_flight = false;
                 self.last_ms = reply.ms;
+                self.last_solve = reply.solve;
                 self.threads = Some(reply.threads);
                 // Particles appended while the frame ran stay until the next one holds them.
                 let fresh = reply.positions.len();
@@ -536,6 +561,7 @@ impl Backend for RemoteBackend {
                     velocity: *v,
                     density: 0.0,
                     near_density: 0.0,
+                    pressure: 0.0,
                 })
                 .collect(),
             recovered: 0,
@@ -564,6 +590,11 @@ impl Backend for RemoteBackend {
 
     fn step_ms(&self) -> Option<f32> {
         Some(self.last_ms)
+    }
+
+    fn solve(&mut self) -> Option<Solve> {
+        self.poll();
+        self.last_solve
     }
 
     fn failure(&self) -> Option<String> {
@@ -692,6 +723,12 @@ mod tests {
             velocities: vec![Vec3::Y, Vec3::NEG_ONE],
             ms: 4.5,
             threads: 3,
+            solve: Some(Solve {
+                substeps: 2,
+                iterations: 17,
+                capped: 1,
+                error: [0.004, 0.019],
+            }),
         };
         assert_eq!(Reply::decode(&reply.encode()).unwrap(), reply);
     }
@@ -714,10 +751,11 @@ mod tests {
         for data in [
             &[][..],
             &[1.0, 2.0, 1.0],
-            &[0.0, 1.0, 1.0, 5.0, 1.0],
-            &[f32::NAN, 0.0, 1.0, 0.0],
-            &[0.0, 0.0, -1.0, 0.0],
-            &[0.0, 0.0, f32::INFINITY, 0.0],
+            &[0.0, 1.0, 1.0, 5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+            &[f32::NAN, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            &[0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            &[0.0, 0.0, f32::INFINITY, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            &[0.0, 0.0, 1.0, 0.0, -2.0, 0.0, 0.0, 0.0, 0.0],
         ] {
             assert!(Reply::decode(data).is_err(), "{data:?}");
         }
@@ -757,6 +795,7 @@ mod tests {
             velocities: state.velocities.clone(),
             ms: 2.0,
             threads,
+            solve: None,
         };
         for (threads, said) in [
             (4, "CPU twin here (4 threads)"),
@@ -785,6 +824,7 @@ mod tests {
             velocities: vec![Vec3::ZERO; 2],
             ms: 1.0,
             threads: 1,
+            solve: None,
         };
         let replies = VecDeque::from([stale.encode()]);
         let mut b = RemoteBackend::new(Box::new(Scripted(replies, None)), "");

@@ -7,8 +7,13 @@ pub(crate) const COMMON: (&str, &str) = wgsl!("sim/common.wgsl");
 pub(crate) const NEIGHBOURS: (&str, &str) = wgsl!("sim/neighbours.wgsl");
 pub(crate) const OBSTACLES: (&str, &str) = wgsl!("sim/obstacles.wgsl");
 const COLLIDE: (&str, &str) = wgsl!("sim/collide.wgsl");
+const OBSTACLE_BLOCK: (&str, &str) = wgsl!("sim/obstacle_block.wgsl");
 const NEIGHBOUR_LIST: (&str, &str) = wgsl!("sim/neighbour_list.wgsl");
+const BOUNDARY: (&str, &str) = wgsl!("sim/boundary.wgsl");
+const TENSION: (&str, &str) = wgsl!("sim/tension.wgsl");
 const CONSTRAINT: (&str, &str) = wgsl!("sim/pbf/constraint.wgsl");
+const SETTLE: (&str, &str) = wgsl!("sim/pbf/settle.wgsl");
+const SOLVE: (&str, &str) = wgsl!("sim/pbf/solve.wgsl");
 const WCSPH_HOME: (&str, &str) = wgsl!("sim/wcsph/home.wgsl");
 
 const fn module(label: &'static str, files: Files) -> ShaderModuleSource {
@@ -22,7 +27,13 @@ const fn module(label: &'static str, files: Files) -> ShaderModuleSource {
 
 pub const PREDICT: ShaderModuleSource = module(
     "predict",
-    &[COMMON, OBSTACLES, COLLIDE, wgsl!("sim/predict.wgsl")],
+    &[
+        COMMON,
+        OBSTACLES,
+        OBSTACLE_BLOCK,
+        COLLIDE,
+        wgsl!("sim/predict.wgsl"),
+    ],
 );
 // The sorts run without `common.wgsl`, so they run and are tested without the solver.
 pub const COUNTING_SORT: ShaderModuleSource =
@@ -42,6 +53,9 @@ pub const DENSITY: ShaderModuleSource = module(
         NEIGHBOURS,
         NEIGHBOUR_LIST,
         WCSPH_HOME,
+        OBSTACLES,
+        OBSTACLE_BLOCK,
+        BOUNDARY,
         wgsl!("sim/wcsph/density.wgsl"),
     ],
 );
@@ -52,6 +66,10 @@ pub const PRESSURE: ShaderModuleSource = module(
         NEIGHBOURS,
         NEIGHBOUR_LIST,
         WCSPH_HOME,
+        OBSTACLES,
+        OBSTACLE_BLOCK,
+        BOUNDARY,
+        TENSION,
         wgsl!("sim/wcsph/pressure.wgsl"),
     ],
 );
@@ -63,8 +81,24 @@ pub const INTEGRATE: ShaderModuleSource = module(
         NEIGHBOUR_LIST,
         WCSPH_HOME,
         OBSTACLES,
+        OBSTACLE_BLOCK,
         COLLIDE,
         wgsl!("sim/wcsph/integrate.wgsl"),
+    ],
+);
+pub const WARM: ShaderModuleSource = module(
+    "pbf warm start",
+    &[
+        COMMON,
+        NEIGHBOURS,
+        NEIGHBOUR_LIST,
+        OBSTACLES,
+        OBSTACLE_BLOCK,
+        COLLIDE,
+        BOUNDARY,
+        CONSTRAINT,
+        SETTLE,
+        wgsl!("sim/pbf/warm.wgsl"),
     ],
 );
 pub const LAMBDA: ShaderModuleSource = module(
@@ -73,10 +107,16 @@ pub const LAMBDA: ShaderModuleSource = module(
         COMMON,
         NEIGHBOURS,
         NEIGHBOUR_LIST,
+        OBSTACLES,
+        OBSTACLE_BLOCK,
+        BOUNDARY,
         CONSTRAINT,
+        SOLVE,
         wgsl!("sim/pbf/lambda.wgsl"),
     ],
 );
+pub const DECIDE: ShaderModuleSource =
+    module("pbf decide", &[COMMON, SOLVE, wgsl!("sim/pbf/decide.wgsl")]);
 pub const CORRECT: ShaderModuleSource = module(
     "pbf correct",
     &[
@@ -84,13 +124,27 @@ pub const CORRECT: ShaderModuleSource = module(
         NEIGHBOURS,
         NEIGHBOUR_LIST,
         OBSTACLES,
+        OBSTACLE_BLOCK,
         COLLIDE,
+        BOUNDARY,
         CONSTRAINT,
+        SETTLE,
         wgsl!("sim/pbf/correct.wgsl"),
     ],
 );
-pub const VELOCITY: ShaderModuleSource =
-    module("pbf velocity", &[COMMON, wgsl!("sim/pbf/velocity.wgsl")]);
+pub const COPY: ShaderModuleSource = module("pbf copy", &[COMMON, wgsl!("sim/pbf/copy.wgsl")]);
+pub const VELOCITY: ShaderModuleSource = module(
+    "pbf velocity",
+    &[
+        COMMON,
+        OBSTACLES,
+        OBSTACLE_BLOCK,
+        COLLIDE,
+        BOUNDARY,
+        SOLVE,
+        wgsl!("sim/pbf/velocity.wgsl"),
+    ],
+);
 pub const CURL: ShaderModuleSource = module(
     "pbf curl",
     &[
@@ -108,6 +162,7 @@ pub const VISCOSITY: ShaderModuleSource = module(
         NEIGHBOURS,
         NEIGHBOUR_LIST,
         CONSTRAINT,
+        TENSION,
         wgsl!("sim/pbf/viscosity.wgsl"),
     ],
 );
@@ -124,8 +179,11 @@ pub const ALL: &[ShaderModuleSource] = &[
     DENSITY,
     PRESSURE,
     INTEGRATE,
+    WARM,
     LAMBDA,
+    DECIDE,
     CORRECT,
+    COPY,
     VELOCITY,
     CURL,
     VISCOSITY,

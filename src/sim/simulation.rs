@@ -5,13 +5,14 @@
 use super::backend::{Backend, ParticleBuffers, PendingState, Substeps};
 use super::emitter::{Emitter, Nozzles};
 use super::error::SimError;
+use super::fluid::Fluid;
 use super::params::{Params, StepPlan};
 use super::pick::{PendingPick, Ray};
 use super::setup::{
     check_container, check_emitters, check_obstacles, check_params, check_state, check_wall,
     MAX_PARTICLES,
 };
-use super::state::{Aabb, Fluid, InitialState, MovingWall, Obstacle, ParticleState, Pointer};
+use super::state::{Aabb, InitialState, MovingWall, Obstacle, ParticleState, Pointer};
 use crate::gpu::{GpuContext, PassTimings};
 use glam::Vec3;
 
@@ -333,7 +334,17 @@ impl Simulation {
             &self.world.params,
             &self.world.fluid,
             &self.world.container,
+            &self.world.obstacles,
         )
+    }
+
+    /// What PBF's iterations did over the latest frame the backend knows of (the GPU's
+    /// arrive a frame or two late); none for WCSPH.
+    pub fn solve(&mut self) -> Option<super::Solve> {
+        if self.world.params.solver != super::Solver::Pbf {
+            return None;
+        }
+        self.backend.solve()
     }
 
     /// Starts a pick: where `ray` first enters a particle sphere of `radius` (the particles

@@ -1,7 +1,5 @@
 //! What a simulation starts from and what reading it back returns.
 
-use super::kernels::{lattice_density_sum, lattice_gradient_sum, lattice_near_sum};
-use super::params::Params;
 use crate::settings::Range;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
@@ -141,32 +139,6 @@ impl InitialState {
     }
 }
 
-/// Per-particle constants derived once from the parameters and the fill spacing.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Fluid {
-    /// Particle mass, kg: puts a lattice of the fill spacing exactly at rest density.
-    pub mass: f32,
-    /// Near-density of that lattice, kg/m³; near-pressure acts only above it, so it keeps
-    /// close neighbours apart without shifting the rest density.
-    pub near_rest_density: f32,
-    /// PBF's `Σ_k |∇_k C|²` for a particle of that lattice, 1/m².
-    pub rest_constraint_gradient: f32,
-}
-
-impl Fluid {
-    pub fn new(params: &Params, spacing: f32) -> Self {
-        let h = params.smoothing_radius;
-        let sum = lattice_density_sum(spacing, h);
-        let mass = params.rest_density / sum;
-        Self {
-            mass,
-            near_rest_density: mass * lattice_near_sum(spacing, h),
-            // ∇_j C_i = (m/ρ0)∇W_ij, and m/ρ0 = 1/sum.
-            rest_constraint_gradient: lattice_gradient_sum(spacing, h) / (sum * sum),
-        }
-    }
-}
-
 /// One particle as read back from a solver.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Particle {
@@ -179,6 +151,8 @@ pub struct Particle {
     pub density: f32,
     /// WCSPH: near-density, kg/m³. PBF: the constraint's λ from its last iteration, m².
     pub near_density: f32,
+    /// Pa: WCSPH's equation of state; PBF's from its multipliers (see `Params::pressure`).
+    pub pressure: f32,
 }
 
 /// A solver's particles, in its current (sorted) order.

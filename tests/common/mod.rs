@@ -3,6 +3,8 @@
 
 #![allow(dead_code)]
 
+pub mod chart;
+
 use tidepool::gpu::GpuContext;
 use tidepool::sim::{InitialState, Params, ParticleState, Setup, Simulation};
 

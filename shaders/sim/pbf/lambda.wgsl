@@ -1,12 +1,19 @@
-// PBF density constraint, step 1 of an iteration: density ρ_i at the current positions and
-//   λ_i = −C_i / (Σ_k |∇_k C_i|² + ε),  C_i = max(ρ_i/ρ0 − 1, 0)
-// The constraint is one-sided: under-dense fluid (the free surface) is not pulled together.
+// PBF density constraint, step 1 of an iteration: density ρ_i at the current positions, the
+// solids' share included, and the multiplier's change
+//   Δλ_i = −C_i / (Σ_k |∇_k C_i|² + ε),  C_i = ρ_i/ρ0 − 1,
+// projected so that the multiplier the particle has taken so far (the warm start's and every
+// earlier iteration's, density.z + density.y) never passes zero: the water pushes, never
+// pulls. Each particle's error (|C| while it is pushed) is summed and maxed into `solve` for
+// the decide pass.
 
-@group(0) @binding(3) var<storage, read_write> density: array<vec2<f32>>;
+@group(0) @binding(3) var<storage, read_write> density: array<vec4<f32>>;
 
 var<private> sum: f32;
 var<private> grad_i: vec3<f32>;
 var<private> grad_sq: f32;
+
+var<workgroup> group_sum: atomic<u32>;
+var<workgroup> group_max: atomic<u32>;
 
 fn visit(j: u32) {
     let p = pair(j);
@@ -17,20 +24,38 @@ fn visit(j: u32) {
     if (j == self_index) {
         return;
     }
-    let g = constraint_gradient(p.q);
-    grad_i += g * p.dir;
-    grad_sq += g * g;
+    let g = constraint_gradient(p.q) * p.dir;
+    grad_i += g;
+    grad_sq += dot(g, g);
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)
-fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
+fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_invocation_index) lid: u32) {
     let i = gid.x;
-    if (!start(i)) {
-        return;
+    var units = 0u;
+    if (start(i)) {
+        for_each_neighbour(i);
+        let wall = boundary(x_i.xyz);
+        grad_i += wall.grad;
+        let rho = params.mass * params.density_coeff * sum + params.rest_density * wall.gamma;
+        let c = rho * params.inv_rest_density - 1.0;
+        let d = density[i];
+        let applied = d.z + d.y;
+        let total = min(applied - c / (grad_sq + dot(grad_i, grad_i) + params.pbf_epsilon), 0.0);
+        density[i] = vec4<f32>(rho, total - applied, applied, 0.0);
+        if (total < 0.0) {
+            units = u32(min(abs(c), 1.0) * ERROR_SCALE);
+        }
     }
-    for_each_neighbour(i);
-    let rho = params.mass * params.density_coeff * sum;
-    let c = max(rho * params.inv_rest_density - 1.0, 0.0);
-    let lambda = -c / (grad_sq + dot(grad_i, grad_i) + params.pbf_epsilon);
-    density[i] = vec2<f32>(rho, lambda);
+    atomicAdd(&group_sum, units);
+    atomicMax(&group_max, units);
+    workgroupBarrier();
+    if (lid == 0u) {
+        let s = atomicLoad(&group_sum);
+        let before = atomicAdd(&solve.sum_lo, s);
+        if (before > 0xffffffffu - s) {
+            atomicAdd(&solve.sum_hi, 1u);
+        }
+        atomicMax(&solve.max_units, atomicLoad(&group_max));
+    }
 }

@@ -4,7 +4,7 @@
 // The new position is x + u·dt, written as x* + (u − v*)·dt since x* = x + v*·dt is what the
 // pass has (v* is the predicted velocity the neighbour search used).
 
-@group(0) @binding(3) var<storage, read> density: array<vec2<f32>>;
+@group(0) @binding(3) var<storage, read> density: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> vel_in: array<vec4<f32>>;
 @group(0) @binding(5) var<storage, read_write> vel_io: array<vec4<f32>>;
 @group(0) @binding(6) var<storage, read_write> pos_out: array<vec4<f32>>;

@@ -1,11 +1,17 @@
 // Pressure P = k(ρ − ρ0) (scaled by `tension` where ρ < ρ0) and near-pressure
-// P_near = k_near·max(ρ_near − ρ_near,0, 0), shared symmetrically
-// between each pair so momentum is conserved:
-//   a_i = −(1/ρ_i) Σ_j (m/ρ_j) [ (P_i+P_j)/2 ∇W(r_ij) + (Pn_i+Pn_j)/2 ∇W_near(r_ij) ]
+// P_near = k_near·max(ρ_near − ρ_near,0, 0) in the momentum-conserving symmetric form, which
+// gives −∇P/ρ inside the water:
+//   a_i = −Σ_j m [ (P_i/ρ_i² + P_j/ρ_j²) ∇W(r_ij) + (Pn_i/ρ_i² + Pn_j/ρ_j²) ∇W_near(r_ij) ]
+//         − b ρ0 (P_i/ρ_i²) ∇Γ_i
+// the solids pushing with the particle's own pressure on their share of its density
+// (b = BOUNDARY_PUSH, which says why), all scaled by the lattice's gradient gain so that
+// still water's pressure is ρ0·g·depth; then surface tension, and the walls' friction and
+// pull.
 
-@group(0) @binding(3) var<storage, read> density: array<vec2<f32>>;
+@group(0) @binding(3) var<storage, read> density: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> vel_in: array<vec4<f32>>;
 @group(0) @binding(5) var<storage, read_write> vel_out: array<vec4<f32>>;
+@group(0) @binding(6) var<storage, read> normals: array<vec4<f32>>;
 
 fn pressure_of(rho: f32) -> f32 {
     let p = params.stiffness * (rho - params.rest_density);
@@ -19,9 +25,12 @@ fn near_pressure_of(rho_near: f32) -> f32 {
     return params.near_stiffness * max(rho_near - params.near_rest_density, 0.0);
 }
 
+var<private> rho_i: f32;
 var<private> p_i: f32;
 var<private> pn_i: f32;
+var<private> n_i: vec3<f32>;
 var<private> acc: vec3<f32>;
+var<private> pull: vec3<f32>;
 
 fn visit(j: u32) {
     let p = other(j);
@@ -30,12 +39,15 @@ fn visit(j: u32) {
     }
     let q = p.q;
     let rho_j = density[j];
-    let p_j = pressure_of(rho_j.x);
-    let pn_j = near_pressure_of(rho_j.y);
+    let inv_j = 1.0 / (rho_j.x * rho_j.x);
+    let p_j = pressure_of(rho_j.x) * inv_j;
+    let pn_j = near_pressure_of(rho_j.y) * inv_j;
     let slope = params.density_grad_coeff * q;
     let near_slope = params.near_grad_coeff * q * q;
-    let shared_p = 0.5 * (p_i + p_j) * slope + 0.5 * (pn_i + pn_j) * near_slope;
-    acc -= (params.mass / rho_j.x) * shared_p * p.dir;
+    acc -= params.mass * ((p_i + p_j) * slope + (pn_i + pn_j) * near_slope) * p.dir;
+    if (params.surface_tension > 0.0) {
+        pull += surface_tension(rho_i, rho_j.x, sqrt(p.r2), p.dir, n_i, normals[j].xyz);
+    }
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)
@@ -44,10 +56,16 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (!start(i)) {
         return;
     }
-    let rho_i = density[i];
-    p_i = pressure_of(rho_i.x);
-    pn_i = near_pressure_of(rho_i.y);
+    let d = density[i];
+    rho_i = d.x;
+    let inv_i = 1.0 / (d.x * d.x);
+    p_i = pressure_of(d.x) * inv_i;
+    pn_i = near_pressure_of(d.y) * inv_i;
+    if (params.surface_tension > 0.0) {
+        n_i = normals[i].xyz;
+    }
     for_each_neighbour(i);
-    acc /= rho_i.x;
-    vel_out[i] = vec4<f32>(vel_in[i].xyz + acc * params.dt, 0.0);
+    acc -= (BOUNDARY_PUSH * params.rest_density * max(p_i, 0.0)) * boundary(x_i.xyz).grad;
+    let v = vel_in[i].xyz + (params.pressure_gain * acc + pull) * params.dt;
+    vel_out[i] = vec4<f32>(walls(x_i.xyz, v), 0.0);
 }

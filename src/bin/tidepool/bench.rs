@@ -25,8 +25,12 @@ pub struct Args {
 struct Row {
     particles: u32,
     solver: &'static str,
-    /// PBF's Jacobi iterations per substep; 0 for WCSPH.
-    iterations: u32,
+    /// PBF's Jacobi iterations per substep over the timed frames (they stop at the density
+    /// tolerance); 0 for WCSPH.
+    iterations: f64,
+    /// PBF's most iterations per substep, and the share of substeps that reached it.
+    iteration_cap: u32,
+    capped: f64,
     sort: &'static str,
     /// Substeps per 1/60 s frame (the plan's, at the cap when the run is slowed).
     substeps: u32,
@@ -135,11 +139,15 @@ fn measure(
     let (mut wall, mut substeps, mut simulated) = (0.0f64, 0u32, 0.0f64);
     let (mut passes, mut names, mut timed) = (vec![0.0f64; 6], Vec::new(), 0u32);
     let (mut median_error, mut max_error) = (0.0f64, 0.0f64);
+    let mut solved = tidepool::sim::Solve::default();
     for _ in 0..frames {
         let start = Instant::now();
         let plan = sim.step(FRAME);
         sim.wait_idle();
         wall += start.elapsed().as_secs_f64() * 1e3;
+        if let Some(s) = sim.solve() {
+            solved = solved.then(s);
+        }
         substeps += plan.substeps;
         simulated += f64::from(plan.dt) * f64::from(plan.substeps);
         if let Some(t) = sim.timings() {
@@ -167,11 +175,13 @@ fn measure(
     Ok(Row {
         particles: sim.particle_count(),
         solver: solver.name(),
-        iterations: if solver == Solver::Pbf {
+        iterations: f64::from(solved.mean_iterations()),
+        iteration_cap: if solver == Solver::Pbf {
             sim.params().iterations
         } else {
             0
         },
+        capped: f64::from(solved.capped) / f64::from(solved.substeps.max(1)),
         sort: sort.name(),
         substeps: substeps / frames,
         substeps_per_sim_second: f64::from(substeps) / simulated,
@@ -190,8 +200,8 @@ fn measure(
 fn print_row(row: &Row, header: bool) {
     if header {
         println!(
-            "{:>9} {:>6} {:>8} {:>4} {:>7} {:>10} {:>9} {:>10} {:>8} {:>7} {:>7} {:>5} | per pass, ms per substep",
-            "particles", "solver", "sort", "sub", "sub/s", "ms/substep", "ns/p/sub", "ms/sim s", "realtime", "ρ med", "ρ max", "B/p"
+            "{:>9} {:>6} {:>8} {:>4} {:>5} {:>7} {:>10} {:>9} {:>10} {:>8} {:>7} {:>7} {:>5} | per pass, ms per substep",
+            "particles", "solver", "sort", "sub", "iter", "sub/s", "ms/substep", "ns/p/sub", "ms/sim s", "realtime", "ρ med", "ρ max", "B/p"
         );
     }
     let passes: Vec<String> = row
@@ -200,11 +210,12 @@ fn print_row(row: &Row, header: bool) {
         .map(|(n, ms)| format!("{n} {ms:.3}"))
         .collect();
     println!(
-        "{:>9} {:>6} {:>8} {:>4} {:>7.0} {:>10.3} {:>9.2} {:>10.0} {:>8.4} {:>6.2}% {:>6.2}% {:>5.0} | {} ({})",
+        "{:>9} {:>6} {:>8} {:>4} {:>5.1} {:>7.0} {:>10.3} {:>9.2} {:>10.0} {:>8.4} {:>6.2}% {:>6.2}% {:>5.0} | {} ({})",
         row.particles,
         row.solver,
         row.sort,
         row.substeps,
+        row.iterations,
         row.substeps_per_sim_second,
         row.ms_per_substep,
         row.ns_per_particle_substep,

@@ -3,17 +3,20 @@
 //! and the reference for the physics tests. Particle loops run on rayon's pool (on the web
 //! without threads, rayon runs them on the calling thread).
 
-use super::backend::{Backend, PendingState, Substeps};
+use super::backend::{Backend, PendingState, Solve, Substeps};
+use super::boundary::{Share, Solids, Table};
 use super::constants::PULL_DAMPING;
 use super::error::SimError;
+use super::fluid::Fluid;
 use super::grid::Grid;
 use super::layout::SimParams;
 use super::params::{Params, Solver};
 use super::pick::{nearest_hit, PendingPick, Ray};
-use super::state::{Aabb, Fluid, InitialState, Obstacle, Particle, ParticleState};
+use super::state::{Aabb, InitialState, Obstacle, Particle, ParticleState};
 use glam::Vec3;
 use rayon::prelude::*;
 
+mod forces;
 mod pbf;
 mod wcsph;
 
@@ -21,7 +24,16 @@ pub struct CpuBackend {
     ids: Vec<u32>,
     pos: Vec<Vec3>,
     vel: Vec<Vec3>,
+    /// PBF: each particle's last pressure over its rest density, −λ/dt² (m²/s²), which the
+    /// next substep starts from; the GPU carries it in `vel.w`.
+    pressure: Vec<f32>,
     density: Vec<[f32; 2]>,
+    /// What PBF's iterations did over the last frame.
+    solve: Option<Solve>,
+    /// The parameters last configured and the last substep's pressure gain, which say what
+    /// a read-back pressure is.
+    params: Params,
+    gain: f32,
     recovered: u32,
     obstacles: Vec<Obstacle>,
     capacity: usize,
@@ -37,6 +49,20 @@ pub struct Neighbours<'a> {
     pub obstacles: &'a [Obstacle],
     pub pred: &'a [Vec3],
     lists: Vec<Vec<u32>>,
+}
+
+impl Neighbours<'_> {
+    /// The solids' share of the kernel at `x`, fitted to the lattice, and its gradient, as
+    /// `boundary` in `boundary.wgsl`.
+    pub fn boundary(&self, x: Vec3) -> Share {
+        Solids {
+            tank: self.u.bounds(),
+            obstacles: self.obstacles,
+            h: self.u.h,
+            fit: self.u.calibration(),
+        }
+        .share(Table::get(), x)
+    }
 }
 
 impl<'a> Neighbours<'a> {
@@ -97,8 +123,12 @@ struct Stepped {
     density: Vec<[f32; 2]>,
     pos: Vec<Vec3>,
     vel: Vec<Vec3>,
+    /// PBF: the pressure the next substep starts from (see [`CpuBackend::pressure`]).
+    pressure: Vec<f32>,
     /// Particles recovered from a non-finite state this substep.
     recovered: u32,
+    /// PBF: the iterations it ran and the compression it last measured.
+    solve: Option<Solve>,
 }
 
 /// Unit vector from j to i at distance `r` (`d` = x_i − x_j), as `pair_dir` in
@@ -111,10 +141,16 @@ fn pair_dir(u: &SimParams, d: Vec3, r: f32, id_i: u32, id_j: u32) -> Vec3 {
     }
 }
 
-/// SPH density `ρ = m Σ W` at each of `positions`, in their order: the density pass of the
-/// twin, run on positions read back from either solver, so both are measured alike at the
-/// positions they end a step with.
-pub fn densities(positions: &[Vec3], params: &Params, fluid: &Fluid, container: &Aabb) -> Vec<f32> {
+/// SPH density `ρ = m Σ W + ρ0 κ Γ` (the solids' share included) at each of `positions`, in
+/// their order: the density pass of the twin, run on positions read back from either solver,
+/// so both are measured alike at the positions they end a step with.
+pub fn densities(
+    positions: &[Vec3],
+    params: &Params,
+    fluid: &Fluid,
+    container: &Aabb,
+    obstacles: &[Obstacle],
+) -> Vec<f32> {
     let n = positions.len();
     let u = SimParams::new(params, fluid, container, n as u32, n as u32, 0.0, None);
     let grid = u.grid();
@@ -124,7 +160,7 @@ pub fn densities(positions: &[Vec3], params: &Params, fluid: &Fluid, container: 
         .collect();
     let (order, offsets) = counting_sort(&keys, grid.cell_count());
     let pred: Vec<Vec3> = order.iter().map(|&s| positions[s as usize]).collect();
-    let nb = Neighbours::new(&u, grid, &[], &offsets, &pred);
+    let nb = Neighbours::new(&u, grid, obstacles, &offsets, &pred);
     let sorted: Vec<f32> = (0..n)
         .into_par_iter()
         .map(|i| wcsph::density_at(&nb, i)[0])
@@ -163,7 +199,11 @@ impl CpuBackend {
             ids: Vec::new(),
             pos: Vec::new(),
             vel: Vec::new(),
+            pressure: Vec::new(),
             density: Vec::new(),
+            solve: None,
+            params: Params::default(),
+            gain: 1.0,
             recovered: 0,
             obstacles: Vec::new(),
             capacity: 0,
@@ -183,6 +223,7 @@ impl CpuBackend {
         self.ids = (0..n as u32).collect();
         self.pos = state.positions.clone();
         self.vel = state.velocities.clone();
+        self.pressure = vec![0.0; n];
         self.density = vec![[0.0; 2]; n];
         self.recovered = 0;
     }
@@ -222,17 +263,22 @@ impl CpuBackend {
         let (order, offsets) = counting_sort(&keys, grid.cell_count());
         let pred: Vec<Vec3> = order.iter().map(|&s| pred[s as usize]).collect();
         let vpred: Vec<Vec3> = order.iter().map(|&s| self.vel[s as usize]).collect();
+        let pressure: Vec<f32> = order.iter().map(|&s| self.pressure[s as usize]).collect();
         self.ids = order.iter().map(|&s| self.ids[s as usize]).collect();
         let nb = Neighbours::new(&u, grid, &self.obstacles, &offsets, &pred);
 
         let out = match frame.params.solver {
             Solver::Wcsph => wcsph::step(&nb, &self.ids, &vpred),
-            Solver::Pbf => pbf::step(&nb, &self.ids, &vpred, frame.params.iterations),
+            Solver::Pbf => pbf::step(&nb, &self.ids, &vpred, &pressure),
         };
         self.density = out.density;
         self.pos = out.pos;
         self.vel = out.vel;
+        self.pressure = out.pressure;
         self.recovered += out.recovered;
+        if let Some(s) = out.solve {
+            self.solve = Some(self.solve.map_or(s, |f| f.then(s)));
+        }
     }
 
     /// Positions and velocities in the order of the particles' ids.
@@ -246,7 +292,8 @@ impl CpuBackend {
         (pos, vel)
     }
 
-    fn state(&self) -> ParticleState {
+    fn state(&self, params: &Params) -> ParticleState {
+        let model = params.pressure_model(self.gain);
         ParticleState {
             particles: (0..self.pos.len())
                 .map(|i| Particle {
@@ -255,6 +302,7 @@ impl CpuBackend {
                     velocity: self.vel[i],
                     density: self.density[i][0],
                     near_density: self.density[i][1],
+                    pressure: model.of(self.density[i][0], self.pressure[i]),
                 })
                 .collect(),
             recovered: self.recovered,
@@ -285,6 +333,7 @@ impl Backend for CpuBackend {
             self.ids.push(self.pos.len() as u32);
             self.pos.push(*p);
             self.vel.push(*v);
+            self.pressure.push(0.0);
             self.density.push([0.0; 2]);
         }
     }
@@ -294,16 +343,24 @@ impl Backend for CpuBackend {
     }
 
     /// The twin always sorts by counting; both GPU sorts yield the same structure.
-    fn configure(&mut self, _params: &Params) {}
+    fn configure(&mut self, params: &Params) {
+        self.params = params.clone();
+    }
 
     fn run(&mut self, frame: &Substeps<'_>, substeps: u32) {
+        self.solve = None;
+        self.gain = frame.fluid.pressure_gain;
         for _ in 0..substeps {
             self.substep(frame);
         }
     }
 
     fn read(&self) -> PendingState {
-        PendingState::Ready(self.state())
+        PendingState::Ready(self.state(&self.params))
+    }
+
+    fn solve(&mut self) -> Option<Solve> {
+        self.solve
     }
 
     fn pick(&self, ray: Ray, radius: f32) -> PendingPick {
@@ -557,18 +614,19 @@ mod tests {
                 solver,
                 ..Params::default()
             };
+            backend.configure(&params);
             let frame = Substeps {
                 dt: 1e-4,
                 params: &params,
-                fluid: crate::sim::state::Fluid::new(&params, 0.02),
+                fluid: crate::sim::fluid::Fluid::new(&params, 0.02),
                 container,
                 pointer: None,
             };
             backend.run(&frame, 1);
-            let s = backend.state();
+            let s = backend.state(&params);
             assert!(s.recovered >= 2, "{solver:?}: recovered {}", s.recovered);
             backend.run(&frame, 20);
-            let s = backend.state();
+            let s = backend.state(&params);
             assert!(s
                 .particles
                 .iter()

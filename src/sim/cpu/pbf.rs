@@ -1,57 +1,133 @@
-//! The CPU twin of the PBF passes (`shaders/sim/pbf/`), pass for pass: the constraint
-//! iterations (λ, then the position correction), velocity from the position change, curl,
-//! and XSPH with vorticity confinement.
+//! The CPU twin of the PBF passes (`shaders/sim/pbf/`), pass for pass: the warm start (a
+//! share of the last substep's multipliers applied once), the constraint iterations (λ and the
+//! compression check, then the position correction) until the compression is within the
+//! tolerance or the cap is reached, velocity from the position change with the walls'
+//! friction and pull, curl and normals, and XSPH with vorticity confinement and surface
+//! tension.
 
-use super::{collide, pair_dir, swept, Neighbours, Stepped};
-use crate::sim::constants::MAX_CORRECTION;
+use super::forces::{surface_tension, walls};
+use super::{collide, pair_dir, swept, Neighbours, Solve, Stepped};
+use crate::sim::constants::{BOUNDARY_PUSH, ERROR_SCALE, MAX_CORRECTION};
 use crate::sim::layout::SimParams;
 use glam::Vec3;
 use rayon::prelude::*;
 
-/// The passes after the sort: `vstar` are the sorted predicted velocities and `nb.pred` the
-/// sorted predicted positions x*₀.
-pub(super) fn step(nb: &Neighbours, ids: &[u32], vstar: &[Vec3], iterations: u32) -> Stepped {
+/// The passes after the sort: `vstar` are the sorted predicted velocities, `nb.pred` the
+/// sorted predicted positions x*₀ and `pressure` each particle's last −Σλ/dt².
+pub(super) fn step(nb: &Neighbours, ids: &[u32], vstar: &[Vec3], pressure: &[f32]) -> Stepped {
     let u = nb.u;
     let n = nb.pred.len();
     let w = Walk { nb, ids };
     let mut x = nb.pred.to_vec();
-    let mut density = vec![[0.0f32; 2]; n];
-    for _ in 0..iterations {
-        density = (0..n).into_par_iter().map(|i| w.lambda(&x, i)).collect();
+    let dt2 = u.dt * u.dt;
+    let warm: Vec<f32> = pressure.iter().map(|p| -p * dt2 * u.warm_start).collect();
+    let mut applied = vec![0.0f32; n];
+    // The warm start: a share of the last substep's multipliers, applied before anything is
+    // measured (Bender & Koschier 2015 warm-start DFSPH with half); the iterations can take
+    // back what the flow no longer needs.
+    let warmed = u.warm_start > 0.0;
+    if warmed {
+        let lambdas: Vec<[f32; 2]> = warm.iter().map(|&l| [0.0, l]).collect();
         x = (0..n)
             .into_par_iter()
-            .map(|i| w.correct(&x, &density, i))
+            .map(|i| w.correct(&x, &lambdas, i, true))
             .collect();
+        applied = warm;
     }
+    let mut density = vec![[0.0f32; 2]; n];
+    let mut solve = Solve {
+        substeps: 1,
+        ..Solve::default()
+    };
+    for _ in 0..u.max_iterations {
+        let (d, errors): (Vec<[f32; 2]>, Vec<u32>) = (0..n)
+            .into_par_iter()
+            .map(|i| w.lambda(&x, applied[i], i))
+            .unzip();
+        density = d;
+        let (sum, max) = errors
+            .iter()
+            .fold((0u64, 0u32), |(s, m), &q| (s + u64::from(q), m.max(q)));
+        solve.error = [
+            sum as f32 / (ERROR_SCALE * n as f32),
+            max as f32 / ERROR_SCALE,
+        ];
+        if converged(u, sum, max) {
+            break;
+        }
+        let first = !warmed && solve.iterations == 0;
+        x = (0..n)
+            .into_par_iter()
+            .map(|i| w.correct(&x, &density, i, first))
+            .collect();
+        for (a, d) in applied.iter_mut().zip(&density) {
+            *a += d[1];
+        }
+        solve.iterations += 1;
+    }
+    solve.capped = u32::from(solve.iterations == u.max_iterations);
     let moved: Vec<(Vec3, Vec3, bool)> = (0..n)
-        .map(|i| velocity(u, nb.pred[i], x[i], vstar[i]))
+        .into_par_iter()
+        .map(|i| velocity(nb, nb.pred[i], x[i], vstar[i]))
         .collect();
     let x: Vec<Vec3> = moved.iter().map(|m| m.0).collect();
     let v: Vec<Vec3> = moved.iter().map(|m| m.1).collect();
-    let omega: Vec<Vec3> = if u.vorticity > 0.0 {
+    let pressure = moved
+        .iter()
+        .zip(&applied)
+        .map(|(m, &l)| if m.2 { 0.0 } else { -l * u.inv_dt * u.inv_dt })
+        .collect();
+    let surface = (u.vorticity > 0.0 || u.surface_tension > 0.0).then(|| {
         (0..n)
             .into_par_iter()
             .map(|i| w.curl(&x, &density, &v, i))
-            .collect()
-    } else {
-        vec![Vec3::ZERO; n]
-    };
+            .collect::<Vec<_>>()
+    });
     let vel = (0..n)
         .into_par_iter()
-        .map(|i| w.viscosity(&x, &density, &v, &omega, i))
+        .map(|i| w.viscosity(&x, &density, &v, surface.as_deref(), i))
         .collect();
     Stepped {
         density,
         pos: x,
         vel,
+        pressure,
         recovered: moved.iter().filter(|m| m.2).count() as u32,
+        solve: Some(solve),
     }
+}
+
+/// A particle's density error in whole units of 1/[`ERROR_SCALE`] (at most 1), as
+/// `error_units` in `lambda.wgsl`: |C| while the water pushes on it (its multiplier is
+/// below zero), else nothing.
+fn error_units(c: f32, active: bool) -> u32 {
+    if !active {
+        return 0;
+    }
+    (c.abs().min(1.0) * ERROR_SCALE) as u32
+}
+
+/// Whether the iterations may stop, as `decide.wgsl` judges it.
+fn converged(u: &SimParams, sum: u64, max: u32) -> bool {
+    let hi = (sum >> 32) as u32;
+    let lo = sum as u32;
+    let total = hi as f32 * 4_294_967_296.0 + lo as f32;
+    total <= u.tolerance * ERROR_SCALE * u.particle_count as f32
+        && max as f32 <= u.tolerance_max * ERROR_SCALE
 }
 
 /// One substep's visits: every particle's neighbours are those listed at the sort.
 struct Walk<'a> {
     nb: &'a Neighbours<'a>,
     ids: &'a [u32],
+}
+
+/// A particle's outward surface normal h Σ (m/ρ0) ∇W scaled to h (zero inside the water),
+/// and its vorticity: what `curl.wgsl` leaves for the last pass.
+#[derive(Clone, Copy)]
+struct Surface {
+    omega: Vec3,
+    normal: Vec3,
 }
 
 impl Walk<'_> {
@@ -69,8 +145,12 @@ impl Walk<'_> {
         });
     }
 
-    /// ρ_i and λ_i, as `lambda.wgsl`.
-    fn lambda(&self, x: &[Vec3], i: usize) -> [f32; 2] {
+    /// ρ_i and this iteration's Δλ_i, the solids' share included, and the particle's error
+    /// units, as `lambda.wgsl`. The multiplier a particle has taken so far, `applied` (the
+    /// warm start's and every earlier iteration's), may shrink towards zero but never pass
+    /// it: the water pushes, never pulls, however far the warm start or an iteration
+    /// overshot.
+    fn lambda(&self, x: &[Vec3], applied: f32, i: usize) -> ([f32; 2], u32) {
         let u = self.nb.u;
         let (mut sum, mut grad_i, mut grad_sq) = (0.0f32, Vec3::ZERO, 0.0f32);
         self.nb.each(i, x, |j, d, r2| {
@@ -80,26 +160,34 @@ impl Walk<'_> {
             if j == i {
                 return;
             }
-            let g = gradient(u, q);
-            grad_i += g * pair_dir(u, -d, r, self.ids[i], self.ids[j]);
-            grad_sq += g * g;
+            let g = gradient(u, q) * pair_dir(u, -d, r, self.ids[i], self.ids[j]);
+            grad_i += g;
+            grad_sq += g.length_squared();
         });
-        let rho = u.mass * u.density_coeff * sum;
-        let c = (rho * u.inv_rest_density - 1.0).max(0.0);
-        [rho, -c / (grad_sq + grad_i.dot(grad_i) + u.pbf_epsilon)]
+        let wall = self.nb.boundary(x[i]);
+        grad_i += wall.grad;
+        let rho = u.mass * u.density_coeff * sum + u.rest_density * wall.gamma;
+        let c = rho * u.inv_rest_density - 1.0;
+        let total = (applied - c / (grad_sq + grad_i.dot(grad_i) + u.pbf_epsilon)).min(0.0);
+        ([rho, total - applied], error_units(c, total < 0.0))
     }
 
-    /// The corrected, collided position, as `correct.wgsl`.
-    fn correct(&self, x: &[Vec3], density: &[[f32; 2]], i: usize) -> Vec3 {
+    /// The corrected, collided position, as `correct.wgsl`: x + Σ_j (λ_i + λ_j + s_corr)
+    /// (m/ρ0)∇W_ij + b λ_i ∇Γ, the solids pushing with the particle's own multiplier on their
+    /// share of ∇C_i, b = [`BOUNDARY_PUSH`]. The artificial pressure acts in the substep's
+    /// first correction only (`first`), so it does not grow with the iterations.
+    fn correct(&self, x: &[Vec3], density: &[[f32; 2]], i: usize, first: bool) -> Vec3 {
         let u = self.nb.u;
         let lambda_i = density[i][1];
+        let scorr_k = if first { u.scorr_k } else { 0.0 };
         let mut dp = Vec3::ZERO;
         self.others(x, i, |j, dir, _, q| {
             let t2 = q * u.scorr_inv_q * q * u.scorr_inv_q;
             let t4 = t2 * t2;
-            let s_corr = -u.scorr_k * t4 * t4;
+            let s_corr = -scorr_k * t4 * t4;
             dp += (lambda_i + density[j][1] + s_corr) * gradient(u, q) * dir;
         });
+        dp += (BOUNDARY_PUSH * lambda_i) * self.nb.boundary(x[i]).grad;
         let limit = MAX_CORRECTION * u.h;
         let len = dp.length();
         if !dp.is_finite() || u.inv_dt == 0.0 {
@@ -113,15 +201,21 @@ impl Walk<'_> {
         moved.clamp(lo, hi)
     }
 
-    /// ω_i, as `curl.wgsl`.
-    fn curl(&self, x: &[Vec3], density: &[[f32; 2]], v: &[Vec3], i: usize) -> Vec3 {
+    /// ω_i and the surface normal, as `curl.wgsl`.
+    fn curl(&self, x: &[Vec3], density: &[[f32; 2]], v: &[Vec3], i: usize) -> Surface {
         let u = self.nb.u;
         let mut omega = Vec3::ZERO;
+        let mut normal = Vec3::ZERO;
+        let volume = u.mass * u.inv_rest_density;
         self.others(x, i, |j, dir, _, q| {
             let grad = u.density_grad_coeff * q * dir;
             omega += (u.mass / density[j][0]) * grad.cross(v[j] - v[i]);
+            normal -= volume * grad;
         });
-        omega
+        Surface {
+            omega,
+            normal: normal * u.h,
+        }
     }
 
     /// The final velocity, as `viscosity.wgsl`.
@@ -130,23 +224,37 @@ impl Walk<'_> {
         x: &[Vec3],
         density: &[[f32; 2]],
         v: &[Vec3],
-        omega: &[Vec3],
+        surface: Option<&[Surface]>,
         i: usize,
     ) -> Vec3 {
         let u = self.nb.u;
         let confine = u.vorticity > 0.0;
-        let w_i = omega[i];
+        let tense = u.surface_tension > 0.0;
+        let here = surface.map(|s| s[i]);
+        let w_i = here.map_or(Vec3::ZERO, |s| s.omega);
+        let n_i = here.map_or(Vec3::ZERO, |s| s.normal);
         let mag_i = w_i.length();
-        let (mut blend, mut eta) = (Vec3::ZERO, Vec3::ZERO);
+        let (mut blend, mut eta, mut tension) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
         self.nb.each(i, x, |j, d, r2| {
             let vol = u.mass / density[j][0];
             let w = u.h2 - r2;
             blend += vol * (v[j] - v[i]) * (w * w * w);
-            if confine && j != i {
-                let r = r2.sqrt();
-                let q = 1.0 - r * u.inv_h;
-                let grad = u.density_grad_coeff * q * pair_dir(u, -d, r, self.ids[i], self.ids[j]);
-                eta += vol * (omega[j].length() - mag_i) * grad;
+            if j == i || !(confine || tense) {
+                return;
+            }
+            let r = r2.sqrt();
+            let q = 1.0 - r * u.inv_h;
+            let dir = pair_dir(u, -d, r, self.ids[i], self.ids[j]);
+            let there = surface.map(|s| s[j]).unwrap_or(Surface {
+                omega: Vec3::ZERO,
+                normal: Vec3::ZERO,
+            });
+            if confine {
+                eta += vol * (there.omega.length() - mag_i) * (u.density_grad_coeff * q * dir);
+            }
+            if tense {
+                tension +=
+                    surface_tension(u, density[i][0], density[j][0], r, dir, n_i, there.normal);
             }
         });
         let mut out = v[i] + u.xsph * u.poly6_coeff * blend;
@@ -154,6 +262,7 @@ impl Walk<'_> {
         if confine && eta_len > 0.0 {
             out += u.dt * u.vorticity * (eta / eta_len).cross(w_i);
         }
+        out += u.dt * tension;
         let speed = out.length();
         if speed > u.max_speed {
             out *= u.max_speed / speed;
@@ -167,14 +276,21 @@ fn gradient(u: &SimParams, q: f32) -> f32 {
     u.mass * u.inv_rest_density * u.density_grad_coeff * q
 }
 
-/// Position (recovered if it had to be), velocity from the position change, and whether it
-/// was recovered, as `velocity.wgsl`.
-fn velocity(u: &SimParams, x0: Vec3, x: Vec3, vstar: Vec3) -> (Vec3, Vec3, bool) {
-    let v = vstar + (x - x0) * u.inv_dt;
-    if v.is_finite() && x.is_finite() {
-        return (x, v, false);
-    }
+/// Position (the substep's correction stopped at the first obstacle in its way, then kept in
+/// the tank and out of the obstacles; recovered if it had to be), velocity from the position change with the
+/// walls' friction and pull, and whether it was recovered, as `velocity.wgsl`.
+fn velocity(nb: &Neighbours, x0: Vec3, x: Vec3, vstar: Vec3) -> (Vec3, Vec3, bool) {
+    let u = nb.u;
     let (lo, hi) = u.bounds();
+    if x.is_finite() {
+        let x = swept(nb.obstacles, (lo, hi), x0, x - x0);
+        let (x, _) = collide(nb.obstacles, u.damping, (lo, hi), x, Vec3::ZERO);
+        let x = x.clamp(lo, hi);
+        let v = vstar + (x - x0) * u.inv_dt;
+        if v.is_finite() {
+            return (x, walls(nb, x, v), false);
+        }
+    }
     let back = if x0.is_finite() { x0 } else { 0.5 * (lo + hi) };
     (back.clamp(lo, hi), Vec3::ZERO, true)
 }

@@ -1,6 +1,9 @@
-//! The CPU twin of the WCSPH passes (`shaders/sim/wcsph/`): density, pressure, integrate.
+//! The CPU twin of the WCSPH passes (`shaders/sim/wcsph/`): density (the solids' share
+//! included, and the surface normals surface tension needs), pressure, integrate.
 
+use super::forces::{surface_tension, walls};
 use super::{collide, pair_dir, Neighbours, Stepped};
+use crate::sim::constants::BOUNDARY_PUSH;
 use crate::sim::layout::SimParams;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -9,9 +12,17 @@ use rayon::prelude::*;
 pub(super) fn step(nb: &Neighbours, ids: &[u32], vpred: &[Vec3]) -> Stepped {
     let n = nb.pred.len();
     let density: Vec<[f32; 2]> = (0..n).into_par_iter().map(|i| density_at(nb, i)).collect();
+    let normals: Vec<Vec3> = if nb.u.surface_tension > 0.0 {
+        (0..n)
+            .into_par_iter()
+            .map(|i| normal_at(nb, ids, i))
+            .collect()
+    } else {
+        Vec::new()
+    };
     let vpressure: Vec<Vec3> = (0..n)
         .into_par_iter()
-        .map(|i| pressure_at(nb, &density, ids, vpred, i))
+        .map(|i| pressure_at(nb, &density, &normals, ids, vpred, i))
         .collect();
     let moved: Vec<(Vec3, Vec3, bool)> = (0..n)
         .into_par_iter()
@@ -21,10 +32,13 @@ pub(super) fn step(nb: &Neighbours, ids: &[u32], vpred: &[Vec3]) -> Stepped {
         density,
         pos: moved.iter().map(|m| m.0).collect(),
         vel: moved.iter().map(|m| m.1).collect(),
+        pressure: vec![0.0; n],
         recovered: moved.iter().filter(|m| m.2).count() as u32,
+        solve: None,
     }
 }
 
+/// ρ (the solids' share included) and ρ_near, as `density.wgsl`.
 pub(super) fn density_at(nb: &Neighbours, i: usize) -> [f32; 2] {
     let (mut sum, mut near) = (0.0f32, 0.0f32);
     nb.for_each(i, |_, _, r2| {
@@ -34,9 +48,25 @@ pub(super) fn density_at(nb: &Neighbours, i: usize) -> [f32; 2] {
         near += q2 * q;
     });
     [
-        nb.u.mass * nb.u.density_coeff * sum,
+        nb.u.mass * nb.u.density_coeff * sum + nb.u.rest_density * nb.boundary(nb.pred[i]).gamma,
         nb.u.mass * nb.u.near_coeff * near,
     ]
+}
+
+/// The outward surface normal h Σ (m/ρ0)(−∇W), as `density.wgsl` writes it.
+fn normal_at(nb: &Neighbours, ids: &[u32], i: usize) -> Vec3 {
+    let u = nb.u;
+    let volume = u.mass * u.inv_rest_density;
+    let mut normal = Vec3::ZERO;
+    nb.for_each(i, |j, d, r2| {
+        if j == i {
+            return;
+        }
+        let r = r2.sqrt();
+        let q = 1.0 - r * u.inv_h;
+        normal -= volume * u.density_grad_coeff * q * pair_dir(u, -d, r, ids[i], ids[j]);
+    });
+    normal * u.h
 }
 
 fn pressure_of(u: &SimParams, rho: f32) -> f32 {
@@ -52,12 +82,24 @@ fn near_pressure_of(u: &SimParams, rho_near: f32) -> f32 {
     u.near_stiffness * (rho_near - u.near_rest_density).max(0.0)
 }
 
-fn pressure_at(nb: &Neighbours, density: &[[f32; 2]], ids: &[u32], vel: &[Vec3], i: usize) -> Vec3 {
+/// v* + a·dt with the momentum-conserving pressure term −Σ m (P_i/ρ_i² + P_j/ρ_j²) ∇W (and
+/// the same for near-pressure) and the solids' push, both scaled by the lattice's gradient
+/// gain; surface tension; then the walls' friction and pull, as `pressure.wgsl`.
+fn pressure_at(
+    nb: &Neighbours,
+    density: &[[f32; 2]],
+    normals: &[Vec3],
+    ids: &[u32],
+    vel: &[Vec3],
+    i: usize,
+) -> Vec3 {
     let u = nb.u;
     let rho_i = density[i];
-    let p_i = pressure_of(u, rho_i[0]);
-    let pn_i = near_pressure_of(u, rho_i[1]);
+    let p_i = pressure_of(u, rho_i[0]) / (rho_i[0] * rho_i[0]);
+    let pn_i = near_pressure_of(u, rho_i[1]) / (rho_i[0] * rho_i[0]);
+    let n_i = normals.get(i).copied().unwrap_or(Vec3::ZERO);
     let mut acc = Vec3::ZERO;
+    let mut pull = Vec3::ZERO;
     nb.for_each(i, |j, d, r2| {
         if j == i {
             return;
@@ -66,15 +108,23 @@ fn pressure_at(nb: &Neighbours, density: &[[f32; 2]], ids: &[u32], vel: &[Vec3],
         let dir = pair_dir(u, -d, r, ids[i], ids[j]);
         let q = 1.0 - r * u.inv_h;
         let rho_j = density[j];
-        let p_j = pressure_of(u, rho_j[0]);
-        let pn_j = near_pressure_of(u, rho_j[1]);
+        let inv_j = 1.0 / (rho_j[0] * rho_j[0]);
+        let p_j = pressure_of(u, rho_j[0]) * inv_j;
+        let pn_j = near_pressure_of(u, rho_j[1]) * inv_j;
         let slope = u.density_grad_coeff * q;
         let near_slope = u.near_grad_coeff * q * q;
-        let shared = 0.5 * (p_i + p_j) * slope + 0.5 * (pn_i + pn_j) * near_slope;
-        acc -= (u.mass / rho_j[0]) * shared * dir;
+        acc -= u.mass * ((p_i + p_j) * slope + (pn_i + pn_j) * near_slope) * dir;
+        if let Some(n_j) = normals.get(j) {
+            pull += surface_tension(u, rho_i[0], rho_j[0], r, dir, n_i, *n_j);
+        }
     });
-    acc /= rho_i[0];
-    vel[i] + acc * u.dt
+    // The solids push with the particle's own pressure on their share of its density.
+    acc -= (BOUNDARY_PUSH * u.rest_density * p_i.max(0.0)) * nb.boundary(nb.pred[i]).grad;
+    walls(
+        nb,
+        nb.pred[i],
+        vel[i] + (u.pressure_gain * acc + pull) * u.dt,
+    )
 }
 
 /// New position, new velocity, and whether the particle had to be recovered from a

@@ -17,6 +17,7 @@
 mod passes;
 mod pick;
 pub mod scan;
+pub mod solve;
 pub mod sort;
 
 use super::backend::{Backend, ParticleBuffers, PendingState, Substeps};
@@ -30,8 +31,9 @@ use super::state::{InitialState, Obstacle, Particle, ParticleState};
 use super::timing::{stage_names, STAGES};
 use crate::gpu::{dispatch, groups, storage, GpuContext, GpuTimer, PassTimings, Readback};
 use glam::{Vec3, Vec4};
-use passes::{target, Groups, Pipelines, Slot};
+use passes::{from, Groups, Pipelines};
 use pick::GpuPicker;
+use solve::{SolveBuffers, COPY_ARGS};
 use sort::GpuSort;
 use std::sync::Arc;
 
@@ -50,6 +52,10 @@ pub struct GpuBackend {
     /// Which ping-pong set holds the current state.
     cur: usize,
     sort_method: SortMethod,
+    /// The parameters last configured and the last frame's pressure gain, which say what a
+    /// read-back pressure is.
+    params: Params,
+    gain: f32,
     timer: Option<GpuTimer>,
     profiling: bool,
     allocations: u32,
@@ -62,14 +68,20 @@ struct Particles {
     capacity: u32,
     pos: [crate::gpu::Buffer; 2],
     vel: [crate::gpu::Buffer; 2],
-    /// PBF's third position buffer, then its vorticity; only the bind groups use it.
+    /// PBF's third position buffer, then its vorticities and surface normals (WCSPH's
+    /// normals too); only the bind groups use it.
     _scratch: crate::gpu::Buffer,
     list: crate::gpu::Buffer,
     density: crate::gpu::Buffer,
     recovered: crate::gpu::Buffer,
     sort: GpuSort,
+    solve: SolveBuffers,
     groups: [Groups; 2],
 }
+
+/// Bytes of each particle's density record: ρ, then WCSPH's near-density or PBF's last
+/// multiplier change and the multiplier applied so far.
+const DENSITY_BYTES: u64 = 16;
 
 fn vec4s(v: &[Vec3], w: impl Fn(usize) -> f32) -> Vec<Vec4> {
     v.iter().enumerate().map(|(i, p)| p.extend(w(i))).collect()
@@ -86,8 +98,8 @@ impl Particles {
         let bytes = u64::from(capacity) * VEC4_BYTES;
         let pos = ["pos 0", "pos 1"].map(|l| storage(device, l, bytes));
         let vel = ["vel 0", "vel 1"].map(|l| storage(device, l, bytes));
-        let scratch = storage(device, "scratch", bytes);
-        let density = storage(device, "density", u64::from(capacity) * 8);
+        let scratch = storage(device, "scratch", 2 * bytes);
+        let density = storage(device, "density", u64::from(capacity) * DENSITY_BYTES);
         let list = storage(device, "neighbour list", list_bytes(capacity));
         let recovered = storage(device, "recovered", 4);
         let sort = GpuSort::with_pipelines(
@@ -96,6 +108,7 @@ impl Particles {
             capacity,
             table_size(capacity),
         );
+        let solve = SolveBuffers::new(device);
         let groups = [0, 1].map(|c| {
             pipelines.bind(
                 device,
@@ -110,6 +123,8 @@ impl Particles {
                     list: &list,
                     recovered: &recovered,
                     sort: &sort,
+                    solve: &solve.state,
+                    args: &solve.args,
                 },
             )
         });
@@ -122,6 +137,7 @@ impl Particles {
             density,
             recovered,
             sort,
+            solve,
             groups,
         }
     }
@@ -161,6 +177,8 @@ impl GpuBackend {
             count: 0,
             cur: 0,
             sort_method: SortMethod::DEFAULT,
+            params: Params::default(),
+            gain: 1.0,
             timer: ctx.timestamps.then(|| {
                 let names = stage_names(Solver::DEFAULT).to_vec();
                 GpuTimer::new(&device, &ctx.queue, names, MAX_SUBSTEPS)
@@ -202,7 +220,7 @@ fn list_bytes(capacity: u32) -> u64 {
 }
 
 /// Most particles one solver holds on a device with `limits`: the neighbour list, 196 B a
-/// particle, is its largest binding.
+/// particle, is its largest binding (the scratch buffer's 32 B comes next).
 pub fn max_particles(limits: &wgpu::Limits) -> usize {
     ((limits.max_storage_buffer_binding_size / list_bytes(1)) as usize).min(MAX_PARTICLES)
 }
@@ -280,6 +298,7 @@ impl Backend for GpuBackend {
     fn configure(&mut self, params: &Params) {
         self.particles.sort.prepare(&self.device, params.sort);
         self.sort_method = params.sort;
+        self.params = params.clone();
         if let Some(t) = self.timer.as_mut() {
             t.rename(stage_names(params.solver).to_vec());
         }
@@ -297,7 +316,12 @@ impl Backend for GpuBackend {
         );
         self.queue
             .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        self.gain = frame.fluid.pressure_gain;
         let timed = self.profiling && self.timer.as_mut().is_some_and(|t| t.can_record());
+        let pbf = frame.params.solver == Solver::Pbf;
+        if pbf {
+            self.particles.solve.begin_frame(&self.queue);
+        }
         let mut encoder = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -313,11 +337,15 @@ impl Backend for GpuBackend {
                 t.resolve(&mut encoder, substeps);
             }
         }
+        let counted = pbf && self.particles.solve.end_frame(&mut encoder);
         self.queue.submit([encoder.finish()]);
         if timed {
             if let Some(t) = &self.timer {
                 t.map();
             }
+        }
+        if counted {
+            self.particles.solve.map();
         }
     }
 
@@ -333,6 +361,7 @@ impl Backend for GpuBackend {
         self.queue.submit([encoder.finish()]);
         PendingState::Gpu(StateReadback {
             device: self.device.clone(),
+            pressure: self.params.pressure_model(self.gain),
             pos: pos.map(),
             vel: vel.map(),
             density: density.map(),
@@ -345,10 +374,13 @@ impl Backend for GpuBackend {
             .pick(&self.device, &self.queue, self.cur, self.count, ray, radius)
     }
 
-    /// Positions, velocities and scratch (5·16 B), density (8 B), the neighbour list and the
-    /// sort's share.
+    /// Positions and velocities (4·16 B), scratch (2·16 B), density (16 B), the neighbour
+    /// list and the sort's share.
     fn bytes_per_particle(&self) -> f64 {
-        5.0 * VEC4_BYTES as f64 + 8.0 + list_bytes(1) as f64 + self.particles.sort.bytes_per_item()
+        6.0 * VEC4_BYTES as f64
+            + DENSITY_BYTES as f64
+            + list_bytes(1) as f64
+            + self.particles.sort.bytes_per_item()
     }
 
     fn allocations(&self) -> u32 {
@@ -371,6 +403,10 @@ impl Backend for GpuBackend {
 
     fn has_timestamps(&self) -> bool {
         self.timer.is_some()
+    }
+
+    fn solve(&mut self) -> Option<crate::sim::Solve> {
+        self.particles.solve.latest()
     }
 
     fn set_profiling(&mut self, on: bool) {
@@ -417,18 +453,21 @@ impl GpuBackend {
                 (4, Solver::Wcsph) => dispatch(&mut pass, &p.pressure, &g.pressure, n),
                 (5, Solver::Wcsph) => dispatch(&mut pass, &p.integrate, &g.integrate, n),
                 (3, Solver::Pbf) => {
-                    debug_assert!(params.iterations >= 1, "validation keeps iterations ≥ 1");
-                    let mut from = Slot::Sorted;
+                    // Every iteration up to the cap is encoded; the decide pass sets the
+                    // dispatches after convergence to no workgroups.
+                    let args = &self.particles.solve.args;
+                    dispatch(&mut pass, &p.begin, &g.pbf.begin, 1);
+                    dispatch(&mut pass, &p.warm, &g.pbf.warm, n);
                     for k in 1..=params.iterations {
-                        let to = target(k, params.iterations);
-                        dispatch(&mut pass, &p.lambda, g.pbf.lambda(from), n);
-                        dispatch(&mut pass, &p.correct, g.pbf.correct(from, to), n);
-                        from = to;
+                        indirect(&mut pass, &p.lambda, g.pbf.lambda(from(k)), args, 0);
+                        dispatch(&mut pass, &p.decide, &g.pbf.decide, 1);
+                        indirect(&mut pass, &p.correct, g.pbf.correct(from(k)), args, 0);
                     }
+                    indirect(&mut pass, &p.copy, &g.pbf.copy, args, COPY_ARGS);
                 }
                 (4, Solver::Pbf) => {
                     dispatch(&mut pass, &p.velocity, &g.pbf.velocity, n);
-                    if params.vorticity > 0.0 {
+                    if params.vorticity > 0.0 || params.surface_tension > 0.0 {
                         dispatch(&mut pass, &p.curl, &g.pbf.curl, n);
                     }
                 }
@@ -439,12 +478,27 @@ impl GpuBackend {
     }
 }
 
+/// A dispatch whose workgroup count the GPU wrote at `offset` of `args`.
+fn indirect(
+    pass: &mut wgpu::ComputePass<'_>,
+    pipeline: &wgpu::ComputePipeline,
+    group: &wgpu::BindGroup,
+    args: &wgpu::Buffer,
+    offset: u64,
+) {
+    pass.set_pipeline(pipeline);
+    pass.set_bind_group(0, group, &[]);
+    pass.dispatch_workgroups_indirect(args, offset);
+}
+
 /// The particles on their way back from the GPU; see [`Backend::read`].
 pub struct StateReadback {
     device: wgpu::Device,
+    /// What the pressure of a particle read back is.
+    pressure: crate::sim::params::PressureModel,
     pos: Readback<Vec4>,
     vel: Readback<Vec4>,
-    density: Readback<[f32; 2]>,
+    density: Readback<[f32; 4]>,
     recovered: Readback<u32>,
 }
 
@@ -466,6 +520,7 @@ impl StateReadback {
                 velocity: v.truncate(),
                 density: d[0],
                 near_density: d[1],
+                pressure: self.pressure.of(d[0], v.w),
             })
             .collect();
         Ok(ParticleState {

@@ -1,13 +1,18 @@
-//! The solver's compute pipelines, built once per device and shared by every solver on it,
-//! and the bind groups one buffer set needs for each ping-pong parity.
+//! The solver's compute pipelines, built once per device and shared by every solver on it
+//! (with the boundary model's table, which is the same on every device), and the bind groups
+//! one buffer set needs for each ping-pong parity.
 //!
-//! PBF's iterations move positions between three buffers: the sorted x*₀ in `pos[c]`
-//! (read, never written, so the iterations' cells stay those of the sort), `pos[1−c]` and
-//! `scratch`. Iteration k writes [`target`], so the last one always lands in `pos[1−c]`,
-//! where a substep leaves its result, and `scratch` is free for the vorticity.
+//! PBF's iterations move positions between three buffers: the sorted x*₀ in `pos[c]` (read,
+//! never written, so the iterations' cells stay those of the sort), `pos[1−c]`, where a
+//! substep leaves its result, and `scratch`. The warm start moves x*₀ into `pos[1−c]`;
+//! iteration k then moves [`from`]`(k)` to the other of the two, and an odd number of
+//! corrections is copied back into `pos[1−c]` at the end (the GPU decides how many ran).
+//! `scratch` then holds the vorticities, and the surface normals after them; WCSPH keeps its
+//! normals there too.
 
 use super::sort::{GpuSort, SortPipelines};
 use crate::gpu::{bind_group, buffers, compute_pipeline};
+use crate::sim::boundary::Table;
 use crate::sim::shaders;
 use std::sync::Arc;
 
@@ -18,13 +23,19 @@ pub struct Pipelines {
     pub density: wgpu::ComputePipeline,
     pub pressure: wgpu::ComputePipeline,
     pub integrate: wgpu::ComputePipeline,
+    pub warm: wgpu::ComputePipeline,
     pub lambda: wgpu::ComputePipeline,
+    pub begin: wgpu::ComputePipeline,
+    pub decide: wgpu::ComputePipeline,
     pub correct: wgpu::ComputePipeline,
+    pub copy: wgpu::ComputePipeline,
     pub velocity: wgpu::ComputePipeline,
     pub curl: wgpu::ComputePipeline,
     pub viscosity: wgpu::ComputePipeline,
     pub pick: wgpu::ComputePipeline,
     pub sort: Arc<SortPipelines>,
+    /// The boundary model's octant table and adhesion profile (`boundary::Table`).
+    pub table: crate::gpu::Buffer,
 }
 
 /// One parity's bind groups: the substep that starts from set `c`.
@@ -41,36 +52,29 @@ pub struct Groups {
 /// Where one PBF iteration reads or writes positions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Slot {
-    /// `pos[c]`: x*₀ as sorted.
-    Sorted,
     /// `pos[1−c]`: where the substep's result goes.
     Result,
     Scratch,
 }
 
-/// The buffer iteration `k` (1-based) of `iterations` writes: the last one writes
-/// [`Slot::Result`], and each reads what the one before wrote ([`Slot::Sorted`] for the
-/// first).
-pub fn target(k: u32, iterations: u32) -> Slot {
-    if (iterations - k).is_multiple_of(2) {
+/// The buffer iteration `k` (1-based) reads; it writes the other.
+pub fn from(k: u32) -> Slot {
+    if k % 2 == 1 {
         Slot::Result
     } else {
         Slot::Scratch
     }
 }
 
-/// The moves iterations make, `(from, to)`, in the order of [`PbfGroups::correct`].
-const MOVES: [(Slot, Slot); 4] = [
-    (Slot::Sorted, Slot::Result),
-    (Slot::Sorted, Slot::Scratch),
-    (Slot::Scratch, Slot::Result),
-    (Slot::Result, Slot::Scratch),
-];
-
 pub struct PbfGroups {
-    /// λ at the positions in Sorted, Result, Scratch.
-    lambda: [wgpu::BindGroup; 3],
-    correct: [wgpu::BindGroup; 4],
+    pub begin: wgpu::BindGroup,
+    pub warm: wgpu::BindGroup,
+    /// λ at the positions in Result, Scratch.
+    lambda: [wgpu::BindGroup; 2],
+    pub decide: wgpu::BindGroup,
+    /// Result → Scratch, Scratch → Result.
+    correct: [wgpu::BindGroup; 2],
+    pub copy: wgpu::BindGroup,
     pub velocity: wgpu::BindGroup,
     pub curl: wgpu::BindGroup,
     pub viscosity: wgpu::BindGroup,
@@ -81,12 +85,8 @@ impl PbfGroups {
         &self.lambda[at as usize]
     }
 
-    pub fn correct(&self, from: Slot, to: Slot) -> &wgpu::BindGroup {
-        let i = MOVES
-            .iter()
-            .position(|m| *m == (from, to))
-            .expect("iterations only make the moves in MOVES");
-        &self.correct[i]
+    pub fn correct(&self, from: Slot) -> &wgpu::BindGroup {
+        &self.correct[from as usize]
     }
 }
 
@@ -96,12 +96,16 @@ pub struct Buffers<'a> {
     pub obstacles: &'a wgpu::Buffer,
     pub pos: &'a [crate::gpu::Buffer; 2],
     pub vel: &'a [crate::gpu::Buffer; 2],
+    /// Twice the capacity: PBF's third position buffer, then its vorticities and normals.
     pub scratch: &'a wgpu::Buffer,
     pub density: &'a wgpu::Buffer,
     /// Each particle's neighbours, `(MAX_NEIGHBOURS + 1) × capacity` entries.
     pub list: &'a wgpu::Buffer,
     pub recovered: &'a wgpu::Buffer,
     pub sort: &'a GpuSort,
+    /// PBF's iteration state (`pbf/solve.wgsl`) and its indirect dispatch arguments.
+    pub solve: &'a wgpu::Buffer,
+    pub args: &'a wgpu::Buffer,
 }
 
 /// The bind group of `p` over `list`.
@@ -136,9 +140,11 @@ impl<'a> Buffers<'a> {
 
 impl Pipelines {
     pub fn new(device: &wgpu::Device) -> Self {
-        let main = |source: crate::gpu::shader::ShaderModuleSource| {
-            compute_pipeline(device, &source.create(device), "main")
+        let entry = |source: crate::gpu::shader::ShaderModuleSource, name: &str| {
+            compute_pipeline(device, &source.create(device), name)
         };
+        let main = |source| entry(source, "main");
+        let decide = shaders::DECIDE.create(device);
         Self {
             predict: main(shaders::PREDICT),
             reorder: main(shaders::REORDER),
@@ -146,13 +152,25 @@ impl Pipelines {
             density: main(shaders::DENSITY),
             pressure: main(shaders::PRESSURE),
             integrate: main(shaders::INTEGRATE),
+            warm: main(shaders::WARM),
             lambda: main(shaders::LAMBDA),
+            begin: compute_pipeline(device, &decide, "begin"),
+            decide: compute_pipeline(device, &decide, "decide"),
             correct: main(shaders::CORRECT),
+            copy: main(shaders::COPY),
             velocity: main(shaders::VELOCITY),
             curl: main(shaders::CURL),
             viscosity: main(shaders::VISCOSITY),
             pick: main(shaders::PICK),
             sort: Arc::new(SortPipelines::new(device)),
+            table: crate::gpu::Buffer::init(
+                device,
+                &wgpu::util::BufferInitDescriptor {
+                    label: Some("boundary table"),
+                    contents: bytemuck::cast_slice(&Table::get().gpu_words()),
+                    usage: wgpu::BufferUsages::STORAGE,
+                },
+            ),
         }
     }
 
@@ -162,6 +180,7 @@ impl Pipelines {
             |p: &wgpu::ComputePipeline, list: &[(u32, &wgpu::Buffer)]| group(device, p, list);
         let (u, s) = (b.uniforms, b.sort);
         let (here, there) = (c, 1 - c);
+        let table = &self.table;
         Groups {
             predict: bind(
                 &self.predict,
@@ -189,10 +208,25 @@ impl Pipelines {
                 &self.list,
                 &[(0, u), (1, &s.offsets), (2, &b.pos[here]), (10, b.list)],
             ),
-            density: bind(&self.density, &b.visiting(&b.pos[here], &[])),
+            density: bind(
+                &self.density,
+                &b.visiting(
+                    &b.pos[here],
+                    &[(6, b.scratch), (9, b.obstacles), (11, table)],
+                ),
+            ),
             pressure: bind(
                 &self.pressure,
-                &b.visiting(&b.pos[here], &[(4, &b.vel[there]), (5, &b.vel[here])]),
+                &b.visiting(
+                    &b.pos[here],
+                    &[
+                        (4, &b.vel[there]),
+                        (5, &b.vel[here]),
+                        (6, b.scratch),
+                        (9, b.obstacles),
+                        (11, table),
+                    ],
+                ),
             ),
             integrate: bind(
                 &self.integrate,
@@ -215,32 +249,72 @@ impl Pipelines {
         let bind =
             |p: &wgpu::ComputePipeline, list: &[(u32, &wgpu::Buffer)]| group(device, p, list);
         let u = b.uniforms;
+        let table = &self.table;
         let (sorted, result) = (&b.pos[c], &b.pos[1 - c]);
         let at = |slot: Slot| match slot {
-            Slot::Sorted => sorted,
             Slot::Result => result,
             Slot::Scratch => b.scratch,
         };
-        let lambda = |from: Slot| bind(&self.lambda, &b.visiting(at(from), &[(4, sorted)]));
-        let correct = |(from, to): (Slot, Slot)| {
+        let other = |slot: Slot| match slot {
+            Slot::Result => Slot::Scratch,
+            Slot::Scratch => Slot::Result,
+        };
+        let lambda = |from: Slot| {
             bind(
-                &self.correct,
-                &b.visiting(at(from), &[(4, sorted), (5, at(to)), (9, b.obstacles)]),
+                &self.lambda,
+                &b.visiting(
+                    at(from),
+                    &[(4, sorted), (9, b.obstacles), (11, table), (12, b.solve)],
+                ),
             )
         };
-        let (v_new, v_out) = (&b.vel[c], &b.vel[1 - c]);
+        let correct = |from: Slot| {
+            bind(
+                &self.correct,
+                &b.visiting(
+                    at(from),
+                    &[
+                        (4, sorted),
+                        (5, at(other(from))),
+                        (9, b.obstacles),
+                        (11, table),
+                    ],
+                ),
+            )
+        };
+        let (v_new, v_pred) = (&b.vel[c], &b.vel[1 - c]);
         PbfGroups {
-            lambda: [Slot::Sorted, Slot::Result, Slot::Scratch].map(lambda),
-            correct: MOVES.map(correct),
+            begin: bind(&self.begin, &[(0, u), (12, b.solve), (13, b.args)]),
+            warm: bind(
+                &self.warm,
+                &b.visiting(
+                    sorted,
+                    &[
+                        (4, sorted),
+                        (5, result),
+                        (7, v_pred),
+                        (9, b.obstacles),
+                        (11, table),
+                    ],
+                ),
+            ),
+            lambda: [Slot::Result, Slot::Scratch].map(lambda),
+            decide: bind(&self.decide, &[(0, u), (12, b.solve), (13, b.args)]),
+            correct: [Slot::Result, Slot::Scratch].map(correct),
+            copy: bind(&self.copy, &[(0, u), (2, b.scratch), (3, result)]),
             velocity: bind(
                 &self.velocity,
                 &[
                     (0, u),
                     (1, sorted),
-                    (2, v_out),
+                    (2, v_pred),
                     (3, result),
                     (4, v_new),
                     (5, b.recovered),
+                    (6, b.density),
+                    (9, b.obstacles),
+                    (11, table),
+                    (12, b.solve),
                 ],
             ),
             curl: bind(
@@ -251,7 +325,7 @@ impl Pipelines {
                 &self.viscosity,
                 &b.visiting(
                     result,
-                    &[(4, sorted), (5, v_new), (6, b.scratch), (7, v_out)],
+                    &[(4, sorted), (5, v_new), (6, b.scratch), (7, v_pred)],
                 ),
             ),
         }
