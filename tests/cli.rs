@@ -142,7 +142,7 @@ fn simulate_writes_csv_and_sidecar() {
             .iter()
             .all(|r| r.len() == 10 && r.iter().all(|v| v.is_finite())));
         // The gauges: every frame, the column's height over its middle and the pressure near
-        // its foot, ρ0·g·(0.3 − 0.02) to start with.
+        // its foot, which the collapse keeps between 0 and the still column's ρ0·g·H.
         let probes = std::fs::read_to_string(dir.join("run-probes.csv")).unwrap();
         let mut lines = probes.lines();
         assert_eq!(
@@ -153,8 +153,24 @@ fn simulate_writes_csv_and_sidecar() {
             .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
             .collect();
         assert!(readings.len() >= 3, "{} frames of gauges", readings.len());
+        // At 500 particles the lattice is 7 layers of 0.3/8.4 m: the top layer's surface, half
+        // a pitch above its centres, is what the gauge reads, not the preset's 0.3 m.
+        let top = rows
+            .iter()
+            .filter(|r| r[0] == 0.0)
+            .map(|r| r[3])
+            .fold(f64::MIN, f64::max);
+        let pitch = 0.3 / (n as f64).cbrt();
         let first = &readings[0];
-        assert!((first[1] - 0.3).abs() < 0.03, "height {}", first[1]);
+        assert!(
+            first[1] > top && first[1] < top + pitch,
+            "height {} over a top layer at {top}",
+            first[1]
+        );
+        let still = 1000.0 * 9.81 * (top + 0.5 * pitch);
+        for r in &readings[1..] {
+            assert!(r[2] > 0.0 && r[2] < still, "pressure {} at {} s", r[2], r[0]);
+        }
         let meta: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
         assert_eq!(meta["scene"]["name"], "dam-break");

@@ -115,7 +115,8 @@ test('a panel slider sets the parameter; bad API values throw and the app runs o
 
   const refused = await page.evaluate(() => {
     const out = [];
-    for (const [name, value] of [['damping', 5], ['stiffness', NaN], ['nonsense', 1], ['sort', 'quick'], ['particles', 1e9], ['solver', 'sph'], ['iterations', 0], ['scorr', -1]]) {
+    for (const [name, value] of [['damping', 5], ['stiffness', NaN], ['nonsense', 1], ['sort', 'quick'], ['particles', 1e9], ['solver', 'sph'], ['iterations', 0], ['scorr', -1],
+      ['density_tolerance', -1], ['surface_tension', NaN], ['adhesion', 1e9], ['wall_friction', -2], ['iterations', 1e6]]) {
       try {
         window.tidepool.setParam(name, value);
         out.push(`${name}: accepted`);
@@ -131,14 +132,22 @@ test('a panel slider sets the parameter; bad API values throw and the app runs o
   assert.match(refused[3], /^Error: unknown sort method "quick"/);
   assert.match(refused[4], /^Error: particles: 1000000000 is outside the valid range/);
   assert.match(refused[5], /^Error: unknown solver "sph"/);
-  assert.match(refused[6], /^Error: iterations: 0 is outside the valid range 1\.\.=20/);
+  assert.match(refused[6], /^Error: iterations: 0 is outside the valid range 1\.\.=100/);
   assert.match(refused[7], /^Error: scorr: -1 is outside the valid range/);
+  assert.match(refused[8], /^Error: density_tolerance: -1 is outside the valid range 0\.\.=100/);
+  assert.match(refused[9], /^Error: surface_tension must be a finite number/);
+  assert.match(refused[10], /^Error: adhesion: 1000000000 is outside the valid range 0\.\.=100/);
+  assert.match(refused[11], /^Error: wall_friction: -2 is outside the valid range/);
+  assert.match(refused[12], /^Error: iterations: 1000000 is outside the valid range 1\.\.=100/);
   // The solver switches live, in the panel and the API, and the stats say which one runs.
   // (A frame runs once the GPU has accepted what the last change allocated.)
-  await page.waitForFunction(() => window.tidepool.stats().dt > 0, null, { timeout: 60_000 });
+  // PBF's iterations come back from the GPU a frame or two after they ran.
+  await page.waitForFunction(() => window.tidepool.stats().iterations != null, null, { timeout: 60_000 });
   let s = await page.evaluate(() => window.tidepool.stats());
   assert.equal(s.solver, 'pbf');
-  assert.equal(s.iterations, 6);
+  assert.equal(s.iterationCap, 50);
+  assert.ok(s.iterations >= 0 && s.iterations <= 50, `${s.iterations} iterations`);
+  assert.ok(s.densityError.length === 2 && s.densityError.every((e) => e >= 0 && e < 1), `${s.densityError}`);
   assert.ok(s.realtime > 0 && Number.isFinite(s.realtime));
   const pbfDt = s.dt;
   await page.locator('#tp-p-solver').selectOption('wcsph');
@@ -151,12 +160,14 @@ test('a panel slider sets the parameter; bad API values throw and the app runs o
   assert.ok(s.dt < pbfDt / 5, `WCSPH's step ${s.dt} s against PBF's ${pbfDt} s`);
   await page.evaluate(() => window.tidepool.setParam('solver', 'pbf'));
   await page.evaluate(() => window.tidepool.setParam('iterations', 3));
+  await page.waitForFunction(() => window.tidepool.stats().iterations != null, null, { timeout: 60_000 });
   await waitFrames(page, 3);
   s = await page.evaluate(() => window.tidepool.stats());
   assert.equal(s.solver, 'pbf');
-  assert.equal(s.iterations, 3);
+  assert.equal(s.iterationCap, 3);
+  assert.ok(s.iterations <= 3, `${s.iterations} iterations under a cap of 3`);
   // The panel's stats refresh on an interval, not every frame.
-  await page.waitForFunction(() => /pbf, 3 iterations/.test(document.querySelector('#tp-stats').textContent), null, { timeout: 30_000 });
+  await page.waitForFunction(() => /pbf, [\d.]+ of 3 iterations/.test(document.querySelector('#tp-stats').textContent), null, { timeout: 30_000 });
   const p = await page.evaluate(() => window.tidepool.params());
   assert.equal(p.damping, 0.3);
   assert.equal(p.viscosity, 3.25);

@@ -33,7 +33,7 @@ impl Chart {
              <rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n\
              <text x=\"{}\" y=\"18\" text-anchor=\"middle\" font-size=\"13\">{}</text>\n",
             w / 2.0,
-            self.title
+            escape(&self.title)
         );
         for k in 0..=5 {
             let (vx, vy) = (
@@ -63,10 +63,10 @@ impl Chart {
              <text x=\"12\" y=\"{}\" transform=\"rotate(-90 12 {})\" text-anchor=\"middle\">{}</text>\n",
             sx(0.5 * (self.x.0 + self.x.1)),
             plot_h - 8.0,
-            self.x_label,
+            escape(self.x_label),
             sy(0.5 * (self.y.0 + self.y.1)),
             sy(0.5 * (self.y.0 + self.y.1)),
-            self.y_label
+            escape(self.y_label)
         );
         for (i, s) in self.series.iter().enumerate() {
             if s.dots {
@@ -96,7 +96,7 @@ impl Chart {
                 plot_h + 8.0 + 16.0 * (i / 2) as f32,
                 s.colour,
                 if s.dots { "● " } else { "— " },
-                s.label
+                escape(&s.label)
             );
         }
         svg + "</svg>\n"
@@ -108,6 +108,11 @@ impl Chart {
         std::fs::create_dir_all(&dir).unwrap();
         std::fs::write(dir.join(name), self.svg()).unwrap();
     }
+}
+
+/// `text` as SVG text holds it.
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
 
 /// A tick label: as few digits as the value needs.
