@@ -169,7 +169,12 @@ fn simulate_writes_csv_and_sidecar() {
         );
         let still = 1000.0 * 9.81 * (top + 0.5 * pitch);
         for r in &readings[1..] {
-            assert!(r[2] > 0.0 && r[2] < still, "pressure {} at {} s", r[2], r[0]);
+            assert!(
+                r[2] > 0.0 && r[2] < still,
+                "pressure {} at {} s",
+                r[2],
+                r[0]
+            );
         }
         let meta: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();

@@ -112,7 +112,9 @@ impl Chart {
 
 /// `text` as SVG text holds it.
 fn escape(text: &str) -> String {
-    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 /// A tick label: as few digits as the value needs.
