@@ -203,7 +203,10 @@ fn gpu_substep_matches_cpu_twin() {
 
 /// At 3.5 spacings a particle has about 180 neighbours, far more than its list holds: the
 /// GPU walks the grid for it instead and must still agree with the twin. So many neighbours
-/// need twice the default relaxation for PBF's iterations to converge.
+/// need twice the default relaxation for PBF's iterations to converge, and the bitonic sort:
+/// the counting sort's order within a cell follows its atomics' timing, and over 180
+/// neighbours at that relaxation the iterations grow the rounding of a different summation
+/// order run to run past the tolerance (up to 8·10⁻⁴·h).
 #[test]
 fn crowded_particles_match_the_cpu_twin() {
     let ctx = common::gpu();
@@ -231,6 +234,7 @@ fn crowded_particles_match_the_cpu_twin() {
             solver,
             smoothing_radius: h,
             relaxation: 2.0,
+            sort: SortMethod::Bitonic,
             ..params.clone()
         };
         twins_agree(&ctx, &state, &params, 2, &format!("{solver:?}"));
