@@ -396,9 +396,9 @@ fn spheric_heights(which: Solver) {
         ],
     }
     .write(&format!("spheric-2-pressure-{}.svg", which.name()));
-    // H3, behind the box, is reached by the flows round its sides meeting on the centre
-    // line: they arrive about a quarter second late, and the gauge misses its 10% (see
-    // docs/VALIDATION.md); it is held at what it reads today.
+    // H3, behind the box, reads the water brought back from the back wall: it arrives
+    // late and too little of it (see docs/VALIDATION.md), and the gauge misses its 10%; it
+    // is held at what it reads today.
     let bound = [10.0, 10.0, 20.0, 10.0];
     for (k, e) in rms.iter().enumerate() {
         assert!(
