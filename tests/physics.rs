@@ -275,7 +275,7 @@ const SPHERIC_SPAN: f32 = 1.5;
 /// The spheric-2 preset at about `particles` particles: each frame's gauge readings, and the
 /// rms difference of each height gauge from the experiment over the span, in % of H0.
 fn spheric(which: Solver, particles: u32) -> (Vec<[f32; 6]>, [f32; 4]) {
-    use tidepool::sim::probe::{Gauges, Probe, Water};
+    use tidepool::sim::probe::{Gauges, Probe};
     let mut scene = preset("spheric-2").unwrap();
     scene.particles = Some(particles);
     scene.params.solver = which;
@@ -293,14 +293,7 @@ fn spheric(which: Solver, particles: u32) -> (Vec<[f32; 6]>, [f32; 4]) {
     let mut squares = [0.0f64; 4];
     while sim.time() as f32 <= SPHERIC_SPAN {
         let state = read(&sim);
-        let water = Water {
-            h: sim.params().smoothing_radius,
-            spacing: sim.spacing(),
-            particle_volume: sim.mass() / sim.params().rest_density,
-            tank: sim.container(),
-            obstacles: sim.obstacles(),
-        };
-        let r = Gauges::new(water, &state).read(&probes);
+        let r = Gauges::new(sim.water(), &state).read(&probes);
         let t = sim.time() as f32;
         series.push([t, r[0], r[1], r[2], r[3], r[4]]);
         for (k, sq) in squares.iter_mut().enumerate() {
@@ -429,7 +422,7 @@ fn spheric_2_heights_follow_the_experiment_wcsph() {
 /// and 12% in the lower half rather than 5%. Both are held where they are.
 fn hydrostatic(which: Solver, layers: u32) {
     use tidepool::scene::BoxSpec;
-    use tidepool::sim::probe::{Gauges, Probe, Water};
+    use tidepool::sim::probe::{Gauges, Probe};
     let spacing = 0.02f32;
     let depth = layers as f32 * spacing;
     let (wide, deep) = (12.0 * spacing, 6.0 * spacing);
@@ -471,14 +464,7 @@ fn hydrostatic(which: Solver, layers: u32) {
         .filter(|p| (p.position - c.min).min(c.max - p.position).min_element() < 0.1 * spacing)
         .count() as f32
         / n;
-    let water = Water {
-        h: params.smoothing_radius,
-        spacing,
-        particle_volume: sim.mass() / params.rest_density,
-        tank: c,
-        obstacles: &[],
-    };
-    let surface = Gauges::new(water, &s).read(&[Probe::Height {
+    let surface = Gauges::new(sim.water(), &s).read(&[Probe::Height {
         x: 0.5 * wide,
         z: 0.5 * deep,
     }])[0];

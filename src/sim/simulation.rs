@@ -172,6 +172,17 @@ impl Simulation {
     }
 
     /// Particle spacing the fluid was filled at, m.
+    /// What the gauges of `sim::probe` need to know of this simulation's water and solids.
+    pub fn water(&self) -> super::probe::Water<'_> {
+        super::probe::Water {
+            h: self.params().smoothing_radius,
+            spacing: self.spacing(),
+            particle_volume: self.mass() / self.params().rest_density,
+            tank: self.container(),
+            obstacles: self.obstacles(),
+        }
+    }
+
     pub fn spacing(&self) -> f32 {
         self.world.spacing
     }

@@ -3,7 +3,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 use std::io::Write;
 use std::path::PathBuf;
-use tidepool::sim::probe::{Gauges, Probe, Water};
+use tidepool::sim::probe::{Gauges, Probe};
 use tidepool::sim::Simulation;
 
 /// Wall-clock frame the CLI advances per step, s; substeps follow from the CFL plan.
@@ -211,14 +211,7 @@ impl GaugeLog {
         state: &tidepool::sim::ParticleState,
         probes: &[Probe],
     ) -> Result<(), String> {
-        let water = Water {
-            h: sim.params().smoothing_radius,
-            spacing: sim.spacing(),
-            particle_volume: sim.mass() / sim.params().rest_density,
-            tank: sim.container(),
-            obstacles: sim.obstacles(),
-        };
-        let readings = Gauges::new(water, state).read(probes);
+        let readings = Gauges::new(sim.water(), state).read(probes);
         let cells: Vec<String> = readings.iter().map(|r| format!("{r}")).collect();
         self.line(&format!("{t:.6},{}", cells.join(",")))
     }
