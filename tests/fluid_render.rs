@@ -126,7 +126,7 @@ fn roughness(f: &Image, inside: &[bool]) -> f64 {
 #[test]
 fn screen_space_water_covers_the_ball_and_smoothing_halves_the_roughness() {
     let miss = miss_distances();
-    let splat = 0.5 * SPACING * tidepool::render::fluid::SPLAT_SCALE;
+    let splat = 0.5 * SPACING * tidepool::render::SPLAT_SCALE;
     // Well inside: rays that pass through at least a particle spacing of lattice.
     let inside: Vec<bool> = miss.iter().map(|&d| d < BALL - 2.0 * SPACING).collect();
     // Outside: beyond the outermost particles' spheres by more than one particle radius.

@@ -2,7 +2,7 @@
 //! particles, half the render scale), and the drawing buffer sized to the memory the device
 //! admits, so a failure or a huge canvas shows less detail rather than a blank canvas.
 
-use super::settings::MIN_PARTICLES;
+use super::startup::MIN_PARTICLES;
 use crate::gpu::scope::Check;
 
 /// What a watched block allocated.

@@ -7,22 +7,10 @@
 //! the user's or the scene's values; a raise that has to be undone doubles how long the next
 //! one waits, so it does not oscillate.
 
-use super::settings::Settings;
+use super::settings::{Settings, TargetFps, DEFAULT_WINDOW_S};
 use crate::render::settings::ThicknessResolution;
-use crate::settings::{grouped, named};
+use crate::settings::grouped;
 
-named! {
-    /// The frame rate the controller holds: `auto` is 60, or 30 where the display refreshes
-    /// at 30 Hz or the battery is low and discharging.
-    pub enum TargetFps("target frame rate", default Auto) {
-        Auto => "auto",
-        Fps60 => "60",
-        Fps30 => "30",
-    }
-}
-
-/// The window the controller judges over, s, unless set.
-pub const DEFAULT_WINDOW_S: f64 = 2.0;
 /// Fewest frames a window needs before it is judged: a software adapter at 1 fps waits for
 /// them rather than judging one frame.
 const MIN_FRAMES: u32 = 2;

@@ -3,7 +3,6 @@
 //! the scene's, tank's, view's and tool's here), listed in panel order; and [`Settings`],
 //! the app's values of all of them.
 
-use super::quality::TargetFps;
 use super::startup::PARTICLES_DESKTOP;
 use crate::render::method::{RenderCaps, RenderMode};
 use crate::render::Style;
@@ -26,8 +25,18 @@ named! {
     }
 }
 
-/// Fewest particles a scene may be rebuilt with.
-pub const MIN_PARTICLES: u32 = PARTICLES.min as u32;
+named! {
+    /// The frame rate the controller holds: `auto` is 60, or 30 where the display refreshes
+    /// at 30 Hz or the battery is low and discharging.
+    pub enum TargetFps("target frame rate", default Auto) {
+        Auto => "auto",
+        Fps60 => "60",
+        Fps30 => "30",
+    }
+}
+
+/// The window the controller judges over, s, unless set.
+pub const DEFAULT_WINDOW_S: f64 = 2.0;
 /// Device pixels per CSS pixel the default render scale allows: a DPR-3 phone renders at
 /// 1.5, a quarter of its native pixel count.
 pub const DEFAULT_MAX_PIXEL_RATIO: f64 = 1.5;
@@ -53,7 +62,7 @@ const QUALITY_WINDOW: Setting = number(
     "Quality window",
     "View",
     "s",
-    super::quality::DEFAULT_WINDOW_S,
+    DEFAULT_WINDOW_S,
     (0.25, 30.0),
 )
 .slider(0.5, 10.0)
@@ -320,7 +329,7 @@ impl Settings {
             tilt: Toggle::Off,
             adaptive: Toggle::On,
             target_fps: TargetFps::DEFAULT,
-            quality_window: super::quality::DEFAULT_WINDOW_S as f32,
+            quality_window: DEFAULT_WINDOW_S as f32,
         }
     }
 

@@ -1,10 +1,12 @@
 //! What the app starts with: the scene and particle count from a host page's options, sized
 //! to the device, with every change from what was asked for noted in words.
 
-use super::settings::MIN_PARTICLES;
+use crate::scene::limits::PARTICLES;
 use crate::scene::{preset, share, Scene};
 use crate::settings::shorten;
 
+/// Fewest particles a scene may be rebuilt with.
+pub const MIN_PARTICLES: u32 = PARTICLES.min as u32;
 /// Particles a scene starts with on each class of device.
 pub const PARTICLES_SOFTWARE: u32 = 3_000;
 pub const PARTICLES_PHONE: u32 = 12_000;

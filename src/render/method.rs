@@ -1,11 +1,11 @@
 //! The render-method seam: every way of drawing the water implements [`RenderMethod`] and
-//! has one line in [`METHODS`]. The renderer draws the surroundings once per frame in its
+//! has one line in [`METHODS`](super::METHODS). The renderer draws the surroundings once per frame in its
 //! scene pass (`scene colour` + `scene depth`), then the chosen method draws the water over
 //! them into the output target.
 
 use super::scene_pass::SceneTargets;
 use super::uniforms::ViewUniforms;
-use super::{Frame, Style};
+use super::{Frame, Style, METHODS};
 use crate::gpu::{GpuContext, GpuTimer};
 use crate::settings::SettingError;
 
@@ -82,16 +82,11 @@ pub fn runs_anywhere(_: &RenderCaps) -> Option<String> {
     None
 }
 
-/// Every render method, the default first.
-pub const METHODS: &[Method] = &[
-    super::fluid::METHOD,
-    super::particles::METHOD,
-    super::raymarch::METHOD,
-    super::marching_cubes::METHOD,
-];
-
 /// The timed pass every method starts with.
 pub const SCENE_PASS: &str = "scene";
+/// The timed pass that splats and resolves the density volume, first in every method
+/// drawing from it.
+pub const VOLUME_PASS: &str = "volume";
 
 /// A method by its place in [`METHODS`]; serialised by name.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -149,7 +144,7 @@ impl RenderMode {
 
     /// Whether this method draws from the density volume, so its resolution matters.
     pub fn uses_volume(self) -> bool {
-        METHODS[self.0].passes.contains(&super::volume::PASS)
+        METHODS[self.0].passes.contains(&VOLUME_PASS)
     }
 
     /// The timed passes of a frame in this mode, the scene pass first.

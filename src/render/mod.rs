@@ -20,7 +20,7 @@ pub mod volume;
 use crate::gpu::{GpuContext, GpuTimer, PassTimings};
 use crate::sim::{Aabb, Obstacle, ParticleBuffers};
 use camera::OrbitCamera;
-use method::{MethodFrame, RenderMethod, METHODS};
+use method::{Method, MethodFrame, RenderMethod};
 use scene_pass::{ScenePass, SceneTargets};
 use uniforms::ViewUniforms;
 
@@ -29,6 +29,52 @@ pub const BACKGROUND: [f32; 3] = [0.012, 0.016, 0.026];
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 pub use settings::Style;
+
+/// Every render method, the default first.
+pub const METHODS: &[Method] = &[
+    fluid::METHOD,
+    particles::METHOD,
+    raymarch::METHOD,
+    marching_cubes::METHOD,
+];
+
+/// Drawn radius of a fluid splat relative to the particle view's sphere: a little larger,
+/// so neighbouring spheres always overlap into one surface. The scene pass's shadow splats
+/// are the surface's.
+pub const SPLAT_SCALE: f32 = 1.2;
+
+/// What every renderer WGSL module starts with: the solver's constants and the numbers the
+/// renderer's methods share with their shaders, each declared once in Rust.
+fn shader_prelude() -> String {
+    use colormap::STOPS;
+    use fluid::anisotropy::{MAX_STRETCH, MIN_NEIGHBOURS, SMOOTHING, SWEEPS};
+    use fluid::whitewater as ww;
+    use volume::{FIELD_SCALE, MAX_REACH_SAMPLES};
+    let [r, g, b] = BACKGROUND;
+    format!(
+        "{}const COLORMAP_STOPS: u32 = {STOPS}u;\n\
+         const BACKGROUND: vec3<f32> = vec3<f32>({r:?}, {g:?}, {b:?});\n\
+         const FIELD_SCALE: f32 = {FIELD_SCALE:?};\n\
+         const MAX_REACH_SAMPLES: f32 = {MAX_REACH_SAMPLES:?};\n\
+         const ANISOTROPY_MIN_NEIGHBOURS: u32 = {MIN_NEIGHBOURS}u;\n\
+         const ANISOTROPY_MAX_STRETCH: f32 = {MAX_STRETCH:?};\n\
+         const ANISOTROPY_SMOOTHING: f32 = {SMOOTHING:?};\n\
+         const ANISOTROPY_SWEEPS: u32 = {SWEEPS}u;\n\
+         const WHITEWATER_SURFACE: f32 = {:?};\n\
+         const WHITEWATER_FACING: f32 = {:?};\n\
+         const WHITEWATER_MAX_SPAWN: u32 = {}u;\n\
+         const WHITEWATER_SPREAD: f32 = {:?};\n\
+         const WHITEWATER_SPRAY_BELOW: u32 = {}u;\n\
+         const WHITEWATER_BUBBLE_ABOVE: u32 = {}u;\n",
+        crate::sim::constants::wgsl_prelude(),
+        ww::SURFACE,
+        ww::FACING,
+        ww::MAX_SPAWN,
+        ww::SPREAD,
+        ww::SPRAY_BELOW,
+        ww::BUBBLE_ABOVE,
+    )
+}
 
 fn pixel_bytes(format: wgpu::TextureFormat) -> u64 {
     u64::from(format.block_copy_size(None).unwrap_or(16))

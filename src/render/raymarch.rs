@@ -23,7 +23,7 @@ pub const METHOD: Method = Method {
 };
 
 /// Timed passes, in order (after the scene pass).
-pub const PASSES: [&str; 2] = [super::volume::PASS, "ray march"];
+pub const PASSES: [&str; 2] = [super::method::VOLUME_PASS, "ray march"];
 
 struct Pipelines {
     march: wgpu::RenderPipeline,

@@ -265,7 +265,7 @@ impl ScenePass {
         // splats', the screen-space surface's.
         let linear = ViewUniforms {
             encode_srgb: 0,
-            particle_radius: frame.particle_radius * super::fluid::SPLAT_SCALE,
+            particle_radius: frame.particle_radius * super::SPLAT_SCALE,
             ..*view
         };
         ctx.queue

@@ -2,7 +2,8 @@
 //! [`SETTINGS`], and [`Style`], which holds their values.
 
 use super::colormap::{srgb_to_linear, Colormap};
-use super::method::{RenderMode, METHODS};
+use super::method::RenderMode;
+use super::METHODS;
 use crate::settings::{
     choice, colour, named, number, shortest, Setting, SettingError, Toggle, Value,
 };

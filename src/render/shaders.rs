@@ -1,39 +1,8 @@
 //! The renderer's WGSL modules, each given the solver's constants and the renderer's own.
 
-use super::colormap::STOPS;
-use super::volume::{FIELD_SCALE, MAX_REACH_SAMPLES};
-use super::BACKGROUND;
+use super::shader_prelude as prelude;
 use crate::gpu::shader::{wgsl, Files, ShaderModuleSource};
 use crate::sim::shaders::{COMMON as SIM_COMMON, NEIGHBOURS, OBSTACLES};
-
-fn prelude() -> String {
-    use super::fluid::anisotropy::{MAX_STRETCH, MIN_NEIGHBOURS, SMOOTHING, SWEEPS};
-    use super::fluid::whitewater as ww;
-    let [r, g, b] = BACKGROUND;
-    format!(
-        "{}const COLORMAP_STOPS: u32 = {STOPS}u;\n\
-         const BACKGROUND: vec3<f32> = vec3<f32>({r:?}, {g:?}, {b:?});\n\
-         const FIELD_SCALE: f32 = {FIELD_SCALE:?};\n\
-         const MAX_REACH_SAMPLES: f32 = {MAX_REACH_SAMPLES:?};\n\
-         const ANISOTROPY_MIN_NEIGHBOURS: u32 = {MIN_NEIGHBOURS}u;\n\
-         const ANISOTROPY_MAX_STRETCH: f32 = {MAX_STRETCH:?};\n\
-         const ANISOTROPY_SMOOTHING: f32 = {SMOOTHING:?};\n\
-         const ANISOTROPY_SWEEPS: u32 = {SWEEPS}u;\n\
-         const WHITEWATER_SURFACE: f32 = {:?};\n\
-         const WHITEWATER_FACING: f32 = {:?};\n\
-         const WHITEWATER_MAX_SPAWN: u32 = {}u;\n\
-         const WHITEWATER_SPREAD: f32 = {:?};\n\
-         const WHITEWATER_SPRAY_BELOW: u32 = {}u;\n\
-         const WHITEWATER_BUBBLE_ABOVE: u32 = {}u;\n",
-        crate::sim::constants::wgsl_prelude(),
-        ww::SURFACE,
-        ww::FACING,
-        ww::MAX_SPAWN,
-        ww::SPREAD,
-        ww::SPRAY_BELOW,
-        ww::BUBBLE_ABOVE,
-    )
-}
 
 const fn module(label: &'static str, files: Files) -> ShaderModuleSource {
     ShaderModuleSource {

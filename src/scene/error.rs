@@ -1,5 +1,5 @@
 use super::limits::SPACING;
-use super::spec::SCENE_VERSION;
+use super::version::SCENE_VERSION;
 use crate::sim::{SimError, MAX_COORDINATE, MAX_PARTICLES};
 
 /// Why a scene could not be read or built.

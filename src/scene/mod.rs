@@ -8,7 +8,9 @@ pub mod notices;
 mod presets;
 pub mod share;
 mod spec;
+mod version;
 
 pub use error::SceneError;
 pub use presets::{preset, DAM_COLUMN, PRESETS, SPHERIC_COLUMN, SPHERIC_TANK};
-pub use spec::{BoxSpec, CameraSpec, RenderSpec, Scene, SphereSpec, SCENE_VERSION};
+pub use spec::{BoxSpec, CameraSpec, RenderSpec, Scene, SphereSpec};
+pub use version::SCENE_VERSION;

@@ -16,9 +16,8 @@ use super::limits::{
     SPACING,
 };
 use super::notices::{summarise, Unknown};
-use super::spec::{
-    BoxSpec, CameraSpec, RenderSpec, Scene, SphereSpec, DEFAULT_BUDGET, SCENE_VERSION,
-};
+use super::spec::{BoxSpec, CameraSpec, RenderSpec, Scene, SphereSpec, DEFAULT_BUDGET};
+use super::version::SCENE_VERSION;
 use crate::render::settings::{parse_colour, ThicknessResolution};
 use crate::render::Style;
 use crate::settings::{
@@ -236,7 +235,7 @@ fn percent_decode(text: &str) -> String {
 fn finish(value: Option<Value>, mut changes: Vec<String>) -> Decoded {
     let scene = match value {
         Some(mut v) => {
-            changes.extend(super::spec::upgrade(&mut v));
+            changes.extend(super::version::upgrade(&mut v));
             sanitize(v, &mut changes)
         }
         None => fallback(),

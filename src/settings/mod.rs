@@ -6,11 +6,13 @@
 //! declarations; `app::settings::registry` lists every one of them.
 
 mod named;
+mod range;
 mod setting;
 mod toggle;
 mod value;
 
-pub use setting::{choice, colour, number, Effect, Kind, Number, Range, Setting};
+pub use range::Range;
+pub use setting::{choice, colour, number, Effect, Kind, Number, Setting};
 pub use toggle::Toggle;
 pub use value::{clamp_notice, either, grouped, shorten, shortest, SettingError, Value};
 

@@ -4,6 +4,7 @@
 //! after it is rounded the way it will be stored, against bounds rounded the same way:
 //! rounding is monotonic, so a value clamped into the range is always accepted.
 
+use super::range::Range;
 use super::value::{SettingError, Value};
 
 /// What a change to a setting needs from the app to take effect.
@@ -22,34 +23,6 @@ pub enum Effect {
     Device,
     /// Only the look changes.
     Style,
-}
-
-/// A closed range of numbers.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Range {
-    pub min: f64,
-    pub max: f64,
-}
-
-impl Range {
-    pub const fn new(min: f64, max: f64) -> Self {
-        Self { min, max }
-    }
-
-    /// Whether a stored `f32` lies within the range as `f32` bounds: what every check of a
-    /// stored value uses.
-    pub fn holds(&self, x: f32) -> bool {
-        x.is_finite() && x >= self.min as f32 && x <= self.max as f32
-    }
-
-    /// `x` clamped into the range and rounded to `f32`; non-finite values become the minimum.
-    pub fn clamp(&self, x: f64) -> f32 {
-        if x.is_finite() {
-            x.clamp(self.min, self.max) as f32
-        } else {
-            self.min as f32
-        }
-    }
 }
 
 #[derive(Clone, Copy, Debug)]

@@ -1,6 +1,6 @@
 //! Values as a host hands them over, and why one was refused.
 
-use super::setting::Range;
+use super::range::Range;
 
 /// A value as JS (or a file) hands it over: a number, or a string for choices and colours.
 #[derive(Clone, Debug, PartialEq)]

@@ -159,7 +159,7 @@ impl<'a> ParticleBuffers<'a> {
 
 /// Particles on their way back from a backend.
 pub enum PendingState {
-    Gpu(super::gpu::StateReadback),
+    Gpu(super::state_readback::StateReadback),
     Ready(ParticleState),
 }
 

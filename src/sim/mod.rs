@@ -20,6 +20,7 @@ mod setup;
 pub mod shaders;
 mod simulation;
 pub mod state;
+mod state_readback;
 pub mod timing;
 
 pub use backend::{Backend, Neighbours, ParticleBuffers, PendingState, Solve, Substeps};

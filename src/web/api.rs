@@ -3,11 +3,11 @@
 
 use super::deflate;
 use super::dom;
+use super::page::Inner;
 use super::shell::Shell;
+use super::{events, frame_loop};
 use crate::app::benchmark::{chart, report::Report};
-use crate::app::input::{PointerInput, PointerKind, Press};
 use crate::app::quality::Power;
-use crate::app::recovery::Losses;
 use crate::app::settings::specs;
 use crate::app::startup::Options;
 use crate::app::tilt::Tilt;
@@ -15,35 +15,9 @@ use crate::app::{App, AppError, Edit};
 use crate::scene::edit::{Handle, List, NewItem};
 use crate::settings::Value;
 use glam::{Vec2, Vec3};
-use std::cell::{Cell, RefCell};
-use std::rc::{Rc, Weak};
+use std::rc::Rc;
 use wasm_bindgen::prelude::*;
-use wasm_bindgen::JsCast;
-use web_sys::{HtmlCanvasElement, PointerEvent, WheelEvent};
-
-type Listener = Closure<dyn FnMut(web_sys::Event)>;
-type FrameCallback = Closure<dyn FnMut(f64)>;
-type BenchOutcome = Result<Report, AppError>;
-
-pub(super) struct Inner {
-    /// `None` once destroyed.
-    pub(super) shell: RefCell<Option<Shell>>,
-    pub(super) canvas: HtmlCanvasElement,
-    frame: RefCell<Option<FrameCallback>>,
-    /// The animation frame requested and not yet run.
-    frame_id: Cell<Option<i32>>,
-    /// The loop stopped because the page is hidden: the next `visibilitychange` to visible
-    /// starts it again.
-    parked: Cell<bool>,
-    /// The document's `visibilitychange` listener.
-    visibility: RefCell<Option<Listener>>,
-    pub(super) losses: RefCell<Losses>,
-    listeners: RefCell<Vec<(&'static str, Listener)>>,
-    /// Listeners elsewhere: the window's orientation events, the battery's changes.
-    others: RefCell<Vec<(web_sys::EventTarget, &'static str, Listener)>>,
-    /// Where the running benchmark's outcome goes: the promise `benchmark()` returned.
-    bench: RefCell<Option<futures_channel::oneshot::Sender<BenchOutcome>>>,
-}
+use web_sys::HtmlCanvasElement;
 
 /// A running simulation on one canvas.
 #[wasm_bindgen]
@@ -144,289 +118,6 @@ fn bench_result(report: &Report) -> JsValue {
     to_js(&out)
 }
 
-/// Hands a finished benchmark's outcome to the promise waiting for it.
-pub(super) fn deliver_benchmark(inner: &Inner) {
-    let Some(outcome) = inner
-        .shell
-        .borrow_mut()
-        .as_mut()
-        .and_then(|s| s.app.take_benchmark())
-    else {
-        return;
-    };
-    if let Some(tx) = inner.bench.borrow_mut().take() {
-        let _ = tx.send(outcome);
-    }
-}
-
-fn handle(inner: &Inner, event: &web_sys::Event) {
-    let canvas = &inner.canvas;
-    let mut shell = inner.shell.borrow_mut();
-    let Some(shell) = shell.as_mut() else {
-        return;
-    };
-    let local = |e: &web_sys::MouseEvent| shell.local(e);
-    let input = match event.type_().as_str() {
-        "pointerdown" => {
-            let Some(e) = event.dyn_ref::<PointerEvent>() else {
-                return;
-            };
-            event.prevent_default();
-            let _ = canvas.set_pointer_capture(e.pointer_id());
-            PointerInput::Down(Press {
-                id: e.pointer_id(),
-                at: local(e),
-                kind: PointerKind::from_dom(&e.pointer_type()),
-                button: e.button(),
-                pull: e.shift_key() || e.ctrl_key() || e.alt_key() || e.meta_key(),
-                time: event.time_stamp(),
-            })
-        }
-        "pointermove" => {
-            let Some(e) = event.dyn_ref::<PointerEvent>() else {
-                return;
-            };
-            PointerInput::Move {
-                id: e.pointer_id(),
-                at: local(e),
-            }
-        }
-        "pointerup" | "pointercancel" => {
-            let Some(e) = event.dyn_ref::<PointerEvent>() else {
-                return;
-            };
-            PointerInput::Up {
-                id: e.pointer_id(),
-                time: event.time_stamp(),
-            }
-        }
-        "wheel" => {
-            let Some(e) = event.dyn_ref::<WheelEvent>() else {
-                return;
-            };
-            event.prevent_default();
-            let scale = match e.delta_mode() {
-                1 => 16.0,
-                2 => f64::from(canvas.client_height()),
-                _ => 1.0,
-            };
-            PointerInput::Wheel((e.delta_y() * scale) as f32)
-        }
-        "contextmenu" => {
-            event.prevent_default();
-            return;
-        }
-        _ => return,
-    };
-    shell.app.pointer(input);
-}
-
-const EVENTS: [&str; 6] = [
-    "pointerdown",
-    "pointermove",
-    "pointerup",
-    "pointercancel",
-    "wheel",
-    "contextmenu",
-];
-
-fn listen(inner: &Rc<Inner>) -> Result<(), JsValue> {
-    let options = web_sys::AddEventListenerOptions::new();
-    // Wheel and touch defaults (page zoom, scroll) must be cancellable.
-    options.set_passive(false);
-    for name in EVENTS {
-        let weak: Weak<Inner> = Rc::downgrade(inner);
-        let f: Listener = Closure::new(move |e: web_sys::Event| {
-            if let Some(inner) = weak.upgrade() {
-                handle(&inner, &e);
-            }
-        });
-        inner
-            .canvas
-            .add_event_listener_with_callback_and_add_event_listener_options(
-                name,
-                f.as_ref().unchecked_ref(),
-                &options,
-            )?;
-        inner.listeners.borrow_mut().push((name, f));
-    }
-    let weak: Weak<Inner> = Rc::downgrade(inner);
-    let f: Listener = Closure::new(move |_: web_sys::Event| {
-        if let Some(inner) = weak.upgrade() {
-            visibility_changed(&inner);
-        }
-    });
-    if let Some(d) = web_sys::window().and_then(|w| w.document()) {
-        d.add_event_listener_with_callback("visibilitychange", f.as_ref().unchecked_ref())?;
-    }
-    *inner.visibility.borrow_mut() = Some(f);
-    Ok(())
-}
-
-/// No GPU work while the page is hidden: the pending frame is cancelled and the loop parks;
-/// it starts again when the page shows, and that frame integrates one frame's time, not the
-/// time away.
-fn visibility_changed(inner: &Inner) {
-    if dom::hidden() {
-        if let (Some(w), Some(id)) = (web_sys::window(), inner.frame_id.take()) {
-            let _ = w.cancel_animation_frame(id);
-            park(inner);
-        }
-    } else if inner.parked.replace(false) {
-        request_frame(inner);
-    }
-}
-
-fn park(inner: &Inner) {
-    inner.parked.set(true);
-    if let Some(shell) = inner.shell.borrow_mut().as_mut() {
-        shell.app.suspend();
-    }
-}
-
-fn request_frame(inner: &Inner) {
-    if dom::hidden() {
-        park(inner);
-        return;
-    }
-    if let (Some(w), Some(f)) = (web_sys::window(), inner.frame.borrow().as_ref()) {
-        inner
-            .frame_id
-            .set(w.request_animation_frame(f.as_ref().unchecked_ref()).ok());
-    }
-}
-
-/// Runs one animation frame; the loop stops when the device is lost, and recovery starts.
-fn run_frame(inner: &Rc<Inner>, now: f64) {
-    inner.frame_id.set(None);
-    let lost = {
-        let mut shell = inner.shell.borrow_mut();
-        let Some(shell) = shell.as_mut() else {
-            return;
-        };
-        match shell.lost() {
-            Some(why) => Some(why),
-            None => {
-                shell.frame(now);
-                for notice in shell.app.take_new_notices() {
-                    dom::report_notice(&notice);
-                }
-                None
-            }
-        }
-    };
-    deliver_benchmark(inner);
-    match lost {
-        Some(why) => super::recover::recover(inner.clone(), why, now),
-        None => request_frame(inner),
-    }
-}
-
-/// Adds `f` as a listener for `name` on `target`, removed on `destroy()`.
-fn listen_on(
-    inner: &Rc<Inner>,
-    target: web_sys::EventTarget,
-    name: &'static str,
-    f: impl FnMut(&Inner, &web_sys::Event) + 'static,
-) -> Result<(), JsValue> {
-    let weak: Weak<Inner> = Rc::downgrade(inner);
-    let mut f = f;
-    let listener: Listener = Closure::new(move |e: web_sys::Event| {
-        if let Some(inner) = weak.upgrade() {
-            f(&inner, &e);
-        }
-    });
-    target.add_event_listener_with_callback(name, listener.as_ref().unchecked_ref())?;
-    inner.others.borrow_mut().push((target, name, listener));
-    Ok(())
-}
-
-/// Orientation readings go to tilt gravity, which ignores them while it is off.
-fn listen_to_tilt(inner: &Rc<Inner>) -> Result<(), JsValue> {
-    let Some(w) = web_sys::window().filter(|_| dom::orientation_sensor().0) else {
-        return Ok(());
-    };
-    listen_on(inner, w.into(), "deviceorientation", |inner, e| {
-        // A reading dispatched from inside a call on the API waits for the next one.
-        let Ok(mut shell) = inner.shell.try_borrow_mut() else {
-            return;
-        };
-        if let Some(shell) = shell.as_mut() {
-            shell.app.tilt_reading(
-                dom::number_field(e, "beta"),
-                dom::number_field(e, "gamma"),
-                dom::screen_angle(),
-            );
-        }
-    })
-}
-
-/// Where the browser has `requestPermission`, asks without a tap: granted (Chrome), tilt
-/// starts on; refused (iOS, until the user taps), it waits for the page's button.
-fn ask_for_tilt(inner: &Rc<Inner>) {
-    let weak = Rc::downgrade(inner);
-    wasm_bindgen_futures::spawn_local(async move {
-        if !dom::orientation_granted().await {
-            return;
-        }
-        let Some(inner) = weak.upgrade() else {
-            return;
-        };
-        let Ok(mut shell) = inner.shell.try_borrow_mut() else {
-            return;
-        };
-        if let Some(shell) = shell.as_mut() {
-            shell.app.tilt_asks(false);
-            shell.app.start_tilt(Tilt::starts_on(true, true, false));
-        }
-    });
-}
-
-/// The battery's charge, now and whenever it changes, for adaptive quality's target.
-fn watch_battery(inner: &Rc<Inner>) {
-    let weak = Rc::downgrade(inner);
-    wasm_bindgen_futures::spawn_local(async move {
-        let Some(manager) = dom::battery().await else {
-            return;
-        };
-        let Some(inner) = weak.upgrade() else {
-            return;
-        };
-        let update = |inner: &Inner, manager: &web_sys::EventTarget| {
-            if let Ok(mut shell) = inner.shell.try_borrow_mut() {
-                if let Some(shell) = shell.as_mut() {
-                    let power = Power {
-                        battery: dom::battery_state(manager),
-                        ..shell.app.quality().power()
-                    };
-                    shell.app.set_power(power);
-                }
-            }
-        };
-        if inner.shell.borrow().is_none() {
-            return;
-        }
-        update(&inner, &manager);
-        for name in ["chargingchange", "levelchange"] {
-            let m = manager.clone();
-            let _ = listen_on(&inner, manager.clone(), name, move |inner, _| {
-                update(inner, &m)
-            });
-        }
-    });
-}
-
-pub(super) fn start_loop(inner: &Rc<Inner>) {
-    let weak = Rc::downgrade(inner);
-    let f = Closure::new(move |now: f64| {
-        if let Some(inner) = weak.upgrade() {
-            run_frame(&inner, now);
-        }
-    });
-    *inner.frame.borrow_mut() = Some(f);
-    request_frame(inner);
-}
-
 #[wasm_bindgen]
 impl Tidepool {
     /// Starts a simulation on `canvas`. `options` may name a `scene` and a `particles` budget;
@@ -448,25 +139,14 @@ impl Tidepool {
         let touch = dom::touch_first();
         shell.app.start_tilt(Tilt::starts_on(touch, sensor, asks));
         shell.app.tilt_asks(touch && sensor && asks);
-        let inner = Rc::new(Inner {
-            shell: RefCell::new(Some(shell)),
-            canvas,
-            frame: RefCell::new(None),
-            frame_id: Cell::new(None),
-            parked: Cell::new(false),
-            visibility: RefCell::new(None),
-            losses: RefCell::new(Losses::default()),
-            listeners: RefCell::new(Vec::new()),
-            others: RefCell::new(Vec::new()),
-            bench: RefCell::new(None),
-        });
-        listen(&inner)?;
-        listen_to_tilt(&inner)?;
+        let inner = Rc::new(Inner::new(shell, canvas));
+        events::listen(&inner)?;
+        events::listen_to_tilt(&inner)?;
         if touch && sensor && asks {
-            ask_for_tilt(&inner);
+            events::ask_for_tilt(&inner);
         }
-        watch_battery(&inner);
-        start_loop(&inner);
+        events::watch_battery(&inner);
+        frame_loop::start(&inner);
         Ok(Tidepool { inner })
     }
 
@@ -794,7 +474,7 @@ impl Tidepool {
     #[wasm_bindgen(js_name = cancelBenchmark)]
     pub fn cancel_benchmark(&self) -> Result<bool, JsValue> {
         let cancelled = self.app_mut()?.cancel_benchmark();
-        deliver_benchmark(&self.inner);
+        self.inner.deliver_benchmark();
         Ok(cancelled)
     }
 
@@ -804,28 +484,8 @@ impl Tidepool {
     pub fn destroy(&self) -> Result<(), JsValue> {
         self.cancel_benchmark()?;
         let inner = &self.inner;
-        if let (Some(w), Some(id)) = (web_sys::window(), inner.frame_id.take()) {
-            let _ = w.cancel_animation_frame(id);
-        }
-        inner.frame.borrow_mut().take();
-        inner.parked.set(false);
-        for (name, f) in inner.listeners.borrow_mut().drain(..) {
-            let _ = inner
-                .canvas
-                .remove_event_listener_with_callback(name, f.as_ref().unchecked_ref());
-        }
-        for (target, name, f) in inner.others.borrow_mut().drain(..) {
-            let _ = target.remove_event_listener_with_callback(name, f.as_ref().unchecked_ref());
-        }
-        if let (Some(d), Some(f)) = (
-            web_sys::window().and_then(|w| w.document()),
-            inner.visibility.borrow_mut().take(),
-        ) {
-            let _ = d.remove_event_listener_with_callback(
-                "visibilitychange",
-                f.as_ref().unchecked_ref(),
-            );
-        }
+        frame_loop::stop(inner);
+        events::unlisten(inner);
         if let Some(shell) = inner.shell.borrow_mut().take() {
             shell.destroy();
         }

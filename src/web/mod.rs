@@ -10,7 +10,11 @@ mod deflate;
 #[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
 mod dom;
 #[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
-mod recover;
+mod events;
+#[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
+mod frame_loop;
+#[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
+mod page;
 #[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
 mod shell;
 #[cfg(all(target_arch = "wasm32", not(feature = "worker")))]

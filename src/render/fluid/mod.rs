@@ -44,9 +44,6 @@ pub const PASSES: [&str; 6] = [
     "whitewater",
 ];
 
-/// Drawn radius of a fluid splat relative to the particle view's sphere: a little larger,
-/// so neighbouring spheres always overlap into one surface.
-pub const SPLAT_SCALE: f32 = 1.2;
 /// Largest pixel radius of the depth filters (taps per side).
 pub const MAX_FILTER_PX: f32 = 24.0;
 /// Depth range the filters treat as one surface, in splat radii.
@@ -388,7 +385,7 @@ impl RenderMethod for FluidSurface {
                 })[b.current],
             ),
         };
-        let splat_radius = f.frame.particle_radius * SPLAT_SCALE;
+        let splat_radius = f.frame.particle_radius * super::SPLAT_SCALE;
         let linear = ViewUniforms {
             encode_srgb: 0,
             particle_radius: splat_radius,

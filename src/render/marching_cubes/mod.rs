@@ -30,7 +30,7 @@ pub const METHOD: Method = Method {
 };
 
 /// Timed passes, in order (after the scene pass).
-pub const PASSES: [&str; 4] = [crate::render::volume::PASS, "mesh", "thickness", "shade"];
+pub const PASSES: [&str; 4] = [super::method::VOLUME_PASS, "mesh", "thickness", "shade"];
 
 /// Bytes a vertex takes: position bits and a packed normal.
 pub const VERTEX_BYTES: u64 = 16;

@@ -12,9 +12,6 @@
 pub mod cpu;
 pub mod grid;
 
-/// The timed pass that splats and resolves the volume, first in every method drawing from it.
-pub const PASS: &str = "volume";
-
 use super::shaders;
 use super::uniforms::VolumeUniforms;
 use crate::gpu::{bind_group, compute_pipeline, groups, storage, uniform, GpuContext};

@@ -27,7 +27,8 @@ use super::layout::{Obstacles, SimParams};
 use super::params::{Params, Solver, SortMethod, MAX_SUBSTEPS};
 use super::pick::{PendingPick, Ray};
 use super::setup::MAX_PARTICLES;
-use super::state::{InitialState, Obstacle, Particle, ParticleState};
+use super::state::{InitialState, Obstacle};
+use super::state_readback::StateReadback;
 use super::timing::{stage_names, STAGES};
 use crate::gpu::{dispatch, groups, storage, GpuContext, GpuTimer, PassTimings, Readback};
 use glam::{Vec3, Vec4};
@@ -489,43 +490,4 @@ fn indirect(
     pass.set_pipeline(pipeline);
     pass.set_bind_group(0, group, &[]);
     pass.dispatch_workgroups_indirect(args, offset);
-}
-
-/// The particles on their way back from the GPU; see [`Backend::read`].
-pub struct StateReadback {
-    device: wgpu::Device,
-    /// What the pressure of a particle read back is.
-    pressure: crate::sim::params::PressureModel,
-    pos: Readback<Vec4>,
-    vel: Readback<Vec4>,
-    density: Readback<[f32; 4]>,
-    recovered: Readback<u32>,
-}
-
-impl StateReadback {
-    pub async fn finish(self) -> Result<ParticleState, SimError> {
-        let d = &self.device;
-        let failed = |_| SimError::Readback;
-        let pos = self.pos.wait(d).await.map_err(failed)?;
-        let vel = self.vel.wait(d).await.map_err(failed)?;
-        let density = self.density.wait(d).await.map_err(failed)?;
-        let recovered = self.recovered.wait(d).await.map_err(failed)?;
-        let particles = pos
-            .iter()
-            .zip(&vel)
-            .zip(&density)
-            .map(|((p, v), d)| Particle {
-                id: p.w as u32,
-                position: p.truncate(),
-                velocity: v.truncate(),
-                density: d[0],
-                near_density: d[1],
-                pressure: self.pressure.of(d[0], v.w),
-            })
-            .collect();
-        Ok(ParticleState {
-            particles,
-            recovered: recovered.first().copied().unwrap_or(0),
-        })
-    }
 }

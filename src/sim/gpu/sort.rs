@@ -79,7 +79,7 @@ impl GpuSort {
     /// Room for `count` keys on `ctx`'s device; [`Self::set_count`] may lower the number
     /// sorted later.
     pub fn new(ctx: &GpuContext, count: u32, table_size: u32) -> Self {
-        let pipelines = ctx.shared((), super::passes::Pipelines::new).sort.clone();
+        let pipelines = ctx.shared((), SortPipelines::new);
         Self::with_pipelines(&ctx.device, pipelines, count, table_size)
     }
 
