@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs the physics validation (tests/physics.rs) on the native adapter, prints its figures and
-# copies its charts into docs/, where README.md and docs/VALIDATION.md show them.
+# copies its charts into docs/, where docs/VALIDATION.md shows them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh

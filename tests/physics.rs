@@ -83,8 +83,8 @@ fn dam_break_front(which: Solver, spacing: f32) -> ([f32; 5], Vec<(f32, f32)>) {
     (FRONT_TIMES.map(|t| interpolate(&samples, t)), samples)
 }
 
-/// A chart of the fronts against the experiment, under `artifacts/` (the README and
-/// docs/VALIDATION.md show the copies in `docs/`).
+/// A chart of the fronts against the experiment, under `artifacts/` (docs/VALIDATION.md shows
+/// the copies in `docs/`).
 fn plot(which: Solver, runs: &[(f32, Vec<(f32, f32)>)]) {
     let mut series: Vec<common::chart::Series> = runs
         .iter()

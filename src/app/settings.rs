@@ -464,8 +464,9 @@ pub fn default_render_scale(device_pixel_ratio: f64) -> f32 {
     (DEFAULT_MAX_PIXEL_RATIO / dpr).clamp(range.min, range.max) as f32
 }
 
-/// The README's settings table, derived from the registry; a test holds the README to it.
-pub fn readme_table() -> String {
+/// The settings table of docs/SETTINGS.md, derived from the registry; a test holds the doc to
+/// it.
+pub fn settings_table() -> String {
     let mut out = String::from("| name | group | unit | valid values | default | meaning |\n");
     out.push_str("|---|---|---|---|---|---|\n");
     for s in registry() {

@@ -103,7 +103,7 @@ pub struct Setting {
     /// The panel section it shows in.
     pub group: &'static str,
     pub unit: &'static str,
-    /// What it does, in a sentence: the README's table and the panel's tooltip.
+    /// What it does, in a sentence: the settings table and the panel's tooltip.
     pub help: &'static str,
     /// Shown instead of the default where that depends on the device or the scene.
     pub default_note: &'static str,
@@ -280,7 +280,7 @@ impl Setting {
             })
     }
 
-    /// The default as the README shows it.
+    /// The default as the settings table shows it.
     pub fn default_text(&self) -> String {
         if !self.default_note.is_empty() {
             return self.default_note.into();
@@ -291,7 +291,7 @@ impl Setting {
         }
     }
 
-    /// The valid values as the README shows them.
+    /// The valid values as the settings table shows them.
     pub fn range_text(&self) -> String {
         match self.kind {
             Kind::Number(n) => format!(

@@ -44,7 +44,7 @@ impl Value {
     }
 }
 
-/// `n` with its thousands apart, as the panel and the README write counts: 5 166, 40 000.
+/// `n` with its thousands apart, as the panel and the docs write counts: 5 166, 40 000.
 pub fn grouped(n: u64) -> String {
     let digits = n.to_string();
     let mut out = String::new();

@@ -1,5 +1,5 @@
 //! The JS API: a `Tidepool` class over one canvas. The page's panel uses nothing else, so any
-//! host page can drive the simulator the same way (see the README).
+//! host page can drive the simulator the same way (docs/API.md).
 
 use super::deflate;
 use super::dom;
@@ -436,7 +436,7 @@ impl Tidepool {
     }
 
     /// Runs every render method and solver at a few particle counts and render scales for a
-    /// fixed number of frames each (see the README for `options`), then gives the user's
+    /// fixed number of frames each (docs/API.md lists `options`), then gives the user's
     /// scene and settings back. Resolves to `{adapter, timestamps, scene, frames, warmup,
     /// notices, runs: [{mode, solver, particles, count, scale, canvas, frames, fps, frameMs,
     /// substeps, realtime, renderGpuMs, solverGpuMs}], csv, share, svg}`; rejects with an
