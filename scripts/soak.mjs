@@ -4,8 +4,9 @@
 //   node scripts/soak.mjs [--minutes 30] [--particles N] [--seed 1]
 // Prints one Markdown row per minute: actions, fps, particle count, non-finite values read
 // back, particles the solver recovered from a non-finite state (since the running scene
-// started), JS heap, errors; then a summary. Exits non-zero
-// on any page or console error. Nothing here belongs in CI: it runs for minutes.
+// started), JS heap, errors; then a summary. Exits non-zero on any page or console error,
+// a value past its range accepted or one within it refused, or a non-finite position or
+// velocity read back. Nothing here belongs in CI: it runs for minutes.
 
 import { serve, launch, openApp, watchErrors } from '../tests/browser/harness.mjs';
 
@@ -53,9 +54,11 @@ const actions = {
   async param() {
     const s = pick(tunable);
     let value;
+    let past = false;
     if (s.kind === 'number') {
       // One change in ten goes past the range, which must be refused in words.
-      value = random() < 0.1 ? s.max * 10 + 1 : s.sliderMin + (s.sliderMax - s.sliderMin) * random();
+      past = random() < 0.1;
+      value = past ? s.max * 10 + 1 : s.sliderMin + (s.sliderMax - s.sliderMin) * random();
       if (s.integer) value = Math.round(value);
     } else if (s.kind === 'choice') {
       const off = new Set(s.unavailable.map((u) => u.option));
@@ -63,11 +66,16 @@ const actions = {
     } else {
       value = `#${Math.floor(random() * 0xffffff).toString(16).padStart(6, '0')}`;
     }
-    await page.evaluate(([n, v]) => {
-      try { window.tidepool.setParam(n, v); } catch (e) {
-        if (!(e instanceof Error) || !e.message) throw new Error(`setParam(${n}) threw without words: ${e}`);
+    const refusal = await page.evaluate(([n, v]) => {
+      try { window.tidepool.setParam(n, v); return null; } catch (e) {
+        return e instanceof Error && e.message ? e.message : `threw without words: ${e}`;
       }
     }, [s.name, value]);
+    if (past && refusal === null) errors.push(`soak: setParam('${s.name}', ${value}) past its range ${s.min}..${s.max} was accepted`);
+    if (!past && refusal !== null && !/benchmark|builder/.test(refusal)) {
+      errors.push(`soak: setParam('${s.name}', ${JSON.stringify(value)}) within its range was refused: ${refusal}`);
+    }
+    if (refusal?.startsWith('threw without words')) errors.push(`soak: setParam('${s.name}') ${refusal}`);
   },
   async preset() {
     await page.evaluate((p) => window.tidepool.setParam('scene', p), pick(presets));
@@ -120,6 +128,7 @@ for (let minute = 1; minute <= minutes; minute++) {
   const s = await sample();
   const newErrors = errors.length - seen;
   seen = errors.length;
+  if (s.bad) errors.push(`soak: ${s.bad} non-finite positions or velocities read back in minute ${minute}`);
   rows.push({ ...s, count, errors: newErrors });
   console.log(`| ${minute} | ${count} | ${s.fps.toFixed(1)} | ${s.particles} | ${s.bad} | ${s.recovered} | ${(s.heap / 2 ** 20).toFixed(1)} | ${newErrors} |`);
 }

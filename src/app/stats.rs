@@ -1,5 +1,8 @@
 //! Frame timing and what `stats()` reports.
 
+use super::{App, Engine};
+use crate::render::camera::from_ndc;
+use glam::{Vec2, Vec3};
 use std::collections::VecDeque;
 
 /// Frames the fps and frame-time figures average over.
@@ -138,12 +141,73 @@ pub struct Stats {
     pub frames: u64,
 }
 
+impl App {
+    /// Where a world point shows on the canvas, CSS pixels from its top left.
+    pub fn project(&self, p: Vec3) -> Option<Vec2> {
+        self.camera
+            .project(p, self.aspect())
+            .map(|ndc| from_ndc(ndc, self.viewport))
+    }
+
+    pub fn stats(&self) -> Stats {
+        let plan = self.sim.last_plan();
+        let named = |t: &Option<crate::gpu::PassTimings>| {
+            t.as_ref().map(|t| {
+                t.stages
+                    .iter()
+                    .map(|(s, ms)| (s.to_string(), *ms))
+                    .collect()
+            })
+        };
+        Stats {
+            fps: self.clock.fps(),
+            frame_ms: self.clock.mean() * 1000.0,
+            particles: self.sim.particle_count(),
+            sim_time: self.sim.time(),
+            solver: self.sim.params().solver.name(),
+            iterations: self.solve.map(|s| s.mean_iterations()),
+            iteration_cap: (self.sim.params().solver == crate::sim::Solver::Pbf)
+                .then_some(self.sim.params().iterations),
+            density_error: self.solve.map(|s| s.error),
+            substeps: plan.substeps,
+            dt: plan.dt,
+            slowed: plan.slowed || self.realtime < 0.95 * f64::from(self.sim.params().time_scale),
+            realtime: self.realtime,
+            paused: self.paused,
+            interacting: self.gestures.interacting(),
+            tool: self.sim.pointer().map(|p| p.point.to_array()),
+            canvas: [self.drawing.0, self.drawing.1],
+            gpu_ms: named(&self.timings),
+            render_gpu_ms: named(&self.render_timings),
+            volume: match &self.engine {
+                Engine::Gpu(g) => g.renderer.method().and_then(|m| m.volume_samples()),
+                Engine::Host { .. } => None,
+            },
+            timestamps: self.sim.has_timestamps(),
+            path: match self.engine {
+                Engine::Gpu(_) => "webgpu",
+                Engine::Host { .. } => "cpu",
+            },
+            backend: self.sim.describe(),
+            cpu_step_ms: self.sim.step_ms(),
+            adapter: self.device.adapter.clone(),
+            gpu_buffers: crate::gpu::track::live().buffers,
+            gpu_textures: crate::gpu::track::live().textures,
+            first_frame_ms: self.clock.first(),
+            quality: self.quality.status(),
+            tilt: self.tilt.state(),
+            gravity: self.gravity.to_array(),
+            frames: self.frames,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn the_clock_averages_recent_frames_and_ignores_nonsense() {
+    pub(super) fn the_clock_averages_recent_frames_and_ignores_nonsense() {
         let mut c = FrameClock::default();
         assert!((c.tick(1000.0) - 1.0 / 60.0).abs() < 1e-12);
         for i in 1..=100 {
@@ -156,7 +220,7 @@ mod tests {
     }
 
     /// Ticks `n` frames `ms` apart after `now`; returns the last one's time.
-    fn run(c: &mut FrameClock, mut now: f64, n: usize, ms: f64) -> f64 {
+    pub(super) fn run(c: &mut FrameClock, mut now: f64, n: usize, ms: f64) -> f64 {
         for _ in 0..n {
             now += ms;
             c.tick(now);
@@ -165,7 +229,7 @@ mod tests {
     }
 
     #[test]
-    fn a_gap_counts_as_one_frame_and_leaves_the_figures_alone() {
+    pub(super) fn a_gap_counts_as_one_frame_and_leaves_the_figures_alone() {
         let mut c = FrameClock::default();
         let now = run(&mut c, 0.0, 61, 1000.0 / 60.0);
         let fps = c.fps();
@@ -183,7 +247,7 @@ mod tests {
     }
 
     #[test]
-    fn a_device_that_is_steadily_slow_is_measured_not_gapped() {
+    pub(super) fn a_device_that_is_steadily_slow_is_measured_not_gapped() {
         let mut c = FrameClock::default();
         assert_eq!(c.tick(0.0), NOMINAL_FRAME);
         // Second-long frames from the start: every one of them is a frame.

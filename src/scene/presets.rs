@@ -139,7 +139,7 @@ pub fn preset(name: &str) -> Option<Scene> {
             ..base
         },
         // SPHERIC benchmark test 2 (Kleefsman et al. 2005): a 0.55 m column released
-        // against a box, in MARIN's 3.22 m tank; `tests/physics.rs` holds its water heights to
+        // against a box, in MARIN's 3.22 m tank; `tests/it/physics.rs` holds its water heights to
         // the measured ones.
         "spheric-2" => Scene {
             container: tank(SPHERIC_TANK),

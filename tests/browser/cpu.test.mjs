@@ -6,7 +6,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { PNG } from 'pngjs';
 import {
-  serve, launch, freshPage, TIMEOUT, PHONE, watchErrors, openApp, waitFrames, readParticles, ensureArtifacts,
+  serve, launch, freshPage, failOnErrors, TIMEOUT, PHONE, watchErrors, openApp, waitFrames, readParticles, ensureArtifacts,
 } from './harness.mjs';
 
 const env = {};
@@ -25,7 +25,7 @@ after(async () => {
   await env.unthreaded?.close();
 });
 
-const page = (t, options = {}) => freshPage(t, env, options);
+const page = (t, options = {}, expected = {}) => freshPage(t, env, options, expected);
 
 function meanY(particles) {
   let sum = 0;
@@ -35,7 +35,7 @@ function meanY(particles) {
 
 test('without WebGPU the water runs on the CPU in a worker and WebGL2 draws it', TIMEOUT, async (t) => {
   const { page: p, errors } = await page(t, { viewport: { width: 900, height: 600 } });
-  assert.equal(await openApp(p, env.server.url, '?scene=dam-break'), 'running');
+  assert.equal(await openApp(p, env.server.url, '?scene=dam-break', { path: 'cpu' }), 'running');
   const stats = await p.evaluate(() => window.tidepool.stats());
   assert.equal(stats.path, 'cpu');
   assert.match(stats.backend, /Worker/);
@@ -90,7 +90,7 @@ test('without WebGPU the water runs on the CPU in a worker and WebGL2 draws it',
 
 test('without WebGPU a phone pushes the water by touch, and an embed runs', TIMEOUT, async (t) => {
   const { context, page: p, errors } = await page(t, PHONE);
-  assert.equal(await openApp(p, env.server.url, '?scene=pool&particles=1000'), 'running');
+  assert.equal(await openApp(p, env.server.url, '?scene=pool&particles=1000', { path: 'cpu' }), 'running');
   await waitFrames(p, 3);
   const box = await p.evaluate(() => window.tidepool.container());
   const surface = [(box.min[0] + box.max[0]) / 2, 0.19, (box.min[2] + box.max[2]) / 2];
@@ -113,7 +113,8 @@ test('without WebGPU a phone pushes the water by touch, and an embed runs', TIME
 
   const embed = await context.newPage();
   const embedErrors = watchErrors(embed);
-  assert.equal(await openApp(embed, env.server.url, '?embed&scene=drop&particles=800'), 'running');
+  failOnErrors(t, embedErrors);
+  assert.equal(await openApp(embed, env.server.url, '?embed&scene=drop&particles=800', { path: 'cpu' }), 'running');
   await waitFrames(embed, 2);
   assert.equal(await embed.evaluate(() => window.tidepool.stats().path), 'cpu');
   assert.deepEqual(errors, []);
@@ -122,7 +123,7 @@ test('without WebGPU a phone pushes the water by touch, and an embed runs', TIME
 
 test('cross-origin isolated, the CPU twin runs on a pool of threads in the worker', TIMEOUT, async (t) => {
   const { page: p, errors } = await page(t, { viewport: { width: 900, height: 600 } });
-  assert.equal(await openApp(p, env.isolated.url, '?scene=dam-break'), 'running');
+  assert.equal(await openApp(p, env.isolated.url, '?scene=dam-break', { path: 'cpu' }), 'running');
   assert.equal(await p.evaluate(() => crossOriginIsolated), true);
   const a = await readParticles(p);
   await waitFrames(p, 12);
@@ -139,8 +140,10 @@ test('cross-origin isolated, the CPU twin runs on a pool of threads in the worke
 });
 
 test('cross-origin isolated, a threaded build that does not load leaves one thread and says so', TIMEOUT, async (t) => {
-  const { page: p, errors } = await page(t, { viewport: { width: 600, height: 400 } });
-  assert.equal(await openApp(p, env.unthreaded.url, '?scene=drop&particles=800'), 'running');
+  // The missing file is the one error the browser logs.
+  const missing = { allow: [/Failed to load resource/] };
+  const { page: p, errors } = await page(t, { viewport: { width: 600, height: 400 } }, missing);
+  assert.equal(await openApp(p, env.unthreaded.url, '?scene=drop&particles=800', { path: 'cpu' }), 'running');
   await waitFrames(p, 3);
   const s = await p.evaluate(() => window.tidepool.stats());
   assert.match(s.backend, /Web Worker \(1 thread\)/);

@@ -129,7 +129,7 @@ test('200 rebuilds and 200 resizes leave the JS heap and the live GPU buffers fl
   const heap1 = await heap(page);
   console.log(`after 200 rebuilds and 200 resizes: heap ${heap0} → ${heap1} B, GPU ${JSON.stringify(gpu0)} → ${JSON.stringify(gpu1)}`);
   assert.deepEqual(gpu1, gpu0);
-  assert.ok(heap1 < heap0 * 1.1 + 1e6, `the heap grew from ${heap0} to ${heap1} B`);
+  assert.ok(heap1 <= heap0 * 1.1, `the heap grew from ${heap0} to ${heap1} B, more than 10%`);
   assert.deepEqual(errors, []);
 });
 
@@ -172,6 +172,6 @@ test('creating and destroying 20 simulations in one page leaves nothing behind',
   console.log(`after 20 create/destroy cycles: heap ${heap0} → ${heap1} B, GPU ${JSON.stringify(gpu0)} → ${JSON.stringify(gpu1)}`);
   assert.deepEqual(gpu1, gpu0);
   assert.equal(await page.evaluate(() => window.pendingFrames()), frames0);
-  assert.ok(heap1 < heap0 * 1.1 + 1e6, `the heap grew from ${heap0} to ${heap1} B`);
+  assert.ok(heap1 <= heap0 * 1.1, `the heap grew from ${heap0} to ${heap1} B, more than 10%`);
   assert.deepEqual(errors, []);
 });

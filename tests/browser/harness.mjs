@@ -4,6 +4,7 @@
 import http from 'node:http';
 import fs from 'node:fs';
 import path from 'node:path';
+import assert from 'node:assert/strict';
 import { before, after } from 'node:test';
 import { chromium } from 'playwright-core';
 
@@ -153,19 +154,38 @@ export async function newContext(browser, options = {}) {
 }
 
 // A fresh context and page on a shared browser, closed when test `t` ends, with the page's
-// console and page errors collected.
-export async function freshPage(t, env, options = {}) {
+// console and page errors collected. The test fails when it ends if the page logged an
+// error that none of `allow` (regular expressions) matches: a test that provokes an error
+// names it, and no other gets through unseen.
+export async function freshPage(t, env, options = {}, { allow = [] } = {}) {
   const context = await newContext(env.browser, options);
   t.after(() => context.close());
   const page = await context.newPage();
-  return { context, page, errors: watchErrors(page) };
+  const errors = watchErrors(page);
+  failOnErrors(t, errors, allow);
+  return { context, page, errors };
 }
 
-// Opens the app and waits until it runs (or has shown why it cannot).
-export async function openApp(page, url, query = '') {
+// Fails test `t` when it ends if `errors` (from watchErrors) holds one that no pattern of
+// `allow` matches.
+export function failOnErrors(t, errors, allow = []) {
+  t.after(() => {
+    const unexpected = errors.filter((e) => !allow.some((re) => re.test(e)));
+    assert.deepEqual(unexpected, [], 'the page logged errors');
+  });
+}
+
+// Opens the app and waits until it runs (or has shown why it cannot). A running app must be
+// on `path`: 'webgpu' (the default, for a browser launched with WebGPU) or 'cpu', so a test
+// meant for the GPU cannot pass on the CPU fallback.
+export async function openApp(page, url, query = '', { path = 'webgpu' } = {}) {
   await page.goto(`${url}${query}`);
   await page.waitForFunction(() => document.documentElement.dataset.state, null, { timeout: 120_000 });
   const state = await page.evaluate(() => document.documentElement.dataset.state);
+  if (state === 'running') {
+    const on = await page.evaluate(() => window.tidepool.stats().path);
+    assert.equal(on, path, `the app runs on the ${on} path, not ${path}`);
+  }
   return state;
 }
 

@@ -82,7 +82,8 @@ function checkManifest(m, appUrl) {
 }
 
 test('the worker caches the whole build and the app reopens and runs with no network', TIMEOUT, async (t) => {
-  const { context, page, errors } = await freshPage(t, env, { viewport: { width: 640, height: 480 } });
+  const offline = { allow: [/ERR_INTERNET_DISCONNECTED/] };
+  const { context, page, errors } = await freshPage(t, env, { viewport: { width: 640, height: 480 } }, offline);
   assert.equal(await openApp(page, env.server.url, '?particles=800'), 'running');
   await untilControlled(page);
   checkManifest(await manifest(page), env.server.url);
@@ -153,7 +154,8 @@ test('an embed on a docs page runs the same when the worker is missing or broken
     });
     await new Promise((r) => host.listen(0, '127.0.0.1', r));
     t.after(() => new Promise((r) => host.close(r)));
-    const { page, errors } = await freshPage(t, env, { viewport: { width: 640, height: 480 } });
+    const refused = { allow: [/A bad HTTP response code \(404\) was received when fetching the script/] };
+    const { page, errors } = await freshPage(t, env, { viewport: { width: 640, height: 480 } }, refused);
     await page.goto(`http://127.0.0.1:${host.address().port}/`);
     const frame = await (await page.locator('#sim').elementHandle()).contentFrame();
     await frame.waitForFunction(() => document.documentElement.dataset.offline, null, { timeout: 120_000 });

@@ -6,7 +6,9 @@ import fs from 'node:fs';
 import http from 'node:http';
 import path from 'node:path';
 import zlib from 'node:zlib';
-import { watchErrors, openApp, waitFrames, ensureArtifacts, TIMEOUT, sharedBrowser, freshPage, newContext } from './harness.mjs';
+import {
+  watchErrors, failOnErrors, openApp, waitFrames, ensureArtifacts, TIMEOUT, sharedBrowser, freshPage, newContext,
+} from './harness.mjs';
 
 const env = sharedBrowser();
 
@@ -63,7 +65,7 @@ test('a hostile link shows a notice and the app runs', TIMEOUT, async (t) => {
 });
 
 // The pool preset's link as `share::encode` writes it natively, with miniz_oxide
-// (`cargo test --test share -- --nocapture presets` prints it).
+// (`cargo test --test it share::presets -- --nocapture` prints it).
 const NATIVE_POOL = '4.hY7BCsMwDEP_RecwupXukF8ZZZgm2wKNHZIWBiX_Pi_tvQcd_CwhbWCKHhZJZIbBJLxQYJ9hN8TAsI_u0plDo0Gkb2N3vQdVP1aD17wGp_g8ctsjSkuiKfAbVk3XwSBRplj-tSWKLB_9PTO5sJZm6bUme3ZtWa0_';
 
 test('links are raw deflate both ways: the page reads a native link, any inflater reads the page\'s', TIMEOUT, async (t) => {
@@ -134,6 +136,7 @@ test('embedded in an iframe on another origin, it renders and pauses when scroll
   const share = await (async () => {
     const context = await newContext(env.browser);
     const page = await context.newPage();
+    failOnErrors(t, watchErrors(page));
     await openApp(page, env.server.url, '?scene=drop&particles=600');
     const s = await page.evaluate(() => window.tidepool.shareString());
     await context.close();
@@ -215,6 +218,7 @@ test('the builder adds an obstacle by touch, drags it, and Share round-trips it'
   assert.equal(await page.evaluate(() => window.tidepool.isPaused()), false);
   const share = await page.evaluate(() => window.tidepool.shareString());
   const other = await context.newPage();
+  failOnErrors(t, watchErrors(other));
   assert.equal(await openApp(other, env.server.url, `?s=${share}`), 'running');
   const restored = JSON.parse(await other.evaluate(() => window.tidepool.exportScene())).obstacles;
   assert.deepEqual(restored, [moved]);

@@ -2,6 +2,7 @@ use serde::Serialize;
 use std::time::Instant;
 use tidepool::gpu::GpuContext;
 use tidepool::scene::preset;
+use tidepool::settings::Value;
 use tidepool::sim::{ParticleState, Simulation, Solver, SortMethod};
 
 const FRAME: f32 = 1.0 / 60.0;
@@ -17,6 +18,10 @@ pub struct Args {
     /// counting, bitonic or both.
     #[arg(long, default_value = "counting")]
     sort: String,
+    /// A solver setting for every run, `name=value` (e.g. `iterations=4`, `flow_cfl=1.5`), as
+    /// in docs/SETTINGS.md. Repeatable
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    settings: Vec<String>,
     #[command(flatten)]
     timing: crate::Timing,
 }
@@ -81,6 +86,11 @@ pub fn run(args: Args) -> Result<(), String> {
     if args.particles.is_empty() || args.particles.contains(&0) {
         return Err("--particles needs positive counts, e.g. 16000,64000".into());
     }
+    let settings = args
+        .settings
+        .iter()
+        .map(|s| setting(s))
+        .collect::<Result<Vec<_>, _>>()?;
     let frames = args.timing.frames()?;
     let ctx = GpuContext::native().map_err(|e| e.to_string())?;
     let adapter = ctx.adapter_name();
@@ -94,7 +104,7 @@ pub fn run(args: Args) -> Result<(), String> {
     for &n in &args.particles {
         for &solver in &solvers {
             for &sort in &sorts {
-                let row = measure(&ctx, n, solver, sort, frames)?;
+                let row = measure(&ctx, n, solver, sort, &settings, frames)?;
                 if !args.timing.json {
                     print_row(&row, rows.is_empty());
                 }
@@ -104,6 +114,18 @@ pub fn run(args: Args) -> Result<(), String> {
     }
     args.timing.json(&Report { adapter, rows })?;
     Ok(())
+}
+
+/// `name=value` as a setting: a number where it reads as one, else the text.
+fn setting(text: &str) -> Result<(String, Value), String> {
+    let (name, value) = text
+        .split_once('=')
+        .ok_or_else(|| format!("--set wants name=value, like iterations=4, not {text:?}"))?;
+    let value = match value.trim().parse::<f64>() {
+        Ok(x) => Value::Number(x),
+        Err(_) => Value::Text(value.trim().into()),
+    };
+    Ok((name.trim().into(), value))
 }
 
 /// `(median, max)` of ρ/ρ0 − 1 over the particles, ρ measured at the positions read back.
@@ -122,12 +144,19 @@ fn measure(
     n: u32,
     solver: Solver,
     sort: SortMethod,
+    settings: &[(String, Value)],
     frames: u32,
 ) -> Result<Row, String> {
     let mut scene = preset("dam-break").expect("dam-break is a preset");
     scene.particles = Some(n);
     scene.params.sort = sort;
     scene.params.solver = solver;
+    for (name, value) in settings {
+        scene
+            .params
+            .set(name, value)
+            .map_err(|e| format!("--set {name}: {e}"))?;
+    }
     let setup = scene.setup().map_err(|e| e.to_string())?;
     let rest = setup.params.rest_density;
     let mut sim = Simulation::gpu(ctx, &setup).map_err(|e| e.to_string())?;

@@ -1,8 +1,8 @@
 //! The push/pull tool and picking: GPU against the CPU twin, and the tool's effect on fluid.
 
-mod common;
+use crate::common;
 
-use common::{on_cpu, on_gpu, read, twins_apart};
+use crate::common::{on_cpu, on_gpu, read, twins_apart};
 use glam::Vec3;
 use rand::{Rng, SeedableRng};
 use tidepool::scene::preset;

@@ -1,11 +1,9 @@
 //! The screen-space water rendered offscreen on the native adapter: a ball of fluid resting on
 //! the floor, through the whole chain, read back and checked for coverage and smoothness.
 
-mod common;
-#[path = "common/offscreen.rs"]
-mod offscreen;
-#[path = "common/still.rs"]
-mod still;
+use crate::common;
+use crate::common::offscreen;
+use crate::common::still;
 
 use glam::{Vec2, Vec3, Vec4};
 use tidepool::render::camera::{to_ndc, OrbitCamera};

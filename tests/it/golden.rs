@@ -8,14 +8,12 @@
 //! of every pixel); no pixel off by more than [`WORST_LEVELS`] in any channel; and at most
 //! [`OUTLIERS`] of the pixels off by more than [`MAX_LEVELS`] (rasterisation at a silhouette
 //! may flip single pixels between adapters).
-//! `TIDEPOOL_BLESS=1 cargo test --test golden` writes new references after a deliberate
+//! `TIDEPOOL_BLESS=1 cargo test --test it golden::` writes new references after a deliberate
 //! change; look at them before committing.
 
-mod common;
-#[path = "common/offscreen.rs"]
-mod offscreen;
-#[path = "common/still.rs"]
-mod still;
+use crate::common;
+use crate::common::offscreen;
+use crate::common::still;
 
 use std::path::PathBuf;
 use still::still;

@@ -3,7 +3,7 @@
 use tidepool::app::settings::settings_table;
 
 const START: &str =
-    "<!-- settings table: made from the registry; `cargo test --test settings_table` holds it -->";
+    "<!-- settings table: made from the registry; `cargo test --test it settings_table::` holds it -->";
 const END: &str = "<!-- end of settings table -->";
 
 #[test]
@@ -23,6 +23,6 @@ fn the_settings_doc_is_the_registry() {
     assert!(
         table == expected.trim(),
         "docs/SETTINGS.md's settings table differs from the registry; \
-         `TIDEPOOL_BLESS=1 cargo test --test settings_table` rewrites it. Expected:\n{expected}"
+         `TIDEPOOL_BLESS=1 cargo test --test it settings_table::` rewrites it. Expected:\n{expected}"
     );
 }

@@ -1,7 +1,7 @@
 //! Links and scene files fuzzed at scale: random text, mutated links, hostile payloads and
 //! mangled files are decoded, checked within limits, and built as the app builds them on a
 //! software adapter, within its particle cap. A few thousand cases run by default; a million
-//! with `cargo test --release --locked --test fuzz -- --ignored --nocapture`.
+//! with `cargo test --release --locked --test it fuzz:: -- --ignored --nocapture`.
 
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -177,23 +177,19 @@ fn file_case(text: &str) -> Decoded {
     })
 }
 
-/// Builds a decoded case as the app does on `device`; returns how long the build took.
-fn build(d: Decoded, device: &Device, i: u64) -> Duration {
+/// Builds a decoded case as the app does on `device`: how long the build took, or why the
+/// scene, though within the limits, would not build (the app would then fall back to the
+/// dam break, and the user lose what the link or file held).
+fn build(d: Decoded, device: &Device, i: u64) -> Result<Duration, String> {
     assert!(within_limits(&d.scene), "case {i}: {:?}", d.scene);
     let t = Instant::now();
     let cap = device.budget_cap() as usize;
     let (n, _) = scene_budget(d.scene.particles, device.default_particles(), device);
     let spacing = d.scene.spacing;
-    let setup = Settings::from_scene(d.scene, n, 1.0).scene(spacing).setup();
-    // A scene that cannot be built is refused in words and the app shows the dam break.
-    let setup = setup.unwrap_or_else(|_| {
-        let dam = fallback();
-        let spacing = dam.spacing;
-        Settings::from_scene(dam, n, 1.0)
-            .scene(spacing)
-            .setup()
-            .unwrap()
-    });
+    let setup = Settings::from_scene(d.scene, n, 1.0)
+        .scene(spacing)
+        .setup()
+        .map_err(|e| format!("case {i}: {e}"))?;
     assert!(
         setup.capacity <= cap && setup.state.len() <= cap,
         "case {i}: {} particles, room for {}, cap {cap}",
@@ -201,15 +197,27 @@ fn build(d: Decoded, device: &Device, i: u64) -> Duration {
         setup.capacity
     );
     Simulation::cpu(&setup).unwrap_or_else(|e| panic!("case {i}: {e}"));
-    t.elapsed()
+    Ok(t.elapsed())
 }
 
-/// Cases `0..n` in parallel: the slowest build.
+/// Cases `0..n` in parallel: the slowest build. Fails, naming the first few, if any decoded
+/// scene does not build: the decoder's clamps must leave every scene buildable.
 fn run(n: u64) -> Duration {
     let device = software();
-    (0..n)
+    let results: Vec<Result<Duration, String>> = (0..n)
         .into_par_iter()
         .map(|i| build(case(i), &device, i))
+        .collect();
+    let failed: Vec<&String> = results.iter().filter_map(|r| r.as_ref().err()).collect();
+    assert!(
+        failed.is_empty(),
+        "{} of {n} decoded scenes did not build: {:?}",
+        failed.len(),
+        &failed[..failed.len().min(5)]
+    );
+    results
+        .into_iter()
+        .filter_map(Result::ok)
         .max()
         .unwrap_or_default()
 }

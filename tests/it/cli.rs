@@ -95,6 +95,12 @@ fn bad_arguments_and_scene_files_are_refused() {
     refuses(&["bench", "--sort", "quick"], "unknown sort method");
     refuses(&["bench", "--solver", "sph"], "unknown solver");
     refuses(&["bench", "--particles", "0"], "positive counts");
+    refuses(&["bench", "--set", "iterations"], "name=value");
+    refuses(&["bench", "--set", "itrations=4"], "unknown parameter");
+    refuses(
+        &["bench", "--set", "iterations=1000"],
+        "outside the valid range",
+    );
 }
 
 #[test]
@@ -258,6 +264,27 @@ fn bench_reports_every_pass_for_both_solvers_and_sorts() {
     }
     // PBF's step follows the flow, WCSPH's the speed of sound.
     assert!(rows[0]["substeps"].as_u64() < rows[2]["substeps"].as_u64());
+}
+
+#[test]
+fn bench_runs_with_the_settings_it_is_given() {
+    let report = json_report(&[
+        "bench",
+        "--particles",
+        "2000",
+        "--solver",
+        "pbf",
+        "--set",
+        "iterations=3",
+        "--set",
+        "flow_cfl=1.5",
+        "--frames",
+        "1",
+        "--json",
+    ]);
+    let row = &report["rows"][0];
+    assert_eq!(row["iteration_cap"].as_u64(), Some(3), "{row}");
+    assert!(row["iterations"].as_f64().unwrap() <= 3.0, "{row}");
 }
 
 #[test]

@@ -1,8 +1,6 @@
 //! Shared by the offscreen render tests: a colour target, reading a texture back, and
 //! writing an image under `artifacts/` for a person to look at. Each test file uses a part.
 
-#![allow(dead_code)]
-
 use tidepool::gpu::GpuContext;
 
 pub fn target(

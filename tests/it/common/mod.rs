@@ -1,9 +1,9 @@
-//! Shared by the GPU test files: the device, which must exist (lavapipe on CI), and
+//! Shared by the test modules: the device, which must exist (lavapipe on CI), and
 //! simulations of a state on either backend.
 
-#![allow(dead_code)]
-
 pub mod chart;
+pub mod offscreen;
+pub mod still;
 
 use tidepool::gpu::GpuContext;
 use tidepool::sim::{InitialState, Params, ParticleState, Setup, Simulation};

@@ -2,9 +2,8 @@
 //! what the GPU's previous pass wrote), how each kind of diffuse particle moves, and the seam
 //! with the real solver and renderer: still water sheds nothing, a dam break's splash does.
 
-mod common;
-#[path = "common/offscreen.rs"]
-mod offscreen;
+use crate::common;
+use crate::common::offscreen;
 
 use glam::{Vec3, Vec4};
 use tidepool::gpu::GpuContext;

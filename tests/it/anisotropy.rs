@@ -2,9 +2,8 @@
 //! out as the solver lays them, the shapes it gives a slab of water, and what it is for: the
 //! slab's top reads flat where spheres leave it bumpy. Then the seam with the real solver.
 
-mod common;
-#[path = "common/offscreen.rs"]
-mod offscreen;
+use crate::common;
+use crate::common::offscreen;
 
 use glam::{Vec3, Vec4};
 use tidepool::gpu::GpuContext;

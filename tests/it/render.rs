@@ -1,9 +1,8 @@
 //! The particle view rendered offscreen on the native adapter and checked against the
 //! camera's CPU projection of the same particles.
 
-mod common;
-#[path = "common/offscreen.rs"]
-mod offscreen;
+use crate::common;
+use crate::common::offscreen;
 
 use glam::{Vec2, Vec3};
 use tidepool::render::camera::{from_ndc, OrbitCamera};

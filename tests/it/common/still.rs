@@ -1,8 +1,6 @@
 //! Shared by the render tests that draw a simulated frame (beside `common` and `offscreen`): a preset scene after some frames of
 //! the CPU twin, which is deterministic, so only rendering can change the picture.
 
-#![allow(dead_code)]
-
 use glam::Vec4;
 use tidepool::render::camera::OrbitCamera;
 use tidepool::render::{Frame, Renderer};
@@ -71,7 +69,7 @@ impl Still {
             crate::common::storage(ctx, &self.vel),
         );
         let listed = crate::common::listed_buffers(ctx, &self.list, self.pos.len(), self.field.h);
-        crate::offscreen::draw(
+        crate::common::offscreen::draw(
             ctx,
             renderer,
             size,

@@ -2,9 +2,8 @@
 //! their effects, scene switches that build no pipelines, builder drags that never rebuild
 //! the simulation, and the substep budget.
 
-mod common;
-#[path = "common/offscreen.rs"]
-mod offscreen;
+use crate::common;
+use crate::common::offscreen;
 
 use glam::Vec2;
 use tidepool::app::startup::{Device, Options};

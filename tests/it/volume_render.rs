@@ -3,9 +3,8 @@
 //! closed around a ball of water, the ray-marched silhouette against the screen-space one,
 //! and every debug view.
 
-mod common;
-#[path = "common/offscreen.rs"]
-mod offscreen;
+use crate::common;
+use crate::common::offscreen;
 
 use glam::{Vec3, Vec4};
 use tidepool::render::camera::OrbitCamera;

@@ -2,9 +2,8 @@
 //! held above the floor darkens the floor where the sun's rays through it land, and nowhere
 //! else, and only with shadows on.
 
-mod common;
-#[path = "common/offscreen.rs"]
-mod offscreen;
+use crate::common;
+use crate::common::offscreen;
 
 use glam::{Vec2, Vec3, Vec4};
 use tidepool::render::camera::{from_ndc, OrbitCamera};

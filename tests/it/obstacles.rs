@@ -1,9 +1,9 @@
 //! Static obstacles in the GPU solver and the CPU twin: the same collision response, and no
 //! particle ever ends a step inside one.
 
-mod common;
+use crate::common;
 
-use common::{on_cpu, on_gpu, read, twins_apart};
+use crate::common::{on_cpu, on_gpu, read, twins_apart};
 use glam::Vec3;
 use tidepool::scene::preset;
 use tidepool::sim::{InitialState, Obstacle, Params, Solver};

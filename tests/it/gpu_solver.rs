@@ -1,8 +1,8 @@
 //! The GPU solver against brute force and against the CPU twin.
 
-mod common;
+use crate::common;
 
-use common::{on_cpu, on_gpu, read, twins_apart};
+use crate::common::{on_cpu, on_gpu, read, twins_apart};
 use glam::Vec3;
 use rand::{Rng, SeedableRng};
 use tidepool::scene::preset;

@@ -1,14 +1,14 @@
 //! GPU memory in the app on the native adapter: an allocation the device refuses falls back
 //! to a smaller budget with a notice; rebuilds and resizes leave the count of live buffers and
 //! textures flat; a huge canvas gets a drawing buffer within the device's memory budget. The
-//! counts are per process, so this file's tests run one at a time, alone in their binary.
+//! live counts are the process's, so the test that reads them runs in a process of its own
+//! (rusty-fork), away from the other tests' buffers.
 
-mod common;
-#[path = "common/offscreen.rs"]
-mod offscreen;
+use crate::common;
+use crate::common::offscreen;
 
 use glam::Vec2;
-use std::sync::Mutex;
+use rusty_fork::rusty_fork_test;
 use tidepool::app::startup::{Device, Options};
 use tidepool::app::{max_particles, App};
 use tidepool::gpu::{track, GpuContext};
@@ -16,7 +16,6 @@ use tidepool::settings::Value;
 
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 const CSS: Vec2 = Vec2::new(160.0, 120.0);
-static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
 
 fn device(ctx: &GpuContext, max: u32) -> Device {
     Device {
@@ -63,7 +62,6 @@ fn small_gpu(bytes: u32) -> GpuContext {
 
 #[test]
 fn a_simulation_the_gpu_refuses_runs_with_fewer_particles_and_says_so() {
-    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     // The page thinks 60 000 fit; the device's 4 MiB buffers hold about 21 000 (196 B each
     // in the neighbour list), so 60 000 and 30 000 are refused by the GPU itself.
     let ctx = small_gpu(4 << 20);
@@ -105,47 +103,47 @@ fn device_for_small() -> Device {
     }
 }
 
-#[test]
-fn rebuilds_and_resizes_leave_the_live_buffer_and_texture_counts_flat() {
-    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let ctx = common::gpu();
-    let max = max_particles(&ctx);
-    let mut app = App::new(
-        ctx,
-        FORMAT,
-        device(&common::gpu(), max),
-        &options(2_000),
-        1.0,
-        CSS,
-    )
-    .unwrap();
-    app.resize(CSS, 1.0);
-    app.frame(0.0);
-    draw(&mut app);
-    let before = track::live();
-    assert!(before.buffers > 10 && before.textures > 2, "{before:?}");
-    for i in 0..40 {
-        // Alternate counts so the buffers are re-made, not reused.
-        let n = if i % 2 == 0 { 6_000.0 } else { 1_000.0 };
-        app.set("particles", &Value::Number(n)).unwrap();
-        app.resize(CSS + Vec2::splat((i % 7) as f32 * 10.0), 1.0);
-        app.frame(f64::from(i) * 16.0);
+rusty_fork_test! {
+    #[test]
+    fn rebuilds_and_resizes_leave_the_live_buffer_and_texture_counts_flat() {
+        let ctx = common::gpu();
+        let max = max_particles(&ctx);
+        let mut app = App::new(
+            ctx,
+            FORMAT,
+            device(&common::gpu(), max),
+            &options(2_000),
+            1.0,
+            CSS,
+        )
+        .unwrap();
+        app.resize(CSS, 1.0);
+        app.frame(0.0);
         draw(&mut app);
+        let before = track::live();
+        assert!(before.buffers > 10 && before.textures > 2, "{before:?}");
+        for i in 0..40 {
+            // Alternate counts so the buffers are re-made, not reused.
+            let n = if i % 2 == 0 { 6_000.0 } else { 1_000.0 };
+            app.set("particles", &Value::Number(n)).unwrap();
+            app.resize(CSS + Vec2::splat((i % 7) as f32 * 10.0), 1.0);
+            app.frame(f64::from(i) * 16.0);
+            draw(&mut app);
+        }
+        app.set("particles", &Value::Number(2_000.0)).unwrap();
+        app.resize(CSS, 1.0);
+        app.frame(1_000.0);
+        draw(&mut app);
+        assert_eq!(track::live(), before);
+        drop(app);
+        let after = track::live();
+        assert_eq!(after.buffers, 0, "{after:?}");
+        assert_eq!(after.textures, 0, "{after:?}");
     }
-    app.set("particles", &Value::Number(2_000.0)).unwrap();
-    app.resize(CSS, 1.0);
-    app.frame(1_000.0);
-    draw(&mut app);
-    assert_eq!(track::live(), before);
-    drop(app);
-    let after = track::live();
-    assert_eq!(after.buffers, 0, "{after:?}");
-    assert_eq!(after.textures, 0, "{after:?}");
 }
 
 #[test]
 fn a_huge_canvas_draws_within_the_devices_memory_budget() {
-    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let ctx = common::gpu();
     let max = max_particles(&ctx);
     let budget = ctx.device.limits().max_buffer_size;
@@ -172,7 +170,6 @@ fn a_huge_canvas_draws_within_the_devices_memory_budget() {
 #[test]
 fn a_new_device_restores_the_scene_parameters_camera_and_render_settings() {
     use tidepool::app::recovery::Restore;
-    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let ctx = common::gpu();
     let max = max_particles(&ctx);
     let dev = device(&ctx, max);

@@ -2,7 +2,7 @@
 //! solver and the CPU twin; a moving wall makes waves and keeps the fluid inside; both with
 //! each solver.
 
-mod common;
+use crate::common;
 
 use tidepool::scene::preset;
 use tidepool::sim::{Simulation, Solver};

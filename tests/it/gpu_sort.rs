@@ -1,6 +1,6 @@
 //! The GPU counting and bitonic sorts on 100k random keys.
 
-mod common;
+use crate::common;
 
 use rand::{Rng, SeedableRng};
 use tidepool::gpu::read_buffer;
