@@ -8,7 +8,7 @@ source scripts/setup.sh
 source scripts/setup-web.sh
 source scripts/setup-browser.sh
 
-step() { printf '\n==> %s\n' "$*"; }
+step() { printf '\n==> %s (at %d s)\n' "$*" "$SECONDS"; }
 
 step "cargo fmt --check"
 cargo fmt --all -- --check
@@ -24,3 +24,4 @@ step "trunk build --release --offline"
 trunk build --release --offline
 step "browser tests (headless Chromium)"
 npm test
+printf "\\n==> done in %d s\\n" "$SECONDS"
