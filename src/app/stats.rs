@@ -166,7 +166,8 @@ impl App {
             sim_time: self.sim.time(),
             solver: self.sim.params().solver.name(),
             iterations: self.solve.map(|s| s.mean_iterations()),
-            iteration_cap: (self.sim.params().solver == crate::sim::Solver::Pbf)
+            iteration_cap: crate::sim::solvers::kind(self.sim.params().solver)
+                .iterates()
                 .then_some(self.sim.params().iterations),
             density_error: self.solve.map(|s| s.error),
             substeps: plan.substeps,

@@ -12,6 +12,7 @@ mod timer;
 pub mod track;
 mod util;
 
+pub use cache::Cacheable;
 pub use readback::{read_buffer, read_texture, Readback};
 pub use timer::{GpuTimer, PassTimings};
 pub use track::{Buffer, Texture};

@@ -3,6 +3,7 @@
 //! motion, emitters and the tool, checks every change once, and hands each frame's
 //! substeps to whichever backend it has.
 
+use super::convergence::Solve;
 use super::error::SimError;
 use super::fluid::Fluid;
 use super::params::Params;
@@ -86,36 +87,6 @@ pub trait Backend {
     /// frame or two late); none for WCSPH.
     fn solve(&mut self) -> Option<Solve> {
         None
-    }
-}
-
-/// What PBF's convergent iterations did over one frame's substeps.
-#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
-pub struct Solve {
-    pub substeps: u32,
-    /// Jacobi iterations applied, summed over the substeps.
-    pub iterations: u32,
-    /// Substeps that stopped at the iteration cap rather than the tolerance.
-    pub capped: u32,
-    /// The mean and largest compression (ρ/ρ0 − 1, never below 0) the last substep
-    /// measured last.
-    pub error: [f32; 2],
-}
-
-impl Solve {
-    /// This frame's so far followed by one more substep's.
-    pub fn then(self, next: Solve) -> Solve {
-        Solve {
-            substeps: self.substeps + next.substeps,
-            iterations: self.iterations + next.iterations,
-            capped: self.capped + next.capped,
-            error: next.error,
-        }
-    }
-
-    /// Iterations per substep.
-    pub fn mean_iterations(&self) -> f32 {
-        self.iterations as f32 / self.substeps.max(1) as f32
     }
 }
 

@@ -4,6 +4,7 @@
 mod backend;
 pub mod boundary;
 pub mod constants;
+mod convergence;
 pub mod cpu;
 pub mod emitter;
 mod error;
@@ -19,13 +20,16 @@ pub mod remote;
 mod setup;
 pub mod shaders;
 mod simulation;
+pub mod solvers;
 pub mod state;
 mod state_readback;
+mod step;
 pub mod timing;
 
-pub use backend::{Backend, Neighbours, ParticleBuffers, PendingState, Solve, Substeps};
+pub use backend::{Backend, Neighbours, ParticleBuffers, PendingState, Substeps};
+pub use convergence::Solve;
 pub use error::SimError;
-pub use params::{Params, Solver, SortMethod, StepPlan};
+pub use params::{Params, Solver, SortMethod};
 pub use pick::{PendingPick, Ray};
 pub use setup::{
     check_container, check_obstacles, smoothing_range, H_OVER_SPACING, MAX_COORDINATE,
@@ -33,3 +37,4 @@ pub use setup::{
 };
 pub use simulation::{Setup, Simulation};
 pub use state::{Aabb, InitialState, MovingWall, Obstacle, Particle, ParticleState, Pointer};
+pub use step::StepPlan;

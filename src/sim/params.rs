@@ -406,58 +406,6 @@ impl Params {
         }
         Ok(())
     }
-
-    /// Largest stable substep. PBF: a flow CFL on the speed clamp (the constraint projection
-    /// is unconditionally stable, so neither sound nor forces bound it). WCSPH: acoustic CFL
-    /// with the speed clamp as the flow-speed bound, and the force criterion `0.25·√(h/a)`
-    /// for the larger of gravity and the push/pull tool.
-    pub fn max_dt(&self) -> f32 {
-        let h = self.smoothing_radius;
-        if self.solver == Solver::Pbf {
-            return self.flow_cfl * h / self.max_speed;
-        }
-        let acoustic = self.cfl * h / (self.stiffness.sqrt() + self.max_speed);
-        let g = glam::Vec3::from(self.gravity)
-            .length()
-            .max(self.interaction_strength);
-        let force = if g > 0.0 {
-            0.25 * (h / g).sqrt()
-        } else {
-            f32::INFINITY
-        };
-        acoustic.min(force)
-    }
-
-    /// What a read-back pressure is under these parameters (`gain` is
-    /// `Fluid::pressure_gain`).
-    pub fn pressure_model(&self, gain: f32) -> PressureModel {
-        PressureModel {
-            solver: self.solver,
-            stiffness: self.stiffness,
-            rest_density: self.rest_density,
-            tension: self.tension,
-            gain,
-        }
-    }
-
-    /// How one frame of `frame_seconds` wall time is split into substeps.
-    pub fn plan(&self, frame_seconds: f32) -> StepPlan {
-        let wall = if frame_seconds.is_finite() {
-            frame_seconds.clamp(0.0, MAX_FRAME_SECONDS)
-        } else {
-            0.0
-        };
-        let sim = wall * self.time_scale;
-        let max_dt = self.max_dt();
-        let wanted = (sim / max_dt).ceil().max(1.0);
-        let substeps = (wanted as u32).clamp(self.substeps.max(1), MAX_SUBSTEPS);
-        let dt = (sim / substeps as f32).min(max_dt);
-        StepPlan {
-            substeps,
-            dt,
-            slowed: dt * (substeps as f32) < sim * 0.999,
-        }
-    }
 }
 
 impl Default for Params {
@@ -497,46 +445,6 @@ impl Default for Params {
         }
         p
     }
-}
-
-/// How a particle's pressure follows from what a solver keeps of it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PressureModel {
-    solver: Solver,
-    stiffness: f32,
-    rest_density: f32,
-    tension: f32,
-    gain: f32,
-}
-
-impl PressureModel {
-    /// The pressure of a particle of `density` (kg/m³), Pa: WCSPH's equation of state;
-    /// PBF's from the multipliers its iterations applied, `kinematic` = −Σλ/dt² (m²/s²), the
-    /// pressure over ρ0 that would have moved the particle as far in one step through the
-    /// lattice's SPH gradient.
-    pub fn of(&self, density: f32, kinematic: f32) -> f32 {
-        match self.solver {
-            Solver::Pbf => self.rest_density * kinematic / self.gain,
-            Solver::Wcsph => {
-                let p = self.stiffness * (density - self.rest_density);
-                if p < 0.0 {
-                    p * self.tension
-                } else {
-                    p
-                }
-            }
-        }
-    }
-}
-
-/// The substeps one frame runs and the dt of each.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
-pub struct StepPlan {
-    pub substeps: u32,
-    /// Seconds of simulated time per substep.
-    pub dt: f32,
-    /// True when [`MAX_SUBSTEPS`] was not enough and simulated time runs slower than asked.
-    pub slowed: bool,
 }
 
 #[cfg(test)]
@@ -598,24 +506,5 @@ mod tests {
             }
         );
         p.validate().unwrap();
-    }
-
-    #[test]
-    fn plan_respects_cfl_and_caps() {
-        let p = Params::default();
-        let plan = p.plan(1.0 / 60.0);
-        assert!(plan.dt <= p.max_dt());
-        assert!((plan.dt * plan.substeps as f32 - 1.0 / 60.0).abs() < 1e-6);
-        assert!(!plan.slowed);
-        let stiff = Params {
-            stiffness: 1e6,
-            solver: Solver::Wcsph,
-            ..Params::default()
-        };
-        let plan = stiff.plan(1.0 / 60.0);
-        assert_eq!(plan.substeps, MAX_SUBSTEPS);
-        assert!(plan.slowed);
-        assert_eq!(p.plan(f32::NAN).dt, 0.0);
-        assert!(p.plan(10.0).dt * p.plan(10.0).substeps as f32 <= MAX_FRAME_SECONDS + 1e-6);
     }
 }

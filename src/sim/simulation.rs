@@ -6,13 +6,14 @@ use super::backend::{Backend, ParticleBuffers, PendingState, Substeps};
 use super::emitter::{Emitter, Nozzles};
 use super::error::SimError;
 use super::fluid::Fluid;
-use super::params::{Params, StepPlan};
+use super::params::Params;
 use super::pick::{PendingPick, Ray};
 use super::setup::{
     check_container, check_emitters, check_obstacles, check_params, check_state, check_wall,
     MAX_PARTICLES,
 };
 use super::state::{Aabb, InitialState, MovingWall, Obstacle, ParticleState, Pointer};
+use super::step::StepPlan;
 use crate::gpu::{GpuContext, PassTimings};
 use glam::Vec3;
 
@@ -352,7 +353,7 @@ impl Simulation {
     /// What PBF's iterations did over the latest frame the backend knows of (the GPU's
     /// arrive a frame or two late); none for WCSPH.
     pub fn solve(&mut self) -> Option<super::Solve> {
-        if self.world.params.solver != super::Solver::Pbf {
+        if !super::solvers::kind(self.world.params.solver).iterates() {
             return None;
         }
         self.backend.solve()

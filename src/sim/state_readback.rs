@@ -10,7 +10,7 @@ use glam::Vec4;
 pub struct StateReadback {
     pub(super) device: wgpu::Device,
     /// What the pressure of a particle read back is.
-    pub(super) pressure: crate::sim::params::PressureModel,
+    pub(super) pressure: crate::sim::solvers::PressureModel,
     pub(super) pos: Readback<Vec4>,
     pub(super) vel: Readback<Vec4>,
     pub(super) density: Readback<[f32; 4]>,

@@ -3,31 +3,14 @@
 //! three are each solver's own.
 
 use super::params::Solver;
+use super::solvers;
 
 /// Timed passes per substep.
 pub const STAGES: usize = 6;
 
-/// Stage names in pipeline order, as the solver's timer labels its passes.
-pub const fn stage_names(solver: Solver) -> [&'static str; STAGES] {
-    match solver {
-        Solver::Wcsph => [
-            "predict",
-            "sort",
-            "neighbours",
-            "density",
-            "pressure",
-            "integrate",
-        ],
-        // constraint: every Jacobi iteration (λ, then the position correction); velocity:
-        // v from the position change and, with confinement on, the curl; viscosity: XSPH and
-        // the confinement force.
-        Solver::Pbf => [
-            "predict",
-            "sort",
-            "neighbours",
-            "constraint",
-            "velocity",
-            "viscosity",
-        ],
-    }
+/// Stage names in pipeline order, as the solver's timer labels its passes: the shared three
+/// (neighbours: the reorder into key order and the neighbour lists), then the solver's own.
+pub fn stage_names(solver: Solver) -> [&'static str; STAGES] {
+    let [a, b, c] = solvers::kind(solver).stages();
+    ["predict", "sort", "neighbours", a, b, c]
 }

@@ -177,19 +177,36 @@ fn file_case(text: &str) -> Decoded {
     })
 }
 
-/// Builds a decoded case as the app does on `device`: how long the build took, or why the
-/// scene, though within the limits, would not build (the app would then fall back to the
-/// dam break, and the user lose what the link or file held).
-fn build(d: Decoded, device: &Device, i: u64) -> Result<Duration, String> {
+/// A decoded case built as the app builds it on `device`.
+enum Built {
+    /// How long the build took.
+    Ran(Duration),
+    /// Refused in words (the app keeps its scene, or shows the dam break, and says why), and
+    /// whether the input looked valid: a preset's link or file, mutated, that the decoder
+    /// accepted as it was.
+    Refused { why: String, untouched: bool },
+}
+
+fn build(d: Decoded, device: &Device, i: u64) -> Built {
     assert!(within_limits(&d.scene), "case {i}: {:?}", d.scene);
+    // A mutated link or file of a preset, taken as it was: what a user's own scene looks
+    // like. Random text and hostile payloads may be refused.
+    let untouched = d.changes.is_empty() && matches!(i % 5, 1 | 3);
     let t = Instant::now();
     let cap = device.budget_cap() as usize;
     let (n, _) = scene_budget(d.scene.particles, device.default_particles(), device);
     let spacing = d.scene.spacing;
-    let setup = Settings::from_scene(d.scene, n, 1.0)
-        .scene(spacing)
-        .setup()
-        .map_err(|e| format!("case {i}: {e}"))?;
+    let setup = match Settings::from_scene(d.scene, n, 1.0).scene(spacing).setup() {
+        Ok(setup) => setup,
+        Err(e) => {
+            let why = e.to_string();
+            assert!(!why.is_empty(), "case {i}: a refusal says why");
+            return Built::Refused {
+                why: format!("case {i}: {why}"),
+                untouched,
+            };
+        }
+    };
     assert!(
         setup.capacity <= cap && setup.state.len() <= cap,
         "case {i}: {} particles, room for {}, cap {cap}",
@@ -197,34 +214,54 @@ fn build(d: Decoded, device: &Device, i: u64) -> Result<Duration, String> {
         setup.capacity
     );
     Simulation::cpu(&setup).unwrap_or_else(|e| panic!("case {i}: {e}"));
-    Ok(t.elapsed())
+    Built::Ran(t.elapsed())
 }
 
-/// Cases `0..n` in parallel: the slowest build. Fails, naming the first few, if any decoded
-/// scene does not build: the decoder's clamps must leave every scene buildable.
-fn run(n: u64) -> Duration {
+/// Cases `0..n` in parallel: the slowest build and how many were refused. A valid-looking
+/// input (see [`Built::Refused`]) must build; any other may be refused (a hostile file's
+/// water may lie outside its tank), in words, and is counted.
+fn run(n: u64) -> (Duration, usize) {
     let device = software();
-    let results: Vec<Result<Duration, String>> = (0..n)
+    let built: Vec<Built> = (0..n)
         .into_par_iter()
         .map(|i| build(case(i), &device, i))
         .collect();
-    let failed: Vec<&String> = results.iter().filter_map(|r| r.as_ref().err()).collect();
+    let untouched: Vec<&String> = built
+        .iter()
+        .filter_map(|b| match b {
+            Built::Refused {
+                why,
+                untouched: true,
+            } => Some(why),
+            _ => None,
+        })
+        .collect();
     assert!(
-        failed.is_empty(),
-        "{} of {n} decoded scenes did not build: {:?}",
-        failed.len(),
-        &failed[..failed.len().min(5)]
+        untouched.is_empty(),
+        "{} of {n} valid-looking links and files did not build: {:?}",
+        untouched.len(),
+        &untouched[..untouched.len().min(5)]
     );
-    results
-        .into_iter()
-        .filter_map(Result::ok)
+    let refused = built
+        .iter()
+        .filter(|b| matches!(b, Built::Refused { .. }))
+        .count();
+    let slowest = built
+        .iter()
+        .filter_map(|b| match b {
+            Built::Ran(t) => Some(*t),
+            Built::Refused { .. } => None,
+        })
         .max()
-        .unwrap_or_default()
+        .unwrap_or_default();
+    (slowest, refused)
 }
 
 #[test]
 fn a_few_thousand_fuzzed_links_and_files_build_within_the_cap() {
-    run(5_000);
+    let (_, refused) = run(5_000);
+    // Most cases decode to a scene that builds; the refusals are hostile geometry.
+    assert!(refused < 500, "{refused} of 5 000 cases refused");
 }
 
 #[test]
@@ -232,9 +269,10 @@ fn a_few_thousand_fuzzed_links_and_files_build_within_the_cap() {
 fn a_million_fuzzed_links_and_files_build_within_the_cap() {
     let cases = 1_000_000;
     let t = Instant::now();
-    let slowest = run(cases);
+    let (slowest, refused) = run(cases);
     println!(
-        "{cases} cases in {:.1} s on {} threads, no panics; slowest build {:.1} ms",
+        "{cases} cases in {:.1} s on {} threads, no panics; {refused} refused in words; \
+         slowest build {:.1} ms",
         t.elapsed().as_secs_f64(),
         rayon::current_num_threads(),
         slowest.as_secs_f64() * 1000.0

@@ -205,7 +205,7 @@ fn measure(
         particles: sim.particle_count(),
         solver: solver.name(),
         iterations: f64::from(solved.mean_iterations()),
-        iteration_cap: if solver == Solver::Pbf {
+        iteration_cap: if tidepool::sim::solvers::kind(solver).iterates() {
             sim.params().iterations
         } else {
             0

@@ -2,7 +2,7 @@
 //! between particles, and the walls' friction and adhesion, as `tension.wgsl` and `walls` in
 //! `boundary.wgsl`.
 
-use super::Neighbours;
+use super::neighbours::Neighbours;
 use crate::sim::boundary::Share;
 use crate::sim::boundary::Table;
 use crate::sim::layout::SimParams;
@@ -11,7 +11,7 @@ use glam::Vec3;
 /// Akinci et al. (2013)'s pair acceleration on i from j at distance `r` along `dir` (j → i),
 /// in their units: cohesion −γ K m_j C(r) x̂ and curvature −γ K (n_i − n_j), K = 2ρ0/(ρ_i +
 /// ρ_j), as `surface_tension` in `tension.wgsl`.
-pub(super) fn surface_tension(
+pub(crate) fn surface_tension(
     u: &SimParams,
     rho_i: f32,
     rho_j: f32,
@@ -39,7 +39,7 @@ fn cohesion(u: &SimParams, r: f32) -> f32 {
 
 /// The walls' friction (the velocity along them damped at `wall_friction`, fully at contact)
 /// and adhesion (a pull along ∇Γ by the adhesion profile), as `walls` in `boundary.wgsl`.
-pub(super) fn walls(nb: &Neighbours, x: Vec3, mut v: Vec3) -> Vec3 {
+pub(crate) fn walls(nb: &Neighbours, x: Vec3, mut v: Vec3) -> Vec3 {
     let u = nb.u;
     if u.wall_friction <= 0.0 && u.adhesion <= 0.0 {
         return v;

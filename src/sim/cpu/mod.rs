@@ -3,22 +3,25 @@
 //! and the reference for the physics tests. Particle loops run on rayon's pool (on the web
 //! without threads, rayon runs them on the calling thread).
 
-use super::backend::{Backend, PendingState, Solve, Substeps};
-use super::boundary::{Share, Solids, Table};
+use super::backend::{Backend, PendingState, Substeps};
 use super::constants::PULL_DAMPING;
+use super::convergence::Solve;
 use super::error::SimError;
 use super::fluid::Fluid;
-use super::grid::Grid;
 use super::layout::SimParams;
-use super::params::{Params, Solver};
+use super::params::Params;
 use super::pick::{nearest_hit, PendingPick, Ray};
+use super::solvers;
 use super::state::{Aabb, InitialState, Obstacle, Particle, ParticleState};
 use glam::Vec3;
 use rayon::prelude::*;
 
-mod forces;
-mod pbf;
-mod wcsph;
+pub(crate) mod collision;
+pub(crate) mod forces;
+pub mod neighbours;
+
+use collision::{slide, sweep};
+pub use neighbours::{density_at, Neighbours, Stepped};
 
 pub struct CpuBackend {
     ids: Vec<u32>,
@@ -38,107 +41,6 @@ pub struct CpuBackend {
     obstacles: Vec<Obstacle>,
     capacity: usize,
     allocations: u32,
-}
-
-/// The neighbour lists one substep builds, as `list.wgsl` does: for each sorted particle,
-/// the particles within `h` of it at the sorted positions, itself included, in the GPU's walk
-/// order (the GPU walks the grid again for a particle whose list overflows; the order and
-/// the set are the same).
-pub struct Neighbours<'a> {
-    pub u: &'a SimParams,
-    pub obstacles: &'a [Obstacle],
-    pub pred: &'a [Vec3],
-    lists: Vec<Vec<u32>>,
-}
-
-impl Neighbours<'_> {
-    /// The solids' share of the kernel at `x`, fitted to the lattice, and its gradient, as
-    /// `boundary` in `boundary.wgsl`.
-    pub fn boundary(&self, x: Vec3) -> Share {
-        Solids {
-            tank: self.u.bounds(),
-            obstacles: self.obstacles,
-            h: self.u.h,
-            fit: self.u.calibration(),
-        }
-        .share(Table::get(), x)
-    }
-}
-
-impl<'a> Neighbours<'a> {
-    /// Lists for `pred`, sorted by key of `grid` with `offsets` from [`counting_sort`].
-    pub fn new(
-        u: &'a SimParams,
-        grid: Grid,
-        obstacles: &'a [Obstacle],
-        offsets: &[u32],
-        pred: &'a [Vec3],
-    ) -> Self {
-        let lists = (0..pred.len())
-            .into_par_iter()
-            .map(|i| {
-                let pi = pred[i];
-                let mut list = Vec::new();
-                for (first, last) in grid.rows(grid.cell_of(pi)) {
-                    for j in offsets[first as usize]..offsets[last as usize + 1] {
-                        let d = pred[j as usize] - pi;
-                        if d.dot(d) < u.h2 {
-                            list.push(j);
-                        }
-                    }
-                }
-                list
-            })
-            .collect();
-        Self {
-            u,
-            obstacles,
-            pred,
-            lists,
-        }
-    }
-
-    /// Calls `f(j, x_j − x_i, r²)` for every listed neighbour of `i`, itself included, in the
-    /// GPU's order.
-    pub fn for_each(&self, i: usize, f: impl FnMut(usize, Vec3, f32)) {
-        self.each(i, self.pred, f);
-    }
-
-    /// The same with distances between the positions `at` (which the PBF iterations move):
-    /// a listed neighbour that has left `h` is skipped.
-    pub fn each(&self, i: usize, at: &[Vec3], mut f: impl FnMut(usize, Vec3, f32)) {
-        let pi = at[i];
-        for &j in &self.lists[i] {
-            let d = at[j as usize] - pi;
-            let r2 = d.dot(d);
-            if r2 < self.u.h2 {
-                f(j as usize, d, r2);
-            }
-        }
-    }
-}
-
-/// What a solver's passes after the sort leave, in sorted order.
-struct Stepped {
-    density: Vec<[f32; 2]>,
-    pos: Vec<Vec3>,
-    vel: Vec<Vec3>,
-    /// PBF: the pressure the next substep starts from (see [`CpuBackend::pressure`]).
-    pressure: Vec<f32>,
-    /// Particles recovered from a non-finite state this substep.
-    recovered: u32,
-    /// PBF: the iterations it ran and the compression it last measured.
-    solve: Option<Solve>,
-}
-
-/// Unit vector from j to i at distance `r` (`d` = x_i − x_j), as `pair_dir` in
-/// `neighbours.wgsl`: coincident particles get an antisymmetric direction ordered by id.
-fn pair_dir(u: &SimParams, d: Vec3, r: f32, id_i: u32, id_j: u32) -> Vec3 {
-    if r > 1e-6 * u.h {
-        d / r
-    } else {
-        Vec3::new(0.0, if id_i > id_j { 1.0 } else { -1.0 }, 0.0)
-    }
 }
 
 /// SPH density `ρ = m Σ W + ρ0 κ Γ` (the solids' share included) at each of `positions`, in
@@ -163,7 +65,7 @@ pub fn densities(
     let nb = Neighbours::new(&u, grid, obstacles, &offsets, &pred);
     let sorted: Vec<f32> = (0..n)
         .into_par_iter()
-        .map(|i| wcsph::density_at(&nb, i)[0])
+        .map(|i| density_at(&nb, i)[0])
         .collect();
     let mut out = vec![0.0; n];
     for (slot, &i) in order.iter().enumerate() {
@@ -267,10 +169,7 @@ impl CpuBackend {
         self.ids = order.iter().map(|&s| self.ids[s as usize]).collect();
         let nb = Neighbours::new(&u, grid, &self.obstacles, &offsets, &pred);
 
-        let out = match frame.params.solver {
-            Solver::Wcsph => wcsph::step(&nb, &self.ids, &vpred),
-            Solver::Pbf => pbf::step(&nb, &self.ids, &vpred, &pressure),
-        };
+        let out = solvers::kind(frame.params.solver).cpu_step(&nb, &self.ids, &vpred, &pressure);
         self.density = out.density;
         self.pos = out.pos;
         self.vel = out.vel;
@@ -293,7 +192,7 @@ impl CpuBackend {
     }
 
     fn state(&self, params: &Params) -> ParticleState {
-        let model = params.pressure_model(self.gain);
+        let model = solvers::PressureModel::new(params, self.gain);
         ParticleState {
             particles: (0..self.pos.len())
                 .map(|i| Particle {
@@ -399,204 +298,10 @@ fn external_accel(u: &SimParams, x: Vec3, v: Vec3) -> Vec3 {
     g * (1.0 - falloff) + falloff * (-a * dir - PULL_DAMPING * v)
 }
 
-/// A box's extent for the inside tests, as `reach_lo`/`reach_hi` in `collide.wgsl`: a face
-/// on or past a tank wall reaches on beyond it.
-fn reach(min: Vec3, max: Vec3, (lo, hi): (Vec3, Vec3)) -> (Vec3, Vec3) {
-    (
-        Vec3::select(min.cmple(lo), Vec3::splat(-3.4e38), min),
-        Vec3::select(max.cmpge(hi), Vec3::splat(3.4e38), max),
-    )
-}
-
-/// Where a move by `d` from `x` first enters an obstacle, as `Hit` in `collide.wgsl`.
-pub(super) struct Hit {
-    t: f32,
-    n: Vec3,
-    /// The box face's axis and coordinate; none for a sphere.
-    plane: Option<(usize, f32)>,
-}
-
-/// Radii outside a sphere's surface below which a particle is not swept, as in the WGSL.
-const SPHERE_MARGIN: f32 = 1e-4;
-
-/// As `sweep` in `collide.wgsl`.
-pub(super) fn sweep(obstacles: &[Obstacle], tank: (Vec3, Vec3), x: Vec3, d: Vec3) -> Hit {
-    let mut hit = Hit {
-        t: 1.0,
-        n: Vec3::ZERO,
-        plane: None,
-    };
-    for o in obstacles {
-        match *o {
-            Obstacle::Sphere { centre, radius } => {
-                let m = x - centre;
-                let c = m.dot(m) - radius * radius;
-                let b = m.dot(d);
-                let a = d.dot(d);
-                let disc = b * b - a * c;
-                if c > 2.0 * SPHERE_MARGIN * radius * radius && b < 0.0 && disc >= 0.0 {
-                    let t = (-b - disc.sqrt()) / a;
-                    if t < hit.t {
-                        hit = Hit {
-                            t,
-                            n: (m + t * d).normalize(),
-                            plane: None,
-                        };
-                    }
-                }
-            }
-            Obstacle::Box { min, max } => {
-                let (min, max) = reach(min, max, tank);
-                if !(x.cmple(min).any() || x.cmpge(max).any()) {
-                    continue;
-                }
-                let (mut t0, mut t1) = (0.0f32, 1.0f32);
-                let mut entry = None;
-                for axis in 0..3 {
-                    if d[axis].abs() < 1e-12 {
-                        if x[axis] <= min[axis] || x[axis] >= max[axis] {
-                            t1 = -1.0;
-                        }
-                        continue;
-                    }
-                    let ta = (min[axis] - x[axis]) / d[axis];
-                    let tb = (max[axis] - x[axis]) / d[axis];
-                    let enter = ta.min(tb);
-                    if enter >= t0 {
-                        t0 = enter;
-                        let mut n = Vec3::ZERO;
-                        let into = d[axis] > 0.0;
-                        n[axis] = if into { -1.0 } else { 1.0 };
-                        let face = if into { min[axis] } else { max[axis] };
-                        entry = Some(Hit {
-                            t: enter,
-                            n,
-                            plane: Some((axis, face)),
-                        });
-                    }
-                    t1 = t1.min(ta.max(tb));
-                }
-                if let Some(e) = entry {
-                    if t0 < t1 && t0 < hit.t {
-                        hit = e;
-                    }
-                }
-            }
-        }
-    }
-    hit
-}
-
-/// Where the move by `d` from `x` that `hit` stopped ends, as `slide` in `collide.wgsl`.
-pub(super) fn slide(x: Vec3, d: Vec3, hit: &Hit) -> Vec3 {
-    let mut p = x + d - (1.0 - hit.t) * d.dot(hit.n) * hit.n;
-    if let Some((axis, face)) = hit.plane {
-        p[axis] = face;
-    }
-    p
-}
-
-/// The move by `d` from `x`, stopped at the first obstacle in the way.
-pub(super) fn swept(obstacles: &[Obstacle], tank: (Vec3, Vec3), x: Vec3, d: Vec3) -> Vec3 {
-    let hit = sweep(obstacles, tank, x, d);
-    if hit.t < 1.0 {
-        slide(x, d, &hit)
-    } else {
-        x + d
-    }
-}
-
-/// Obstacle collision, as `collide` in `collide.wgsl`.
-pub(super) fn collide(
-    obstacles: &[Obstacle],
-    damping: f32,
-    (lo, hi): (Vec3, Vec3),
-    x: Vec3,
-    mut v: Vec3,
-) -> (Vec3, Vec3) {
-    let mut x = x.clamp(lo, hi);
-    for o in obstacles {
-        let normal = match *o {
-            Obstacle::Sphere { centre: c, radius } => {
-                let d = x - c;
-                let r = d.length();
-                if r >= radius {
-                    continue;
-                }
-                let mut n = if r > 1e-6 { d / r } else { Vec3::Y };
-                let mut p = c + n * radius;
-                let out = p.cmplt(lo) | p.cmpgt(hi);
-                if out.any() {
-                    p = p.clamp(lo, hi);
-                    let fixed = Vec3::select(out, p - c, Vec3::ZERO);
-                    let mut free = Vec3::select(out, Vec3::ZERO, p - c);
-                    if free.dot(free) < 1e-12 {
-                        free = if out.x { Vec3::Z } else { Vec3::X };
-                    }
-                    let left = radius * radius - fixed.dot(fixed);
-                    if left > 0.0 {
-                        p = c + fixed + free * (left / free.dot(free)).sqrt();
-                    }
-                    n = (p - c).normalize();
-                }
-                x = p;
-                n
-            }
-            Obstacle::Box { min, max } => {
-                let (a, b) = reach(min, max, (lo, hi));
-                if x.cmple(a).any() || x.cmpge(b).any() {
-                    continue;
-                }
-                let (to_min, to_max) = (x - min, max - x);
-                let faces = [
-                    (
-                        min.x > lo.x,
-                        to_min.x,
-                        Vec3::NEG_X,
-                        Vec3::new(min.x, x.y, x.z),
-                    ),
-                    (max.x < hi.x, to_max.x, Vec3::X, Vec3::new(max.x, x.y, x.z)),
-                    (
-                        min.y > lo.y,
-                        to_min.y,
-                        Vec3::NEG_Y,
-                        Vec3::new(x.x, min.y, x.z),
-                    ),
-                    (max.y < hi.y, to_max.y, Vec3::Y, Vec3::new(x.x, max.y, x.z)),
-                    (
-                        min.z > lo.z,
-                        to_min.z,
-                        Vec3::NEG_Z,
-                        Vec3::new(x.x, x.y, min.z),
-                    ),
-                    (max.z < hi.z, to_max.z, Vec3::Z, Vec3::new(x.x, x.y, max.z)),
-                ];
-                // The first nearest face that keeps the particle in the tank, in the
-                // shader's order.
-                let mut best: Option<(f32, Vec3, Vec3)> = None;
-                for (ok, dist, n, at) in faces {
-                    if ok && best.is_none_or(|b| dist < b.0) {
-                        best = Some((dist, n, at));
-                    }
-                }
-                let Some((_, n, at)) = best else {
-                    continue;
-                };
-                x = at;
-                n
-            }
-        };
-        let vn = v.dot(normal);
-        if vn < 0.0 {
-            v -= (1.0 + damping) * vn * normal;
-        }
-    }
-    (x, v)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sim::Solver;
 
     #[test]
     fn non_finite_particles_are_recovered_not_spread() {
@@ -608,7 +313,7 @@ mod tests {
         let mut state = InitialState::at_rest(positions, container, 0.02);
         state.velocities[5] = Vec3::new(f32::NAN, 0.0, 0.0);
         state.positions[9] = Vec3::splat(f32::INFINITY);
-        for solver in [Solver::Pbf, Solver::Wcsph] {
+        for solver in Solver::ALL.iter().copied() {
             let mut backend = CpuBackend::new(&state, 64);
             let params = Params {
                 solver,

@@ -27,14 +27,15 @@ use super::layout::{Obstacles, SimParams};
 use super::params::{Params, Solver, SortMethod, MAX_SUBSTEPS};
 use super::pick::{PendingPick, Ray};
 use super::setup::MAX_PARTICLES;
+use super::solvers::{self, Buffers, Run};
 use super::state::{InitialState, Obstacle};
 use super::state_readback::StateReadback;
-use super::timing::{stage_names, STAGES};
+use super::timing::stage_names;
 use crate::gpu::{dispatch, groups, storage, GpuContext, GpuTimer, PassTimings, Readback};
 use glam::{Vec3, Vec4};
-use passes::{from, Groups, Pipelines};
+use passes::{Groups, Pipelines};
 use pick::GpuPicker;
-use solve::{SolveBuffers, COPY_ARGS};
+use solve::SolveBuffers;
 use sort::GpuSort;
 use std::sync::Arc;
 
@@ -114,7 +115,7 @@ impl Particles {
             pipelines.bind(
                 device,
                 c,
-                &passes::Buffers {
+                &Buffers {
                     uniforms,
                     obstacles,
                     pos: &pos,
@@ -123,9 +124,12 @@ impl Particles {
                     density: &density,
                     list: &list,
                     recovered: &recovered,
-                    sort: &sort,
+                    offsets: &sort.offsets,
+                    keys: &sort.keys,
+                    order: &sort.order,
                     solve: &solve.state,
                     args: &solve.args,
+                    table: &pipelines.table,
                 },
             )
         });
@@ -319,8 +323,8 @@ impl Backend for GpuBackend {
             .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
         self.gain = frame.fluid.pressure_gain;
         let timed = self.profiling && self.timer.as_mut().is_some_and(|t| t.can_record());
-        let pbf = frame.params.solver == Solver::Pbf;
-        if pbf {
+        let iterates = solvers::kind(frame.params.solver).iterates();
+        if iterates {
             self.particles.solve.begin_frame(&self.queue);
         }
         let mut encoder = self
@@ -338,7 +342,7 @@ impl Backend for GpuBackend {
                 t.resolve(&mut encoder, substeps);
             }
         }
-        let counted = pbf && self.particles.solve.end_frame(&mut encoder);
+        let counted = iterates && self.particles.solve.end_frame(&mut encoder);
         self.queue.submit([encoder.finish()]);
         if timed {
             if let Some(t) = &self.timer {
@@ -362,7 +366,7 @@ impl Backend for GpuBackend {
         self.queue.submit([encoder.finish()]);
         PendingState::Gpu(StateReadback {
             device: self.device.clone(),
-            pressure: self.params.pressure_model(self.gain),
+            pressure: crate::sim::solvers::PressureModel::new(&self.params, self.gain),
             pos: pos.map(),
             vel: vel.map(),
             density: density.map(),
@@ -434,6 +438,11 @@ impl GpuBackend {
         let n = groups(self.count, WORKGROUP_SIZE);
         let p = &self.pipelines;
         let g = &self.particles.groups[self.cur];
+        let run = Run {
+            workgroups: n,
+            params,
+            args: &self.particles.solve.args,
+        };
         for (s, name) in stage_names(params.solver).into_iter().enumerate() {
             let timestamp_writes = match (timed, &self.timer) {
                 (Some(sub), Some(t)) => Some(t.writes(sub, s)),
@@ -443,51 +452,15 @@ impl GpuBackend {
                 label: Some(name),
                 timestamp_writes,
             });
-            match (s, params.solver) {
-                (0, _) => dispatch(&mut pass, &p.predict, &g.predict, n),
-                (1, _) => self.particles.sort.encode(&mut pass, self.sort_method),
-                (2, _) => {
+            match s {
+                0 => dispatch(&mut pass, &p.predict, &g.predict, n),
+                1 => self.particles.sort.encode(&mut pass, self.sort_method),
+                2 => {
                     dispatch(&mut pass, &p.reorder, &g.reorder, n);
                     dispatch(&mut pass, &p.list, &g.list, n);
                 }
-                (3, Solver::Wcsph) => dispatch(&mut pass, &p.density, &g.density, n),
-                (4, Solver::Wcsph) => dispatch(&mut pass, &p.pressure, &g.pressure, n),
-                (5, Solver::Wcsph) => dispatch(&mut pass, &p.integrate, &g.integrate, n),
-                (3, Solver::Pbf) => {
-                    // Every iteration up to the cap is encoded; the decide pass sets the
-                    // dispatches after convergence to no workgroups.
-                    let args = &self.particles.solve.args;
-                    dispatch(&mut pass, &p.begin, &g.pbf.begin, 1);
-                    dispatch(&mut pass, &p.warm, &g.pbf.warm, n);
-                    for k in 1..=params.iterations {
-                        indirect(&mut pass, &p.lambda, g.pbf.lambda(from(k)), args, 0);
-                        dispatch(&mut pass, &p.decide, &g.pbf.decide, 1);
-                        indirect(&mut pass, &p.correct, g.pbf.correct(from(k)), args, 0);
-                    }
-                    indirect(&mut pass, &p.copy, &g.pbf.copy, args, COPY_ARGS);
-                }
-                (4, Solver::Pbf) => {
-                    dispatch(&mut pass, &p.velocity, &g.pbf.velocity, n);
-                    if params.vorticity > 0.0 || params.surface_tension > 0.0 {
-                        dispatch(&mut pass, &p.curl, &g.pbf.curl, n);
-                    }
-                }
-                (5, Solver::Pbf) => dispatch(&mut pass, &p.viscosity, &g.pbf.viscosity, n),
-                _ => unreachable!("a substep has {STAGES} stages"),
+                own => g.solver(params.solver).encode(own - 3, &mut pass, &run),
             }
         }
     }
-}
-
-/// A dispatch whose workgroup count the GPU wrote at `offset` of `args`.
-fn indirect(
-    pass: &mut wgpu::ComputePass<'_>,
-    pipeline: &wgpu::ComputePipeline,
-    group: &wgpu::BindGroup,
-    args: &wgpu::Buffer,
-    offset: u64,
-) {
-    pass.set_pipeline(pipeline);
-    pass.set_bind_group(0, group, &[]);
-    pass.dispatch_workgroups_indirect(args, offset);
 }

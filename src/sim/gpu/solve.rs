@@ -3,7 +3,7 @@
 //! a frame copies them out only while no earlier copy is still on its way.
 
 use crate::gpu::layout::gpu_struct;
-use crate::sim::backend::Solve;
+use crate::sim::convergence::Solve;
 
 gpu_struct! {
     /// `Solve` in `solve.wgsl` (its atomics as plain words): what the statistics' offsets

@@ -3,7 +3,8 @@
 
 use super::wire::{Command, Reply};
 use super::Link;
-use crate::sim::backend::{Backend, PendingState, Solve, Substeps};
+use crate::sim::backend::{Backend, PendingState, Substeps};
+use crate::sim::convergence::Solve;
 use crate::sim::error::SimError;
 use crate::sim::params::Params;
 use crate::sim::pick::{nearest_hit, PendingPick, Ray};

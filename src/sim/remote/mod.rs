@@ -53,7 +53,8 @@ pub trait Link {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::backend::{Backend, Solve};
+    use crate::sim::backend::Backend;
+    use crate::sim::convergence::Solve;
     use crate::sim::params::Params;
     use crate::sim::state::{Aabb, InitialState, Obstacle, Pointer};
     use glam::Vec3;

@@ -1,7 +1,7 @@
 //! The protocol: each backend call as a [`Command`] and each finished frame as a [`Reply`],
 //! a JSON header plus one `f32` array, checked on arrival like any input.
 
-use crate::sim::backend::Solve;
+use crate::sim::convergence::Solve;
 use crate::sim::params::Params;
 use crate::sim::state::{Aabb, InitialState, Obstacle, Pointer};
 use glam::Vec3;

@@ -5,9 +5,11 @@
 //! friction and pull, curl and normals, and XSPH with vorticity confinement and surface
 //! tension.
 
-use super::forces::{surface_tension, walls};
-use super::{collide, pair_dir, swept, Neighbours, Solve, Stepped};
 use crate::sim::constants::{BOUNDARY_PUSH, ERROR_SCALE, MAX_CORRECTION};
+use crate::sim::convergence::Solve;
+use crate::sim::cpu::collision::{collide, swept};
+use crate::sim::cpu::forces::{surface_tension, walls};
+use crate::sim::cpu::neighbours::{pair_dir, Neighbours, Stepped};
 use crate::sim::layout::SimParams;
 use glam::Vec3;
 use rayon::prelude::*;

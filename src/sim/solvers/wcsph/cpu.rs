@@ -1,9 +1,10 @@
 //! The CPU twin of the WCSPH passes (`shaders/sim/wcsph/`): density (the solids' share
 //! included, and the surface normals surface tension needs), pressure, integrate.
 
-use super::forces::{surface_tension, walls};
-use super::{collide, pair_dir, Neighbours, Stepped};
 use crate::sim::constants::BOUNDARY_PUSH;
+use crate::sim::cpu::collision::collide;
+use crate::sim::cpu::forces::{surface_tension, walls};
+use crate::sim::cpu::neighbours::{density_at, pair_dir, Neighbours, Stepped};
 use crate::sim::layout::SimParams;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -36,21 +37,6 @@ pub(super) fn step(nb: &Neighbours, ids: &[u32], vpred: &[Vec3]) -> Stepped {
         recovered: moved.iter().filter(|m| m.2).count() as u32,
         solve: None,
     }
-}
-
-/// ρ (the solids' share included) and ρ_near, as `density.wgsl`.
-pub(super) fn density_at(nb: &Neighbours, i: usize) -> [f32; 2] {
-    let (mut sum, mut near) = (0.0f32, 0.0f32);
-    nb.for_each(i, |_, _, r2| {
-        let q = 1.0 - r2.sqrt() * nb.u.inv_h;
-        let q2 = q * q;
-        sum += q2;
-        near += q2 * q;
-    });
-    [
-        nb.u.mass * nb.u.density_coeff * sum + nb.u.rest_density * nb.boundary(nb.pred[i]).gamma,
-        nb.u.mass * nb.u.near_coeff * near,
-    ]
 }
 
 /// The outward surface normal h Σ (m/ρ0)(−∇W), as `density.wgsl` writes it.
