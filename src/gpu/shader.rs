@@ -47,3 +47,73 @@ impl ShaderModuleSource {
         })
     }
 }
+
+/// An entry point's group-0 bindings, `(slot, name)`, the names its WGSL gives them.
+pub type Bindings = &'static [(u32, &'static str)];
+
+/// One compute entry point of a module and the bindings it uses: declared once, beside the
+/// module, bound by name ([`Self::bind`]), and held by `tests/it/shaders.rs` to the globals
+/// naga finds the entry point using, so a binding the WGSL and the Rust disagree on fails a
+/// test rather than a GPU run.
+#[derive(Clone, Copy, Debug)]
+pub struct ComputeEntry {
+    pub module: ShaderModuleSource,
+    pub entry: &'static str,
+    pub bindings: Bindings,
+}
+
+impl ComputeEntry {
+    /// Its pipeline, from a module of its own.
+    pub fn pipeline(&self, device: &wgpu::Device) -> wgpu::ComputePipeline {
+        self.pipeline_of(device, &self.module.create(device))
+    }
+
+    /// Its pipeline from `module`, already made from [`Self::module`] (entry points that
+    /// share a module).
+    pub fn pipeline_of(
+        &self,
+        device: &wgpu::Device,
+        module: &wgpu::ShaderModule,
+    ) -> wgpu::ComputePipeline {
+        super::compute_pipeline(device, module, self.entry)
+    }
+
+    /// The slot of binding `name`.
+    pub fn slot(&self, name: &str) -> u32 {
+        self.bindings
+            .iter()
+            .find(|(_, n)| *n == name)
+            .map(|(slot, _)| *slot)
+            .unwrap_or_else(|| panic!("{} has no binding `{name}`", self.label()))
+    }
+
+    /// The bind group of `pipeline` (made from this entry) over whole buffers given by
+    /// name: every binding it declares, each once, and nothing else.
+    pub fn bind(
+        &self,
+        device: &wgpu::Device,
+        pipeline: &wgpu::ComputePipeline,
+        named: &[(&str, &wgpu::Buffer)],
+    ) -> wgpu::BindGroup {
+        for (name, _) in named {
+            self.slot(name);
+        }
+        let list: Vec<(u32, &wgpu::Buffer)> = self
+            .bindings
+            .iter()
+            .map(|(slot, name)| {
+                let buffer = named
+                    .iter()
+                    .find(|(n, _)| n == name)
+                    .unwrap_or_else(|| panic!("{}: no buffer for `{name}`", self.label()))
+                    .1;
+                (*slot, buffer)
+            })
+            .collect();
+        super::bind_buffers(device, pipeline, &list)
+    }
+
+    fn label(&self) -> String {
+        format!("{} ({})", self.module.label, self.entry)
+    }
+}

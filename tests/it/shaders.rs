@@ -5,8 +5,10 @@ use naga::valid::{Capabilities, ValidationFlags, Validator};
 use std::path::{Path, PathBuf};
 use tidepool::gpu::layout::GpuLayout;
 use tidepool::gpu::minify::minify;
+use tidepool::gpu::shader::ComputeEntry;
 use tidepool::shaders::all;
 use tidepool::sim::layout::{BitonicParams, PickParams, ScanParams, SimParams, SortParams};
+use tidepool::sim::shaders::ENTRIES;
 
 fn wgsl_files(dir: &Path, out: &mut Vec<PathBuf>) {
     for entry in std::fs::read_dir(dir).unwrap() {
@@ -114,4 +116,71 @@ fn gpu_layout_matches_wgsl() {
     check_layout::<tidepool::render::fluid::anisotropy::AnisotropyParams>();
     check_layout::<tidepool::render::fluid::whitewater::Diffuse>();
     check_layout::<tidepool::render::fluid::whitewater::WhitewaterParams>();
+}
+
+/// What `entry` binds, `(group, slot, name)`, as naga finds its code using them.
+fn used_bindings(e: &ComputeEntry) -> Vec<(u32, u32, String)> {
+    let label = format!("{} ({})", e.module.label, e.entry);
+    let (module, info) = validate(&label, &e.module.source());
+    let index = module
+        .entry_points
+        .iter()
+        .position(|ep| ep.name == e.entry)
+        .unwrap_or_else(|| panic!("{label}: no such entry point"));
+    let uses = info.get_entry_point(index);
+    let mut used: Vec<(u32, u32, String)> = module
+        .global_variables
+        .iter()
+        .filter(|(handle, _)| !uses[*handle].is_empty())
+        .filter_map(|(_, var)| {
+            let b = var.binding.as_ref()?;
+            Some((b.group, b.binding, var.name.clone().unwrap_or_default()))
+        })
+        .collect();
+    used.sort();
+    used
+}
+
+/// Every compute entry point's bindings, declared once in Rust by name, are exactly the ones
+/// its WGSL uses, slot for slot and name for name: a pipeline whose Rust and WGSL disagree
+/// fails here, not at bind-group creation on a GPU.
+#[test]
+fn every_entry_point_declares_the_bindings_its_wgsl_uses() {
+    assert!(!ENTRIES.is_empty());
+    let mut wrong = Vec::new();
+    for e in ENTRIES {
+        let mut declared: Vec<(u32, u32, String)> = e
+            .bindings
+            .iter()
+            .map(|(slot, name)| (0, *slot, name.to_string()))
+            .collect();
+        declared.sort();
+        let used = used_bindings(e);
+        if declared != used {
+            wrong.push(format!(
+                "{} ({}): declared {declared:?}, the WGSL uses {used:?}",
+                e.module.label, e.entry
+            ));
+        }
+    }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+/// The check can fail: an entry point declared with one binding renamed and one left out is
+/// caught.
+#[test]
+fn a_binding_declared_wrong_is_caught() {
+    let real = tidepool::sim::shaders::PICK_MAIN;
+    let wrong = ComputeEntry {
+        bindings: &[(0, "pick"), (1, "positions")],
+        ..real
+    };
+    let used = used_bindings(&wrong);
+    let declared: Vec<(u32, u32, String)> = wrong
+        .bindings
+        .iter()
+        .map(|(slot, name)| (0, *slot, name.to_string()))
+        .collect();
+    assert_ne!(declared, used);
+    assert_eq!(used.len(), real.bindings.len());
 }

@@ -4,11 +4,10 @@
 //! device; and the bind groups one buffer set needs for each ping-pong parity.
 
 use super::sort::SortPipelines;
-use crate::gpu::compute_pipeline;
 use crate::sim::boundary::Table;
 use crate::sim::params::Solver;
-use crate::sim::shaders;
-use crate::sim::solvers::{self, group, BoundPasses, Buffers, GpuPasses};
+use crate::sim::shaders::{LIST_MAIN, PICK_MAIN, PREDICT_MAIN, REORDER_MAIN};
+use crate::sim::solvers::{self, BoundPasses, Buffers, GpuPasses};
 use std::sync::Arc;
 
 pub struct Pipelines {
@@ -41,14 +40,11 @@ impl Groups {
 
 impl Pipelines {
     pub fn new(device: &wgpu::Device) -> Self {
-        let main = |source: crate::gpu::shader::ShaderModuleSource| {
-            compute_pipeline(device, &source.create(device), "main")
-        };
         Self {
-            predict: main(shaders::PREDICT),
-            reorder: main(shaders::REORDER),
-            list: main(shaders::LIST),
-            pick: main(shaders::PICK),
+            predict: PREDICT_MAIN.pipeline(device),
+            reorder: REORDER_MAIN.pipeline(device),
+            list: LIST_MAIN.pipeline(device),
+            pick: PICK_MAIN.pipeline(device),
             sort: Arc::new(SortPipelines::new(device)),
             solvers: Solver::ALL
                 .iter()
@@ -70,34 +66,39 @@ impl Pipelines {
         let u = b.uniforms;
         let (here, there) = (c, 1 - c);
         Groups {
-            predict: group(
+            predict: PREDICT_MAIN.bind(
                 device,
                 &self.predict,
                 &[
-                    (0, u),
-                    (1, &b.pos[here]),
-                    (2, &b.vel[here]),
-                    (3, &b.pos[there]),
-                    (4, b.keys),
-                    (9, b.obstacles),
+                    ("params", u),
+                    ("pos", &b.pos[here]),
+                    ("vel", &b.vel[here]),
+                    ("pred_out", &b.pos[there]),
+                    ("keys", b.keys),
+                    ("obstacles", b.obstacles),
                 ],
             ),
-            reorder: group(
+            reorder: REORDER_MAIN.bind(
                 device,
                 &self.reorder,
                 &[
-                    (0, u),
-                    (1, b.order),
-                    (2, &b.pos[there]),
-                    (3, &b.vel[here]),
-                    (4, &b.pos[here]),
-                    (5, &b.vel[there]),
+                    ("params", u),
+                    ("order", b.order),
+                    ("pred_in", &b.pos[there]),
+                    ("vel_in", &b.vel[here]),
+                    ("pred_out", &b.pos[here]),
+                    ("vel_out", &b.vel[there]),
                 ],
             ),
-            list: group(
+            list: LIST_MAIN.bind(
                 device,
                 &self.list,
-                &[(0, u), (1, b.offsets), (2, &b.pos[here]), (10, b.list)],
+                &[
+                    ("params", u),
+                    ("offsets", b.offsets),
+                    ("pred", &b.pos[here]),
+                    ("list", b.list),
+                ],
             ),
             solvers: self.solvers.iter().map(|s| s.bind(device, c, b)).collect(),
         }

@@ -1,9 +1,10 @@
 //! The pick pass, bound to both of the solver's position buffers.
 
-use crate::gpu::{bind_group, buffers, dispatch, groups, storage, uniform, Readback};
+use crate::gpu::{dispatch, groups, storage, uniform, Readback};
 use crate::sim::constants::WORKGROUP_SIZE;
 use crate::sim::layout::PickParams;
 use crate::sim::pick::{PendingPick, Ray};
+use crate::sim::shaders::PICK_MAIN;
 
 pub struct GpuPicker {
     pipeline: wgpu::ComputePipeline,
@@ -20,12 +21,11 @@ impl GpuPicker {
     ) -> Self {
         let uniforms = uniform(device, "pick params", &PickParams::default());
         let nearest = storage(device, "pick nearest", 4);
-        let layout = pipeline.get_bind_group_layout(0);
         let groups = positions.map(|pos| {
-            bind_group(
+            PICK_MAIN.bind(
                 device,
-                &layout,
-                &buffers(&[(0, &uniforms), (1, pos), (2, &nearest)]),
+                pipeline,
+                &[("pick", &uniforms), ("pos", pos), ("nearest", &nearest)],
             )
         });
         Self {

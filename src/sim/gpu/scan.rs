@@ -1,10 +1,10 @@
 //! Exclusive prefix sum of a `u32` buffer in place, on the GPU: the counting sort's cell
 //! offsets and the marching-cubes triangle offsets.
 
-use crate::gpu::{bind_buffers, compute_pipeline, dispatch, groups, storage, uniform};
+use crate::gpu::{dispatch, groups, storage, uniform};
 use crate::sim::constants::{SCAN_BLOCK, WORKGROUP_SIZE};
 use crate::sim::layout::ScanParams;
-use crate::sim::shaders;
+use crate::sim::shaders::{self, SCAN_ADD, SCAN_BLOCKS};
 
 pub struct ScanPipelines {
     scan_blocks: wgpu::ComputePipeline,
@@ -15,8 +15,8 @@ impl ScanPipelines {
     pub fn new(device: &wgpu::Device) -> Self {
         let scan = shaders::SCAN.create(device);
         Self {
-            scan_blocks: compute_pipeline(device, &scan, "scan_blocks"),
-            add_block_sums: compute_pipeline(device, &scan, "add_block_sums"),
+            scan_blocks: SCAN_BLOCKS.pipeline_of(device, &scan),
+            add_block_sums: SCAN_ADD.pipeline_of(device, &scan),
         }
     }
 }
@@ -45,15 +45,23 @@ impl Scan {
                 },
             );
             let level_data = buffers.last().map_or(data, |b| b);
-            let scan_bg = bind_buffers(
+            let scan_bg = SCAN_BLOCKS.bind(
                 device,
                 &p.scan_blocks,
-                &[(0, &params), (1, level_data), (2, &sums)],
+                &[
+                    ("scan", &params),
+                    ("data", level_data),
+                    ("block_sums", &sums),
+                ],
             );
-            let add_bg = bind_buffers(
+            let add_bg = SCAN_ADD.bind(
                 device,
                 &p.add_block_sums,
-                &[(0, &params), (1, level_data), (3, &sums)],
+                &[
+                    ("scan", &params),
+                    ("data", level_data),
+                    ("scanned_sums", &sums),
+                ],
             );
             levels.push((level_len, scan_bg, add_bg));
             buffers.push(params);

@@ -3,13 +3,13 @@
 //! and bitonic sort produce the same structure and can be swapped between substeps.
 
 use super::scan::{Scan, ScanPipelines};
-use crate::gpu::{
-    bind_buffers, bind_group, compute_pipeline, dispatch, groups, storage, uniform, GpuContext,
-};
+use crate::gpu::{bind_group, dispatch, groups, storage, uniform, GpuContext};
 use crate::sim::constants::{SCAN_BLOCK, WORKGROUP_SIZE};
 use crate::sim::layout::{BitonicParams, SortParams};
 use crate::sim::params::SortMethod;
-use crate::sim::shaders;
+use crate::sim::shaders::{
+    self, BITONIC_COMPARE, BITONIC_FINISH, BITONIC_INIT, SORT_CLEAR, SORT_HISTOGRAM, SORT_SCATTER,
+};
 use std::sync::Arc;
 use wgpu::ComputePass;
 
@@ -28,15 +28,14 @@ impl SortPipelines {
     pub fn new(device: &wgpu::Device) -> Self {
         let counting = shaders::COUNTING_SORT.create(device);
         let bitonic = shaders::BITONIC_SORT.create(device);
-        let p = compute_pipeline;
         Self {
-            clear: p(device, &counting, "clear"),
-            histogram: p(device, &counting, "histogram"),
-            scatter: p(device, &counting, "scatter"),
+            clear: SORT_CLEAR.pipeline_of(device, &counting),
+            histogram: SORT_HISTOGRAM.pipeline_of(device, &counting),
+            scatter: SORT_SCATTER.pipeline_of(device, &counting),
             scan: ScanPipelines::new(device),
-            init: p(device, &bitonic, "init"),
-            compare: p(device, &bitonic, "compare_exchange"),
-            finish: p(device, &bitonic, "finish"),
+            init: BITONIC_INIT.pipeline_of(device, &bitonic),
+            compare: BITONIC_COMPARE.pipeline_of(device, &bitonic),
+            finish: BITONIC_FINISH.pipeline_of(device, &bitonic),
         }
     }
 }
@@ -184,16 +183,27 @@ impl CountingSort {
     ) -> Self {
         let rank = storage(device, "rank", u64::from(count) * 4);
         Self {
-            clear: bind_buffers(device, &p.clear, &[(0, params), (2, offsets)]),
-            histogram: bind_buffers(
+            clear: SORT_CLEAR.bind(device, &p.clear, &[("sort", params), ("counts", offsets)]),
+            histogram: SORT_HISTOGRAM.bind(
                 device,
                 &p.histogram,
-                &[(0, params), (1, keys), (2, offsets), (3, &rank)],
+                &[
+                    ("sort", params),
+                    ("keys", keys),
+                    ("counts", offsets),
+                    ("rank", &rank),
+                ],
             ),
-            scatter: bind_buffers(
+            scatter: SORT_SCATTER.bind(
                 device,
                 &p.scatter,
-                &[(0, params), (1, keys), (3, &rank), (4, offsets), (5, order)],
+                &[
+                    ("sort", params),
+                    ("keys", keys),
+                    ("rank", &rank),
+                    ("offsets", offsets),
+                    ("order", order),
+                ],
             ),
             scan: Scan::new(device, &p.scan, offsets, table_size + 1),
             _rank: rank,
@@ -228,19 +238,23 @@ impl BitonicSort {
         let p = &sort.pipelines;
         let padded = sort.capacity.next_power_of_two();
         let pairs = storage(device, "bitonic pairs", u64::from(padded) * 8);
-        let init = bind_buffers(
+        let init = BITONIC_INIT.bind(
             device,
             &p.init,
-            &[(1, &pairs), (2, &sort.params), (3, &sort.keys)],
+            &[
+                ("pairs", &pairs),
+                ("sort", &sort.params),
+                ("keys", &sort.keys),
+            ],
         );
-        let finish = bind_buffers(
+        let finish = BITONIC_FINISH.bind(
             device,
             &p.finish,
             &[
-                (1, &pairs),
-                (2, &sort.params),
-                (4, &sort.order),
-                (5, &sort.offsets),
+                ("pairs", &pairs),
+                ("sort", &sort.params),
+                ("order", &sort.order),
+                ("offsets", &sort.offsets),
             ],
         );
 
@@ -285,7 +299,10 @@ impl BitonicSort {
                 bind_group(
                     device,
                     &layout,
-                    &[(0, stage), (1, pairs.as_entire_binding())],
+                    &[
+                        (BITONIC_COMPARE.slot("stage"), stage),
+                        (BITONIC_COMPARE.slot("pairs"), pairs.as_entire_binding()),
+                    ],
                 )
             })
             .collect();

@@ -10,7 +10,6 @@ pub mod wcsph;
 use super::cpu::neighbours::{Neighbours, Stepped};
 use super::params::{Params, Solver};
 use crate::gpu::Cacheable;
-use crate::gpu::{bind_group, buffers};
 use glam::Vec3;
 
 /// One solver: its timed stages, step limit and pressure, its GPU passes and its CPU twin.
@@ -128,25 +127,16 @@ impl<'a> Buffers<'a> {
     pub fn visiting(
         &self,
         at: &'a wgpu::Buffer,
-        own: &[(u32, &'a wgpu::Buffer)],
-    ) -> Vec<(u32, &'a wgpu::Buffer)> {
+        own: &[(&'static str, &'a wgpu::Buffer)],
+    ) -> Vec<(&'static str, &'a wgpu::Buffer)> {
         let mut list = vec![
-            (0, self.uniforms),
-            (1, self.offsets),
-            (2, at),
-            (3, self.density),
-            (10, self.list),
+            ("params", self.uniforms),
+            ("offsets", self.offsets),
+            ("pred", at),
+            ("density", self.density),
+            ("list", self.list),
         ];
         list.extend_from_slice(own);
         list
     }
-}
-
-/// The bind group of `p` over `list`.
-pub fn group(
-    device: &wgpu::Device,
-    p: &wgpu::ComputePipeline,
-    list: &[(u32, &wgpu::Buffer)],
-) -> wgpu::BindGroup {
-    bind_group(device, &p.get_bind_group_layout(0), &buffers(list))
 }

@@ -6,10 +6,13 @@
 //! decides how many ran). `scratch` then holds the vorticities, and the surface normals
 //! after them.
 
-use crate::gpu::{compute_pipeline, dispatch};
+use crate::gpu::dispatch;
 use crate::sim::gpu::solve::COPY_ARGS;
-use crate::sim::shaders;
-use crate::sim::solvers::{group, BoundPasses, Buffers, GpuPasses, Run};
+use crate::sim::shaders::{
+    COPY_MAIN, CORRECT_MAIN, CURL_MAIN, DECIDE, DECIDE_BEGIN, DECIDE_MAIN, LAMBDA_MAIN,
+    VELOCITY_MAIN, VISCOSITY_MAIN, WARM_MAIN,
+};
+use crate::sim::solvers::{BoundPasses, Buffers, GpuPasses, Run};
 use std::sync::Arc;
 
 pub struct Pipelines(Arc<Stages>);
@@ -28,20 +31,17 @@ struct Stages {
 
 impl Pipelines {
     pub fn new(device: &wgpu::Device) -> Self {
-        let main = |source: crate::gpu::shader::ShaderModuleSource| {
-            compute_pipeline(device, &source.create(device), "main")
-        };
-        let decide = shaders::DECIDE.create(device);
+        let decide = DECIDE.create(device);
         Self(Arc::new(Stages {
-            warm: main(shaders::WARM),
-            lambda: main(shaders::LAMBDA),
-            begin: compute_pipeline(device, &decide, "begin"),
-            decide: compute_pipeline(device, &decide, "decide"),
-            correct: main(shaders::CORRECT),
-            copy: main(shaders::COPY),
-            velocity: main(shaders::VELOCITY),
-            curl: main(shaders::CURL),
-            viscosity: main(shaders::VISCOSITY),
+            warm: WARM_MAIN.pipeline(device),
+            lambda: LAMBDA_MAIN.pipeline(device),
+            begin: DECIDE_BEGIN.pipeline_of(device, &decide),
+            decide: DECIDE_MAIN.pipeline_of(device, &decide),
+            correct: CORRECT_MAIN.pipeline(device),
+            copy: COPY_MAIN.pipeline(device),
+            velocity: VELOCITY_MAIN.pipeline(device),
+            curl: CURL_MAIN.pipeline(device),
+            viscosity: VISCOSITY_MAIN.pipeline(device),
         }))
     }
 }
@@ -97,79 +97,101 @@ impl GpuPasses for Pipelines {
             Slot::Scratch => b.scratch,
         };
         let lambda = |from: Slot| {
-            group(
+            LAMBDA_MAIN.bind(
                 device,
                 &p.lambda,
                 &b.visiting(
                     at(from),
-                    &[(4, sorted), (9, b.obstacles), (11, table), (12, b.solve)],
+                    &[
+                        ("sorted", sorted),
+                        ("obstacles", b.obstacles),
+                        ("boundary_table", table),
+                        ("solve", b.solve),
+                    ],
                 ),
             )
         };
         let correct = |from: Slot| {
-            group(
+            CORRECT_MAIN.bind(
                 device,
                 &p.correct,
                 &b.visiting(
                     at(from),
                     &[
-                        (4, sorted),
-                        (5, at(from.other())),
-                        (9, b.obstacles),
-                        (11, table),
+                        ("sorted", sorted),
+                        ("pos_out", at(from.other())),
+                        ("obstacles", b.obstacles),
+                        ("boundary_table", table),
                     ],
                 ),
             )
         };
+        let decision = [("params", u), ("solve", b.solve), ("args", b.args)];
         let (v_new, v_pred) = (&b.vel[c], &b.vel[1 - c]);
         Box::new(Groups {
             stages: p.clone(),
-            begin: group(device, &p.begin, &[(0, u), (12, b.solve), (13, b.args)]),
-            warm: group(
+            begin: DECIDE_BEGIN.bind(device, &p.begin, &decision),
+            warm: WARM_MAIN.bind(
                 device,
                 &p.warm,
                 &b.visiting(
                     sorted,
                     &[
-                        (4, sorted),
-                        (5, result),
-                        (7, v_pred),
-                        (9, b.obstacles),
-                        (11, table),
+                        ("sorted", sorted),
+                        ("pos_out", result),
+                        ("vel_pred", v_pred),
+                        ("obstacles", b.obstacles),
+                        ("boundary_table", table),
                     ],
                 ),
             ),
             lambda: [Slot::Result, Slot::Scratch].map(lambda),
-            decide: group(device, &p.decide, &[(0, u), (12, b.solve), (13, b.args)]),
+            decide: DECIDE_MAIN.bind(device, &p.decide, &decision),
             correct: [Slot::Result, Slot::Scratch].map(correct),
-            copy: group(device, &p.copy, &[(0, u), (2, b.scratch), (3, result)]),
-            velocity: group(
+            copy: COPY_MAIN.bind(
+                device,
+                &p.copy,
+                &[("params", u), ("pos_in", b.scratch), ("pos_out", result)],
+            ),
+            velocity: VELOCITY_MAIN.bind(
                 device,
                 &p.velocity,
                 &[
-                    (0, u),
-                    (1, sorted),
-                    (2, v_pred),
-                    (3, result),
-                    (4, v_new),
-                    (5, b.recovered),
-                    (6, b.density),
-                    (9, b.obstacles),
-                    (11, table),
-                    (12, b.solve),
+                    ("params", u),
+                    ("sorted", sorted),
+                    ("vel_pred", v_pred),
+                    ("pos_io", result),
+                    ("vel_out", v_new),
+                    ("recovered", b.recovered),
+                    ("density", b.density),
+                    ("obstacles", b.obstacles),
+                    ("boundary_table", table),
+                    ("solve", b.solve),
                 ],
             ),
-            curl: group(
+            curl: CURL_MAIN.bind(
                 device,
                 &p.curl,
-                &b.visiting(result, &[(4, sorted), (5, v_new), (6, b.scratch)]),
+                &b.visiting(
+                    result,
+                    &[
+                        ("sorted", sorted),
+                        ("vel", v_new),
+                        ("surface_out", b.scratch),
+                    ],
+                ),
             ),
-            viscosity: group(
+            viscosity: VISCOSITY_MAIN.bind(
                 device,
                 &p.viscosity,
                 &b.visiting(
                     result,
-                    &[(4, sorted), (5, v_new), (6, b.scratch), (7, v_pred)],
+                    &[
+                        ("sorted", sorted),
+                        ("vel", v_new),
+                        ("surface", b.scratch),
+                        ("vel_out", v_pred),
+                    ],
                 ),
             ),
         })

@@ -1,8 +1,8 @@
 //! WCSPH's passes (`shaders/sim/wcsph/`): density, pressure, integrate, one dispatch each.
 
-use crate::gpu::{compute_pipeline, dispatch};
-use crate::sim::shaders;
-use crate::sim::solvers::{group, BoundPasses, Buffers, GpuPasses, Run};
+use crate::gpu::dispatch;
+use crate::sim::shaders::{DENSITY_MAIN, INTEGRATE_MAIN, PRESSURE_MAIN};
+use crate::sim::solvers::{BoundPasses, Buffers, GpuPasses, Run};
 use std::sync::Arc;
 
 pub struct Pipelines(Arc<Stages>);
@@ -15,13 +15,10 @@ struct Stages {
 
 impl Pipelines {
     pub fn new(device: &wgpu::Device) -> Self {
-        let main = |source: crate::gpu::shader::ShaderModuleSource| {
-            compute_pipeline(device, &source.create(device), "main")
-        };
         Self(Arc::new(Stages {
-            density: main(shaders::DENSITY),
-            pressure: main(shaders::PRESSURE),
-            integrate: main(shaders::INTEGRATE),
+            density: DENSITY_MAIN.pipeline(device),
+            pressure: PRESSURE_MAIN.pipeline(device),
+            integrate: INTEGRATE_MAIN.pipeline(device),
         }))
     }
 }
@@ -39,39 +36,43 @@ impl GpuPasses for Pipelines {
         let (here, there) = (c, 1 - c);
         Box::new(Groups {
             stages: p.clone(),
-            density: group(
+            density: DENSITY_MAIN.bind(
                 device,
                 &p.density,
                 &b.visiting(
                     &b.pos[here],
-                    &[(6, b.scratch), (9, b.obstacles), (11, b.table)],
+                    &[
+                        ("normals", b.scratch),
+                        ("obstacles", b.obstacles),
+                        ("boundary_table", b.table),
+                    ],
                 ),
             ),
-            pressure: group(
+            pressure: PRESSURE_MAIN.bind(
                 device,
                 &p.pressure,
                 &b.visiting(
                     &b.pos[here],
                     &[
-                        (4, &b.vel[there]),
-                        (5, &b.vel[here]),
-                        (6, b.scratch),
-                        (9, b.obstacles),
-                        (11, b.table),
+                        ("vel_in", &b.vel[there]),
+                        ("vel_out", &b.vel[here]),
+                        ("normals", b.scratch),
+                        ("obstacles", b.obstacles),
+                        ("boundary_table", b.table),
                     ],
                 ),
             ),
-            integrate: group(
+            integrate: INTEGRATE_MAIN.bind(
                 device,
                 &p.integrate,
                 &b.visiting(
                     &b.pos[here],
                     &[
-                        (4, &b.vel[here]),
-                        (5, &b.vel[there]),
-                        (6, &b.pos[there]),
-                        (7, b.recovered),
-                        (9, b.obstacles),
+                        ("vel_in", &b.vel[here]),
+                        ("vel_io", &b.vel[there]),
+                        ("pos_out", &b.pos[there]),
+                        ("recovered", b.recovered),
+                        ("obstacles", b.obstacles),
                     ],
                 ),
             ),
