@@ -99,7 +99,7 @@ pub struct ParticleBuffers<'a> {
     pub velocities: [&'a wgpu::Buffer; 2],
     pub current: usize,
     /// The solver's neighbour lists of the current particles, where it has them.
-    pub neighbours: Option<Neighbours<'a>>,
+    pub neighbours: Option<NeighbourLists<'a>>,
 }
 
 /// Each particle's neighbours as the solver's last substep listed them
@@ -107,7 +107,7 @@ pub struct ParticleBuffers<'a> {
 /// `k·list_stride + i` the k-th), for the particles it listed: indices below the uniforms'
 /// `particle_count`, in the order the current positions hold them.
 #[derive(Clone, Copy, Debug)]
-pub struct Neighbours<'a> {
+pub struct NeighbourLists<'a> {
     /// The solver's uniforms (`SimParams`): `particle_count`, `list_stride`, `h`.
     pub params: &'a wgpu::Buffer,
     pub list: &'a wgpu::Buffer,

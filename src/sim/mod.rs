@@ -26,7 +26,7 @@ mod state_readback;
 mod step;
 pub mod timing;
 
-pub use backend::{Backend, Neighbours, ParticleBuffers, PendingState, Substeps};
+pub use backend::{Backend, NeighbourLists, ParticleBuffers, PendingState, Substeps};
 pub use convergence::Solve;
 pub use error::SimError;
 pub use params::{Params, Solver, SortMethod};

@@ -11,7 +11,7 @@ use tidepool::render::camera::OrbitCamera;
 use tidepool::render::fluid::anisotropy::{ellipsoids, Anisotropy, Ellipsoid};
 use tidepool::render::method::RenderMode;
 use tidepool::render::Renderer;
-use tidepool::sim::{Aabb, Neighbours, ParticleBuffers};
+use tidepool::sim::{Aabb, NeighbourLists, ParticleBuffers};
 
 const SPACING: f32 = 0.015;
 /// The solver's support radius at this spacing.
@@ -65,7 +65,7 @@ fn listed(ctx: &GpuContext) -> Listed {
 }
 
 impl Listed {
-    fn neighbours(&self) -> Neighbours<'_> {
+    fn neighbours(&self) -> NeighbourLists<'_> {
         self.buffers.neighbours()
     }
 }

@@ -9,7 +9,7 @@ use glam::{Vec3, Vec4};
 use tidepool::gpu::GpuContext;
 use tidepool::render::camera::OrbitCamera;
 use tidepool::render::fluid::whitewater::{
-    advect, spawn, surface_normals, Diffuse, Fluid, FluidBuffers, FluidGrid, Whitewater,
+    advect, spawn, surface_normals, Diffuse, FluidBuffers, FluidGrid, FluidParticles, Whitewater,
     WhitewaterParams,
 };
 use tidepool::render::method::RenderMode;
@@ -112,7 +112,7 @@ fn the_gpu_passes_match_their_cpu_twins() {
         [0, 1].map(|_| common::storage(&ctx, &points)),
         [0, 1].map(|_| common::storage(&ctx, &velocities)),
     );
-    let fluid = Fluid {
+    let fluid = FluidParticles {
         positions: &points,
         velocities: &velocities,
         list: &list,
@@ -240,7 +240,7 @@ impl Still {
     }
 
     fn step(&self, d: Diffuse, frames: usize) -> Diffuse {
-        let fluid = Fluid {
+        let fluid = FluidParticles {
             positions: &self.points,
             velocities: &self.velocities,
             list: &self.list,

@@ -2,14 +2,14 @@
 //! using anisotropic kernels*): each particle drawn as an ellipsoid shaped by the weighted
 //! covariance of its neighbours, so a flat surface of a few thousand particles is flat and
 //! a thin sheet stays a sheet. The neighbours are the solver's own lists
-//! ([`crate::sim::Neighbours`]); the compute pass is `shaders/render/fluid/anisotropy.wgsl`
+//! ([`crate::sim::NeighbourLists`]); the compute pass is `shaders/render/fluid/anisotropy.wgsl`
 //! and [`ellipsoids`] its CPU twin.
 
 use crate::gpu::layout::gpu_struct;
 use crate::gpu::{bind_group, compute_pipeline, dispatch, groups, grown, uniform, GpuContext};
 use crate::render::pipeline::Cached;
 use crate::sim::constants::{MAX_NEIGHBOURS, WORKGROUP_SIZE};
-use crate::sim::Neighbours;
+use crate::sim::NeighbourLists;
 use glam::{Mat3, Vec3, Vec4};
 use std::sync::Arc;
 
@@ -186,7 +186,7 @@ impl Anisotropy {
             &mut wgpu::CommandEncoder,
             Option<wgpu::ComputePassTimestampWrites<'_>>,
         ),
-        neighbours: Neighbours<'_>,
+        neighbours: NeighbourLists<'_>,
         (positions, current): ([&wgpu::Buffer; 2], usize),
         count: u32,
     ) -> Option<&wgpu::Buffer> {

@@ -17,7 +17,7 @@ use crate::gpu::{
 use crate::render::pipeline::{Cached, Draw};
 use crate::sim::constants::{MAX_NEIGHBOURS, WORKGROUP_SIZE};
 use crate::sim::grid::Grid;
-use crate::sim::Neighbours;
+use crate::sim::NeighbourLists;
 use glam::{Vec3, Vec4};
 use std::sync::Arc;
 
@@ -150,7 +150,7 @@ fn falloff(d: Vec3, inv_h: f32) -> f32 {
 /// The fluid as the whitewater passes read it: the solver's positions (its order),
 /// velocities and neighbour lists (`stride` entries per row, the first `listed` particles
 /// listed), with its support radius.
-pub struct Fluid<'a> {
+pub struct FluidParticles<'a> {
     pub positions: &'a [Vec4],
     pub velocities: &'a [Vec4],
     pub list: &'a [u32],
@@ -159,7 +159,7 @@ pub struct Fluid<'a> {
     pub h: f32,
 }
 
-impl Fluid<'_> {
+impl FluidParticles<'_> {
     fn neighbours(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
         let n = self.list[i].min(MAX_NEIGHBOURS) as usize;
         (1..=n).map(move |k| self.list[k * self.stride + i] as usize)
@@ -172,7 +172,7 @@ impl Fluid<'_> {
 
 /// The `surface_normals` pass: each listed particle's outward normal (w = 1), or zeros
 /// inside the water.
-pub fn surface_normals(fluid: &Fluid<'_>) -> Vec<Vec4> {
+pub fn surface_normals(fluid: &FluidParticles<'_>) -> Vec<Vec4> {
     let inv_h = 1.0 / fluid.h;
     (0..fluid.listed)
         .map(|i| {
@@ -194,7 +194,11 @@ pub fn surface_normals(fluid: &Fluid<'_>) -> Vec<Vec4> {
 
 /// What makes particle `i` shed: its trapped-air and wave-crest potentials and its kinetic
 /// energy per kilogram, unclamped; `None` for a broken particle.
-pub fn potentials(fluid: &Fluid<'_>, surface: &[Vec4], i: usize) -> Option<(f32, f32, f32)> {
+pub fn potentials(
+    fluid: &FluidParticles<'_>,
+    surface: &[Vec4],
+    i: usize,
+) -> Option<(f32, f32, f32)> {
     let inv_h = 1.0 / fluid.h;
     let xi = fluid.at(i);
     let vi = fluid.velocities[i].truncate();
@@ -225,7 +229,7 @@ pub fn potentials(fluid: &Fluid<'_>, surface: &[Vec4], i: usize) -> Option<(f32,
 
 /// The `spawn` pass: the diffuse particles the listed particles shed this frame, particle by
 /// particle (the GPU writes the same ones, in whatever order its threads reserve slots).
-pub fn spawn(p: &WhitewaterParams, fluid: &Fluid<'_>, surface: &[Vec4]) -> Vec<Diffuse> {
+pub fn spawn(p: &WhitewaterParams, fluid: &FluidParticles<'_>, surface: &[Vec4]) -> Vec<Diffuse> {
     let mut out = Vec::new();
     for i in 0..fluid.listed.min(p.count as usize) {
         let Some((trapped, crest, energy)) = potentials(fluid, surface, i) else {
@@ -272,7 +276,12 @@ pub struct FluidGrid<'a> {
 }
 
 /// The `advect` pass for one slot.
-pub fn advect(p: &WhitewaterParams, fluid: &Fluid<'_>, g: &FluidGrid<'_>, d: Diffuse) -> Diffuse {
+pub fn advect(
+    p: &WhitewaterParams,
+    fluid: &FluidParticles<'_>,
+    g: &FluidGrid<'_>,
+    d: Diffuse,
+) -> Diffuse {
     if !d.alive() {
         return d;
     }
@@ -317,7 +326,7 @@ pub fn advect(p: &WhitewaterParams, fluid: &Fluid<'_>, g: &FluidGrid<'_>, d: Dif
 
 /// The solver's buffers a stepped frame reads.
 pub struct FluidBuffers<'a> {
-    pub neighbours: Neighbours<'a>,
+    pub neighbours: NeighbourLists<'a>,
     /// The solver's two sets, which swap every substep, and which holds the current state.
     pub positions: [&'a wgpu::Buffer; 2],
     pub velocities: [&'a wgpu::Buffer; 2],

@@ -398,7 +398,7 @@ impl Backend for GpuBackend {
             positions: [&p.pos[0], &p.pos[1]],
             velocities: [&p.vel[0], &p.vel[1]],
             current: self.cur,
-            neighbours: self.listed.then_some(super::backend::Neighbours {
+            neighbours: self.listed.then_some(super::backend::NeighbourLists {
                 params: &self.uniforms,
                 list: &p.list,
                 offsets: &p.sort.offsets,

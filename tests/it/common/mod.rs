@@ -153,8 +153,8 @@ pub struct Listed {
 }
 
 impl Listed {
-    pub fn neighbours(&self) -> tidepool::sim::Neighbours<'_> {
-        tidepool::sim::Neighbours {
+    pub fn neighbours(&self) -> tidepool::sim::NeighbourLists<'_> {
+        tidepool::sim::NeighbourLists {
             params: &self.params,
             list: &self.list,
             offsets: &self.offsets,
