@@ -320,7 +320,7 @@ test('the page runs under a strict Content-Security-Policy that refuses inline s
   assert.doesNotMatch(policy, /unsafe-inline/);
   const html = await res.text();
   assert.doesNotMatch(html, /<script(?![^>]*\bsrc=)[^>]*>/, 'every script has a src');
-  const injected = { allow: [/CSP violation: script-src/] };
+  const injected = { allow: [/CSP violation: script-src/, /Executing inline script violates the following Content Security Policy/] };
   const { page, errors } = await freshPage(t, env, { viewport: { width: 900, height: 600 } }, injected);
   assert.equal(await openApp(page, env.server.url, '?particles=1000'), 'running');
   await waitFrames(page, 2);
