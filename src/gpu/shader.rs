@@ -59,7 +59,8 @@ pub type Bindings = &'static [(u32, &'static str)];
 pub struct ComputeEntry {
     pub module: ShaderModuleSource,
     pub entry: &'static str,
-    pub bindings: Bindings,
+    /// Its bindings, in parts (bindings several entry points share, then its own).
+    pub bindings: &'static [Bindings],
 }
 
 impl ComputeEntry {
@@ -78,10 +79,14 @@ impl ComputeEntry {
         super::compute_pipeline(device, module, self.entry)
     }
 
+    /// Every binding it declares.
+    pub fn all(&self) -> impl Iterator<Item = &(u32, &'static str)> {
+        self.bindings.iter().flat_map(|part| part.iter())
+    }
+
     /// The slot of binding `name`.
     pub fn slot(&self, name: &str) -> u32 {
-        self.bindings
-            .iter()
+        self.all()
             .find(|(_, n)| *n == name)
             .map(|(slot, _)| *slot)
             .unwrap_or_else(|| panic!("{} has no binding `{name}`", self.label()))
@@ -99,8 +104,7 @@ impl ComputeEntry {
             self.slot(name);
         }
         let list: Vec<(u32, &wgpu::Buffer)> = self
-            .bindings
-            .iter()
+            .all()
             .map(|(slot, name)| {
                 let buffer = named
                     .iter()

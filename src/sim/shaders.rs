@@ -171,7 +171,7 @@ pub const PICK: ShaderModuleSource = module("pick", &[wgsl!("sim/pick.wgsl")]);
 const fn entry(
     module: ShaderModuleSource,
     entry: &'static str,
-    bindings: Bindings,
+    bindings: &'static [Bindings],
 ) -> ComputeEntry {
     ComputeEntry {
         module,
@@ -180,190 +180,184 @@ const fn entry(
     }
 }
 
-// Every pass that visits the neighbour lists binds the uniforms, the grid's offsets (for a
-// crowded particle's walk), the positions it measures at, the densities and the lists.
+/// What every pass that visits the neighbour lists binds: the uniforms, the grid's offsets
+/// (for a crowded particle's walk), the positions it measures at, the densities and the
+/// lists (`solvers::Buffers::visiting`).
+const VISITING: Bindings = &[
+    (0, "params"),
+    (1, "offsets"),
+    (2, "pred"),
+    (3, "density"),
+    (10, "list"),
+];
+
 pub const PREDICT_MAIN: ComputeEntry = entry(
     PREDICT,
     "main",
-    &[
+    &[&[
         (0, "params"),
         (1, "pos"),
         (2, "vel"),
         (3, "pred_out"),
         (4, "keys"),
         (9, "obstacles"),
-    ],
+    ]],
 );
-pub const SORT_CLEAR: ComputeEntry = entry(COUNTING_SORT, "clear", &[(0, "sort"), (2, "counts")]);
+pub const SORT_CLEAR: ComputeEntry =
+    entry(COUNTING_SORT, "clear", &[&[(0, "sort"), (2, "counts")]]);
 pub const SORT_HISTOGRAM: ComputeEntry = entry(
     COUNTING_SORT,
     "histogram",
-    &[(0, "sort"), (1, "keys"), (2, "counts"), (3, "rank")],
+    &[&[(0, "sort"), (1, "keys"), (2, "counts"), (3, "rank")]],
 );
 pub const SORT_SCATTER: ComputeEntry = entry(
     COUNTING_SORT,
     "scatter",
-    &[
+    &[&[
         (0, "sort"),
         (1, "keys"),
         (3, "rank"),
         (4, "offsets"),
         (5, "order"),
-    ],
+    ]],
 );
 pub const SCAN_BLOCKS: ComputeEntry = entry(
     SCAN,
     "scan_blocks",
-    &[(0, "scan"), (1, "data"), (2, "block_sums")],
+    &[&[(0, "scan"), (1, "data"), (2, "block_sums")]],
 );
 pub const SCAN_ADD: ComputeEntry = entry(
     SCAN,
     "add_block_sums",
-    &[(0, "scan"), (1, "data"), (3, "scanned_sums")],
+    &[&[(0, "scan"), (1, "data"), (3, "scanned_sums")]],
 );
 pub const BITONIC_INIT: ComputeEntry = entry(
     BITONIC_SORT,
     "init",
-    &[(1, "pairs"), (2, "sort"), (3, "keys")],
+    &[&[(1, "pairs"), (2, "sort"), (3, "keys")]],
 );
 pub const BITONIC_COMPARE: ComputeEntry = entry(
     BITONIC_SORT,
     "compare_exchange",
-    &[(0, "stage"), (1, "pairs")],
+    &[&[(0, "stage"), (1, "pairs")]],
 );
 pub const BITONIC_FINISH: ComputeEntry = entry(
     BITONIC_SORT,
     "finish",
-    &[(1, "pairs"), (2, "sort"), (4, "order"), (5, "offsets")],
+    &[&[(1, "pairs"), (2, "sort"), (4, "order"), (5, "offsets")]],
 );
 pub const REORDER_MAIN: ComputeEntry = entry(
     REORDER,
     "main",
-    &[
+    &[&[
         (0, "params"),
         (1, "order"),
         (2, "pred_in"),
         (3, "vel_in"),
         (4, "pred_out"),
         (5, "vel_out"),
-    ],
+    ]],
 );
 pub const LIST_MAIN: ComputeEntry = entry(
     LIST,
     "main",
-    &[(0, "params"), (1, "offsets"), (2, "pred"), (10, "list")],
+    &[&[(0, "params"), (1, "offsets"), (2, "pred"), (10, "list")]],
 );
 pub const DENSITY_MAIN: ComputeEntry = entry(
     DENSITY,
     "main",
     &[
-        (0, "params"),
-        (1, "offsets"),
-        (2, "pred"),
-        (3, "density"),
-        (6, "normals"),
-        (9, "obstacles"),
-        (10, "list"),
-        (11, "boundary_table"),
+        VISITING,
+        &[(6, "normals"), (9, "obstacles"), (11, "boundary_table")],
     ],
 );
 pub const PRESSURE_MAIN: ComputeEntry = entry(
     PRESSURE,
     "main",
     &[
-        (0, "params"),
-        (1, "offsets"),
-        (2, "pred"),
-        (3, "density"),
-        (4, "vel_in"),
-        (5, "vel_out"),
-        (6, "normals"),
-        (9, "obstacles"),
-        (10, "list"),
-        (11, "boundary_table"),
+        VISITING,
+        &[
+            (4, "vel_in"),
+            (5, "vel_out"),
+            (6, "normals"),
+            (9, "obstacles"),
+            (11, "boundary_table"),
+        ],
     ],
 );
 pub const INTEGRATE_MAIN: ComputeEntry = entry(
     INTEGRATE,
     "main",
     &[
-        (0, "params"),
-        (1, "offsets"),
-        (2, "pred"),
-        (3, "density"),
-        (4, "vel_in"),
-        (5, "vel_io"),
-        (6, "pos_out"),
-        (7, "recovered"),
-        (9, "obstacles"),
-        (10, "list"),
+        VISITING,
+        &[
+            (4, "vel_in"),
+            (5, "vel_io"),
+            (6, "pos_out"),
+            (7, "recovered"),
+            (9, "obstacles"),
+        ],
     ],
 );
 pub const WARM_MAIN: ComputeEntry = entry(
     WARM,
     "main",
     &[
-        (0, "params"),
-        (1, "offsets"),
-        (2, "pred"),
-        (3, "density"),
-        (4, "sorted"),
-        (5, "pos_out"),
-        (7, "vel_pred"),
-        (9, "obstacles"),
-        (10, "list"),
-        (11, "boundary_table"),
+        VISITING,
+        &[
+            (4, "sorted"),
+            (5, "pos_out"),
+            (7, "vel_pred"),
+            (9, "obstacles"),
+            (11, "boundary_table"),
+        ],
     ],
 );
 pub const LAMBDA_MAIN: ComputeEntry = entry(
     LAMBDA,
     "main",
     &[
-        (0, "params"),
-        (1, "offsets"),
-        (2, "pred"),
-        (3, "density"),
-        (4, "sorted"),
-        (9, "obstacles"),
-        (10, "list"),
-        (11, "boundary_table"),
-        (12, "solve"),
+        VISITING,
+        &[
+            (4, "sorted"),
+            (9, "obstacles"),
+            (11, "boundary_table"),
+            (12, "solve"),
+        ],
     ],
 );
 pub const DECIDE_BEGIN: ComputeEntry = entry(
     DECIDE,
     "begin",
-    &[(0, "params"), (12, "solve"), (13, "args")],
+    &[&[(0, "params"), (12, "solve"), (13, "args")]],
 );
 pub const DECIDE_MAIN: ComputeEntry = entry(
     DECIDE,
     "decide",
-    &[(0, "params"), (12, "solve"), (13, "args")],
+    &[&[(0, "params"), (12, "solve"), (13, "args")]],
 );
 pub const CORRECT_MAIN: ComputeEntry = entry(
     CORRECT,
     "main",
     &[
-        (0, "params"),
-        (1, "offsets"),
-        (2, "pred"),
-        (3, "density"),
-        (4, "sorted"),
-        (5, "pos_out"),
-        (9, "obstacles"),
-        (10, "list"),
-        (11, "boundary_table"),
+        VISITING,
+        &[
+            (4, "sorted"),
+            (5, "pos_out"),
+            (9, "obstacles"),
+            (11, "boundary_table"),
+        ],
     ],
 );
 pub const COPY_MAIN: ComputeEntry = entry(
     COPY,
     "main",
-    &[(0, "params"), (2, "pos_in"), (3, "pos_out")],
+    &[&[(0, "params"), (2, "pos_in"), (3, "pos_out")]],
 );
 pub const VELOCITY_MAIN: ComputeEntry = entry(
     VELOCITY,
     "main",
-    &[
+    &[&[
         (0, "params"),
         (1, "sorted"),
         (2, "vel_pred"),
@@ -374,38 +368,23 @@ pub const VELOCITY_MAIN: ComputeEntry = entry(
         (9, "obstacles"),
         (11, "boundary_table"),
         (12, "solve"),
-    ],
+    ]],
 );
 pub const CURL_MAIN: ComputeEntry = entry(
     CURL,
     "main",
-    &[
-        (0, "params"),
-        (1, "offsets"),
-        (2, "pred"),
-        (3, "density"),
-        (4, "sorted"),
-        (5, "vel"),
-        (6, "surface_out"),
-        (10, "list"),
-    ],
+    &[VISITING, &[(4, "sorted"), (5, "vel"), (6, "surface_out")]],
 );
 pub const VISCOSITY_MAIN: ComputeEntry = entry(
     VISCOSITY,
     "main",
     &[
-        (0, "params"),
-        (1, "offsets"),
-        (2, "pred"),
-        (3, "density"),
-        (4, "sorted"),
-        (5, "vel"),
-        (6, "surface"),
-        (7, "vel_out"),
-        (10, "list"),
+        VISITING,
+        &[(4, "sorted"), (5, "vel"), (6, "surface"), (7, "vel_out")],
     ],
 );
-pub const PICK_MAIN: ComputeEntry = entry(PICK, "main", &[(0, "pick"), (1, "pos"), (2, "nearest")]);
+pub const PICK_MAIN: ComputeEntry =
+    entry(PICK, "main", &[&[(0, "pick"), (1, "pos"), (2, "nearest")]]);
 
 /// Every compute entry point of the solver's modules, for the binding test.
 pub const ENTRIES: &[ComputeEntry] = &[

@@ -150,8 +150,7 @@ fn every_entry_point_declares_the_bindings_its_wgsl_uses() {
     let mut wrong = Vec::new();
     for e in ENTRIES {
         let mut declared: Vec<(u32, u32, String)> = e
-            .bindings
-            .iter()
+            .all()
             .map(|(slot, name)| (0, *slot, name.to_string()))
             .collect();
         declared.sort();
@@ -172,15 +171,14 @@ fn every_entry_point_declares_the_bindings_its_wgsl_uses() {
 fn a_binding_declared_wrong_is_caught() {
     let real = tidepool::sim::shaders::PICK_MAIN;
     let wrong = ComputeEntry {
-        bindings: &[(0, "pick"), (1, "positions")],
+        bindings: &[&[(0, "pick"), (1, "positions")]],
         ..real
     };
     let used = used_bindings(&wrong);
     let declared: Vec<(u32, u32, String)> = wrong
-        .bindings
-        .iter()
+        .all()
         .map(|(slot, name)| (0, *slot, name.to_string()))
         .collect();
     assert_ne!(declared, used);
-    assert_eq!(used.len(), real.bindings.len());
+    assert_eq!(used.len(), real.all().count());
 }
