@@ -117,6 +117,26 @@ impl ComputeEntry {
         super::bind_buffers(device, pipeline, &list)
     }
 
+    /// The same over any resources (textures, views), given by name.
+    pub fn bind_resources(
+        &self,
+        device: &wgpu::Device,
+        pipeline: &wgpu::ComputePipeline,
+        named: Vec<(&str, wgpu::BindingResource<'_>)>,
+    ) -> wgpu::BindGroup {
+        assert_eq!(
+            named.len(),
+            self.all().count(),
+            "{}: every binding, each once",
+            self.label()
+        );
+        let entries: Vec<(u32, wgpu::BindingResource<'_>)> = named
+            .into_iter()
+            .map(|(name, resource)| (self.slot(name), resource))
+            .collect();
+        super::bind_group(device, &pipeline.get_bind_group_layout(0), &entries)
+    }
+
     fn label(&self) -> String {
         format!("{} ({})", self.module.label, self.entry)
     }

@@ -1,7 +1,7 @@
 //! The renderer's WGSL modules, each given the solver's constants and the renderer's own.
 
 use super::shader_prelude as prelude;
-use crate::gpu::shader::{wgsl, Files, ShaderModuleSource};
+use crate::gpu::shader::{wgsl, ComputeEntry, Files, ShaderModuleSource};
 use crate::sim::shaders::{COMMON as SIM_COMMON, NEIGHBOURS, OBSTACLES};
 
 const fn module(label: &'static str, files: Files) -> ShaderModuleSource {
@@ -174,4 +174,104 @@ pub const ALL: &[ShaderModuleSource] = &[
     RAY_MARCH,
     MC_MESH,
     MC_DRAW,
+];
+
+/// The renderer's compute entry points and their bindings (see [`ComputeEntry`]).
+pub const ANISOTROPY_MAIN: ComputeEntry = ComputeEntry {
+    module: ANISOTROPY,
+    entry: "main",
+    bindings: &[&[
+        (0, "params"),
+        (1, "pos"),
+        (2, "list"),
+        (3, "shapes"),
+        (4, "shape"),
+    ]],
+};
+pub const WHITEWATER_SURFACE: ComputeEntry = ComputeEntry {
+    module: WHITEWATER,
+    entry: "surface_normals",
+    bindings: &[&[
+        (0, "params"),
+        (2, "pred"),
+        (4, "list"),
+        (5, "surface"),
+        (8, "ww"),
+    ]],
+};
+pub const WHITEWATER_SPAWN: ComputeEntry = ComputeEntry {
+    module: WHITEWATER,
+    entry: "spawn",
+    bindings: &[&[
+        (0, "params"),
+        (2, "pred"),
+        (3, "vel"),
+        (4, "list"),
+        (5, "surface"),
+        (6, "diffuse"),
+        (7, "head"),
+        (8, "ww"),
+    ]],
+};
+pub const WHITEWATER_ADVECT: ComputeEntry = ComputeEntry {
+    module: WHITEWATER,
+    entry: "advect",
+    bindings: &[&[
+        (0, "params"),
+        (1, "offsets"),
+        (2, "pred"),
+        (3, "vel"),
+        (6, "diffuse"),
+        (8, "ww"),
+    ]],
+};
+pub const VOLUME_SPLAT_MAIN: ComputeEntry = ComputeEntry {
+    module: VOLUME_SPLAT,
+    entry: "splat",
+    bindings: &[&[(10, "vol"), (13, "positions"), (14, "field")]],
+};
+pub const VOLUME_RESOLVE_MAIN: ComputeEntry = ComputeEntry {
+    module: VOLUME_RESOLVE,
+    entry: "resolve",
+    bindings: &[&[(10, "vol"), (14, "field"), (15, "volume_out")]],
+};
+pub const VOLUME_OCCUPANCY: ComputeEntry = ComputeEntry {
+    module: VOLUME_RESOLVE,
+    entry: "occupancy",
+    bindings: &[&[(10, "vol"), (14, "field"), (16, "occupancy_out")]],
+};
+pub const MC_CLASSIFY: ComputeEntry = ComputeEntry {
+    module: MC_MESH,
+    entry: "classify",
+    bindings: &[&[(10, "vol"), (11, "volume"), (17, "table"), (18, "offsets")]],
+};
+pub const MC_EMIT: ComputeEntry = ComputeEntry {
+    module: MC_MESH,
+    entry: "emit",
+    bindings: &[&[
+        (10, "vol"),
+        (11, "volume"),
+        (17, "table"),
+        (18, "offsets"),
+        (19, "vertices"),
+    ]],
+};
+pub const MC_FINISH: ComputeEntry = ComputeEntry {
+    module: MC_MESH,
+    entry: "finish",
+    bindings: &[&[(10, "vol"), (18, "offsets"), (20, "draw_args")]],
+};
+
+/// Every compute entry point of the renderer's modules, for the binding test.
+pub const ENTRIES: &[ComputeEntry] = &[
+    ANISOTROPY_MAIN,
+    WHITEWATER_SURFACE,
+    WHITEWATER_SPAWN,
+    WHITEWATER_ADVECT,
+    VOLUME_SPLAT_MAIN,
+    VOLUME_RESOLVE_MAIN,
+    VOLUME_OCCUPANCY,
+    MC_CLASSIFY,
+    MC_EMIT,
+    MC_FINISH,
 ];

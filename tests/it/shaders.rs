@@ -146,9 +146,10 @@ fn used_bindings(e: &ComputeEntry) -> Vec<(u32, u32, String)> {
 /// fails here, not at bind-group creation on a GPU.
 #[test]
 fn every_entry_point_declares_the_bindings_its_wgsl_uses() {
-    assert!(!ENTRIES.is_empty());
+    let entries = [ENTRIES, tidepool::render::shaders::ENTRIES].concat();
+    assert!(!entries.is_empty());
     let mut wrong = Vec::new();
-    for e in ENTRIES {
+    for e in &entries {
         let mut declared: Vec<(u32, u32, String)> = e
             .all()
             .map(|(slot, name)| (0, *slot, name.to_string()))

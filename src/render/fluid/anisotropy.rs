@@ -6,7 +6,7 @@
 //! and [`ellipsoids`] its CPU twin.
 
 use crate::gpu::layout::gpu_struct;
-use crate::gpu::{bind_group, compute_pipeline, dispatch, groups, grown, uniform, GpuContext};
+use crate::gpu::{dispatch, groups, grown, uniform, GpuContext};
 use crate::render::pipeline::Cached;
 use crate::sim::constants::{MAX_NEIGHBOURS, WORKGROUP_SIZE};
 use crate::sim::NeighbourLists;
@@ -167,8 +167,7 @@ impl Anisotropy {
     pub fn new(ctx: &GpuContext) -> Self {
         Self {
             pipeline: ctx.shared("anisotropy", |device| {
-                let module = crate::render::shaders::ANISOTROPY.create(device);
-                compute_pipeline(device, &module, "main")
+                crate::render::shaders::ANISOTROPY_MAIN.pipeline(device)
             }),
             params: uniform(&ctx.device, "anisotropy", &AnisotropyParams::default()),
             count: AnisotropyParams::default().count,
@@ -211,15 +210,15 @@ impl Anisotropy {
         ];
         let (pipeline, params) = (&self.pipeline, &self.params);
         let group = self.groups[current].get(&key, || {
-            bind_group(
+            crate::render::shaders::ANISOTROPY_MAIN.bind(
                 device,
-                &pipeline.get_bind_group_layout(0),
+                pipeline,
                 &[
-                    (0, neighbours.params.as_entire_binding()),
-                    (1, positions[current].as_entire_binding()),
-                    (2, neighbours.list.as_entire_binding()),
-                    (3, shapes.as_entire_binding()),
-                    (4, params.as_entire_binding()),
+                    ("params", neighbours.params),
+                    ("pos", positions[current]),
+                    ("list", neighbours.list),
+                    ("shapes", shapes),
+                    ("shape", params),
                 ],
             )
         });

@@ -10,11 +10,9 @@
 //! grows with the splash.
 
 use crate::gpu::layout::gpu_struct;
-use crate::gpu::{
-    bind_buffers, bind_group, compute_pipeline, dispatch, groups, grown, storage, uniform,
-    GpuContext,
-};
+use crate::gpu::{bind_group, dispatch, groups, grown, storage, uniform, GpuContext};
 use crate::render::pipeline::{Cached, Draw};
+use crate::render::shaders::{WHITEWATER_ADVECT, WHITEWATER_SPAWN, WHITEWATER_SURFACE};
 use crate::sim::constants::{MAX_NEIGHBOURS, WORKGROUP_SIZE};
 use crate::sim::grid::Grid;
 use crate::sim::NeighbourLists;
@@ -371,9 +369,9 @@ impl Whitewater {
             pipelines: ctx.shared("whitewater", |device| {
                 let module = crate::render::shaders::WHITEWATER.create(device);
                 Pipelines {
-                    surface: compute_pipeline(device, &module, "surface_normals"),
-                    spawn: compute_pipeline(device, &module, "spawn"),
-                    advect: compute_pipeline(device, &module, "advect"),
+                    surface: WHITEWATER_SURFACE.pipeline_of(device, &module),
+                    spawn: WHITEWATER_SPAWN.pipeline_of(device, &module),
+                    advect: WHITEWATER_ADVECT.pipeline_of(device, &module),
                 }
             }),
             sprites: ctx.shared(("whitewater sprites", format), |device| {
@@ -478,41 +476,41 @@ impl Whitewater {
                 fluid.velocities[fluid.current],
             );
             [
-                bind_buffers(
+                WHITEWATER_SURFACE.bind(
                     device,
                     &p.surface,
                     &[
-                        (0, n.params),
-                        (2, pos),
-                        (4, n.list),
-                        (5, surface),
-                        (8, uniforms),
+                        ("params", n.params),
+                        ("pred", pos),
+                        ("list", n.list),
+                        ("surface", surface),
+                        ("ww", uniforms),
                     ],
                 ),
-                bind_buffers(
+                WHITEWATER_SPAWN.bind(
                     device,
                     &p.spawn,
                     &[
-                        (0, n.params),
-                        (2, pos),
-                        (3, vel),
-                        (4, n.list),
-                        (5, surface),
-                        (6, diffuse),
-                        (7, head),
-                        (8, uniforms),
+                        ("params", n.params),
+                        ("pred", pos),
+                        ("vel", vel),
+                        ("list", n.list),
+                        ("surface", surface),
+                        ("diffuse", diffuse),
+                        ("head", head),
+                        ("ww", uniforms),
                     ],
                 ),
-                bind_buffers(
+                WHITEWATER_ADVECT.bind(
                     device,
                     &p.advect,
                     &[
-                        (0, n.params),
-                        (1, n.offsets),
-                        (2, pos),
-                        (3, vel),
-                        (6, diffuse),
-                        (8, uniforms),
+                        ("params", n.params),
+                        ("offsets", n.offsets),
+                        ("pred", pos),
+                        ("vel", vel),
+                        ("diffuse", diffuse),
+                        ("ww", uniforms),
                     ],
                 ),
             ]

@@ -16,7 +16,8 @@ use super::method::{Method, MethodFrame, RenderMethod};
 use super::pipeline::{begin, draw, Depth, DepthOps, Draw, ADD};
 use super::volume::VolumeSurface;
 use super::{shaders, Style};
-use crate::gpu::{bind_group, compute_pipeline, storage, GpuContext};
+use crate::gpu::shader::ComputeEntry;
+use crate::gpu::{bind_group, storage, GpuContext};
 use crate::sim::constants::WORKGROUP_SIZE;
 use crate::sim::gpu::scan::{Scan, ScanPipelines};
 use std::sync::Arc;
@@ -74,9 +75,9 @@ impl Pipelines {
             ..Draw::new(&drawn, format)
         };
         Self {
-            classify: compute_pipeline(device, &mesh, "classify"),
-            emit: compute_pipeline(device, &mesh, "emit"),
-            finish: compute_pipeline(device, &mesh, "finish"),
+            classify: shaders::MC_CLASSIFY.pipeline_of(device, &mesh),
+            emit: shaders::MC_EMIT.pipeline_of(device, &mesh),
+            finish: shaders::MC_FINISH.pipeline_of(device, &mesh),
             scan: ScanPipelines::new(device),
             thickness: Draw {
                 format: THICKNESS_FORMAT,
@@ -174,22 +175,26 @@ impl MarchingCubes {
             },
         );
         let p = &self.pipelines;
-        let resource = |b: u32| match b {
-            10 => volume.uniforms.as_entire_binding(),
-            11 => R::TextureView(&volume.view),
-            17 => self.table.as_entire_binding(),
-            18 => offsets.as_entire_binding(),
-            19 => vertices.as_entire_binding(),
-            _ => draw_args.as_entire_binding(),
-        };
-        let group = |pl: &wgpu::ComputePipeline, list: &[u32]| {
-            let entries: Vec<_> = list.iter().map(|&b| (b, resource(b))).collect();
-            bind_group(device, &pl.get_bind_group_layout(0), &entries)
+        // Each entry point's bindings, by name, from the resources the three share.
+        let group = |e: &ComputeEntry, pl: &wgpu::ComputePipeline| {
+            let resource = |name: &str| match name {
+                "vol" => volume.uniforms.as_entire_binding(),
+                "volume" => R::TextureView(&volume.view),
+                "table" => self.table.as_entire_binding(),
+                "offsets" => offsets.as_entire_binding(),
+                "vertices" => vertices.as_entire_binding(),
+                _ => draw_args.as_entire_binding(),
+            };
+            e.bind_resources(
+                device,
+                pl,
+                e.all().map(|(_, n)| (*n, resource(n))).collect(),
+            )
         };
         let compute = [
-            group(&p.classify, &[10, 11, 17, 18]),
-            group(&p.emit, &[10, 11, 17, 18, 19]),
-            group(&p.finish, &[10, 18, 20]),
+            group(&shaders::MC_CLASSIFY, &p.classify),
+            group(&shaders::MC_EMIT, &p.emit),
+            group(&shaders::MC_FINISH, &p.finish),
         ];
         let scan = Scan::new(device, &p.scan, &offsets, cells + 1);
         self.mesh = Some(Mesh {

@@ -14,7 +14,7 @@ pub mod grid;
 
 use super::shaders;
 use super::uniforms::VolumeUniforms;
-use crate::gpu::{bind_group, compute_pipeline, groups, storage, uniform, GpuContext};
+use crate::gpu::{groups, storage, uniform, GpuContext};
 use crate::sim::constants::WORKGROUP_SIZE;
 use grid::{VolumeGrid, VolumeLimits, BLOCK, MIN_CELL_PER_H};
 use std::sync::Arc;
@@ -128,9 +128,9 @@ impl DensityVolume {
             let splat = shaders::VOLUME_SPLAT.create(d);
             let resolve = shaders::VOLUME_RESOLVE.create(d);
             Pipelines {
-                splat: compute_pipeline(d, &splat, "splat"),
-                resolve: compute_pipeline(d, &resolve, "resolve"),
-                occupancy: compute_pipeline(d, &resolve, "occupancy"),
+                splat: shaders::VOLUME_SPLAT_MAIN.pipeline_of(d, &splat),
+                resolve: shaders::VOLUME_RESOLVE_MAIN.pipeline_of(d, &resolve),
+                occupancy: shaders::VOLUME_OCCUPANCY.pipeline_of(d, &resolve),
             }
         });
         let uniforms = uniform(device, "volume", &VolumeUniforms::default());
@@ -138,23 +138,22 @@ impl DensityVolume {
         let (texture, view) = texture_3d(device, "volume", grid.dims, VOLUME_FORMAT);
         let (occupancy, occupancy_view) =
             texture_3d(device, "volume occupancy", grid.blocks(), OCCUPANCY_FORMAT);
-        let group = |p: &wgpu::ComputePipeline, entries: &[(u32, R<'_>)]| {
-            bind_group(device, &p.get_bind_group_layout(0), entries)
-        };
-        let resolve_group = group(
+        let resolve_group = shaders::VOLUME_RESOLVE_MAIN.bind_resources(
+            device,
             &pipelines.resolve,
-            &[
-                (10, uniforms.as_entire_binding()),
-                (14, field.as_entire_binding()),
-                (15, R::TextureView(&view)),
+            vec![
+                ("vol", uniforms.as_entire_binding()),
+                ("field", field.as_entire_binding()),
+                ("volume_out", R::TextureView(&view)),
             ],
         );
-        let occupancy_group = group(
+        let occupancy_group = shaders::VOLUME_OCCUPANCY.bind_resources(
+            device,
             &pipelines.occupancy,
-            &[
-                (10, uniforms.as_entire_binding()),
-                (14, field.as_entire_binding()),
-                (16, R::TextureView(&occupancy_view)),
+            vec![
+                ("vol", uniforms.as_entire_binding()),
+                ("field", field.as_entire_binding()),
+                ("occupancy_out", R::TextureView(&occupancy_view)),
             ],
         );
         Self {
@@ -217,13 +216,13 @@ impl DensityVolume {
             .is_none_or(|(first, _)| first != particles.positions[0])
         {
             let groups = [0, 1].map(|c| {
-                bind_group(
+                shaders::VOLUME_SPLAT_MAIN.bind(
                     &ctx.device,
-                    &p.splat.get_bind_group_layout(0),
+                    &p.splat,
                     &[
-                        (10, self.uniforms.as_entire_binding()),
-                        (13, particles.positions[c].as_entire_binding()),
-                        (14, self.field.as_entire_binding()),
+                        ("vol", &self.uniforms),
+                        ("positions", particles.positions[c]),
+                        ("field", &self.field),
                     ],
                 )
             });
