@@ -85,7 +85,9 @@ test('a lost GPU device is replaced and the same scene moves again', TIMEOUT, as
 });
 
 test('three lost devices within a minute stop the app and say so', TIMEOUT, async (t) => {
-  const { page } = await freshPage(t, env, { viewport: { width: 640, height: 480 } });
+  // The app reports its stop as an error, on purpose.
+  const stopped = { allow: [/lost 3 times within a minute/] };
+  const { page } = await freshPage(t, env, { viewport: { width: 640, height: 480 } }, stopped);
   assert.equal(await openApp(page, env.server.url, '?particles=1000'), 'running');
   for (let i = 0; i < 2; i++) {
     const back = noticeAfter(page, 'running again');
