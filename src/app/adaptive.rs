@@ -3,7 +3,7 @@
 
 use super::quality::Controller;
 use super::App;
-use super::{quality, settings};
+use super::{quality, registry};
 use glam::Vec3;
 
 impl App {
@@ -85,7 +85,7 @@ impl App {
 
     /// Turns tilt gravity on or off as the device starts: see [`Tilt::starts_on`].
     pub fn start_tilt(&mut self, on: bool) {
-        self.settings.tilt = settings::Toggle::of(on);
+        self.settings.tilt = registry::Toggle::of(on);
         self.tilt.set_on(on);
     }
 

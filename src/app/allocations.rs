@@ -3,7 +3,7 @@
 
 use super::fallback::{Allocation, Pending};
 use super::quality::{Knob, Knobs};
-use super::{fallback, settings};
+use super::{fallback, registry};
 use super::{App, Engine};
 use crate::gpu::scope;
 use crate::render::method::RenderMode;
@@ -89,7 +89,7 @@ impl App {
                 }
             }
             Allocation::Render(size) => {
-                let min = settings::render_scale_range().min as f32;
+                let min = registry::render_scale_range().min as f32;
                 let scale = self.settings.render_scale;
                 if let Some(smaller) = fallback::smaller_scale(scale, min) {
                     self.notify(format!(

@@ -3,7 +3,7 @@
 
 use super::fallback::Allocation;
 use super::quality::{Knob, Knobs};
-use super::settings::Settings;
+use super::registry::Settings;
 use super::startup::MIN_PARTICLES;
 use super::AppError;
 use super::{camera_from, fit_mode, startup, App};

@@ -20,7 +20,7 @@ pub mod input;
 mod load;
 pub mod quality;
 pub mod recovery;
-pub mod settings;
+pub mod registry;
 pub mod startup;
 mod stats;
 pub mod tilt;
@@ -43,7 +43,7 @@ use fallback::{Allocation, Pending};
 use glam::{Vec2, Vec3};
 use input::Gestures;
 use quality::{Controller, Knobs};
-use settings::{Limits, Settings};
+use registry::{Limits, Settings};
 use startup::{Device, Options};
 use stats::FrameClock;
 use tilt::Tilt;
@@ -129,7 +129,7 @@ pub struct App {
     pending: Vec<Pending>,
     /// The drawing-buffer size and the resources of the last watched draw: a draw that
     /// differs may allocate, and is watched; a change of colour or filter allocates nothing.
-    drawn: Option<((u32, u32), crate::render::settings::Resources)>,
+    drawn: Option<((u32, u32), crate::render::style::Resources)>,
     /// Notices the page has been handed ([`Self::take_new_notices`]).
     delivered: usize,
     /// The GPU refused even the smallest simulation: nothing steps or draws.
@@ -154,7 +154,7 @@ struct Planned {
 impl Planned {
     fn new(options: &Options, device: &Device, pixel_ratio: f64) -> Self {
         let start = startup::plan(options, device);
-        let render_scale = settings::default_render_scale(pixel_ratio);
+        let render_scale = registry::default_render_scale(pixel_ratio);
         Self {
             notices: start.notices,
             render_scale,

@@ -7,8 +7,8 @@
 //! the user's or the scene's values; a raise that has to be undone doubles how long the next
 //! one waits, so it does not oscillate.
 
-use super::settings::{Settings, TargetFps, DEFAULT_WINDOW_S};
-use crate::render::settings::ThicknessResolution;
+use super::registry::{Settings, TargetFps, DEFAULT_WINDOW_S};
+use crate::render::style::ThicknessResolution;
 use crate::settings::grouped;
 
 /// Fewest frames a window needs before it is judged: a software adapter at 1 fps waits for

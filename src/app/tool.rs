@@ -1,7 +1,7 @@
 //! The pointer: gestures into camera moves and the push/pull tool, aimed by a GPU pick.
 
 use super::input::{Action, PointerInput, Press};
-use super::settings::Tool;
+use super::registry::Tool;
 use super::App;
 use crate::render::camera::{to_ndc, OrbitCamera};
 use crate::sim::Pointer;

@@ -12,8 +12,8 @@ mod particles;
 mod pipeline;
 pub mod raymarch;
 mod scene_pass;
-pub mod settings;
 pub mod shaders;
+pub mod style;
 pub mod uniforms;
 pub mod volume;
 
@@ -28,7 +28,7 @@ use uniforms::ViewUniforms;
 pub const BACKGROUND: [f32; 3] = [0.012, 0.016, 0.026];
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
-pub use settings::Style;
+pub use style::Style;
 
 /// Every render method, the default first.
 pub const METHODS: &[Method] = &[

@@ -7,7 +7,7 @@ use super::limits::SPACING;
 use super::version::{upgrade, SCENE_VERSION};
 use crate::render::colormap::Colormap;
 use crate::render::method::RenderMode;
-use crate::render::settings::{
+use crate::render::style::{
     format_colour, parse_colour, Filter, FluidStyle, ThicknessResolution, VolumeStyle,
 };
 use crate::render::Style;
@@ -52,7 +52,7 @@ pub struct CameraSpec {
     pub distance: f32,
 }
 
-/// How the scene is drawn: the render settings (`render::settings`) as a file writes them.
+/// How the scene is drawn: the render settings (`render::style`) as a file writes them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RenderSpec {
@@ -477,7 +477,7 @@ mod tests {
     fn every_render_field_is_a_render_setting_and_round_trips() {
         for (_, name) in RenderSpec::FIELDS {
             assert!(
-                crate::render::settings::setting(name).is_some(),
+                crate::render::style::setting(name).is_some(),
                 "{name} is not a render setting"
             );
         }

@@ -3,7 +3,7 @@
 //! its name, label, panel group, unit, default, valid and slider range, step, whether it is
 //! whole or a choice, and the [`Effect`] a change needs. Validation, clamping, the panel's
 //! specs, the share-link sanitizer and the settings table in docs/SETTINGS.md are all derived from these
-//! declarations; `app::settings::registry` lists every one of them.
+//! declarations; `app::registry::registry` lists every one of them.
 
 mod named;
 mod range;

@@ -8,7 +8,7 @@ use super::shell::Shell;
 use super::{events, frame_loop};
 use crate::app::benchmark::{chart, report::Report};
 use crate::app::quality::Power;
-use crate::app::settings::specs;
+use crate::app::registry::specs;
 use crate::app::startup::Options;
 use crate::app::tilt::Tilt;
 use crate::app::{App, AppError, Edit};

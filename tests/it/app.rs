@@ -408,7 +408,7 @@ fn the_benchmark_runs_every_mode_and_solver_then_gives_the_scene_back() {
     let report = bench_frames(&mut a, 400)
         .expect("the benchmark ended")
         .unwrap();
-    let solvers = tidepool::app::settings::find("solver").unwrap().options();
+    let solvers = tidepool::app::registry::find("solver").unwrap().options();
     assert_eq!(
         report.runs.len(),
         2 * RenderMode::names().len() * solvers.len()

@@ -8,7 +8,7 @@ use crate::common::still;
 use glam::{Vec2, Vec3, Vec4};
 use tidepool::render::camera::{to_ndc, OrbitCamera};
 use tidepool::render::method::RenderMode;
-use tidepool::render::settings::{DebugView, Filter};
+use tidepool::render::style::{DebugView, Filter};
 use tidepool::render::Renderer;
 use tidepool::sim::Aabb;
 

@@ -7,7 +7,7 @@ use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
-use tidepool::app::settings::Settings;
+use tidepool::app::registry::Settings;
 use tidepool::app::startup::{scene_budget, Device};
 use tidepool::scene::share::{decode, encode, fallback, from_json, within_limits, Decoded};
 use tidepool::scene::{preset, PRESETS, SCENE_VERSION};

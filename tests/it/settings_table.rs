@@ -1,6 +1,6 @@
 //! The settings table of docs/SETTINGS.md is the settings registry, word for word.
 
-use tidepool::app::settings::settings_table;
+use tidepool::app::registry::settings_table;
 
 const START: &str =
     "<!-- settings table: made from the registry; `cargo test --test it settings_table::` holds it -->";

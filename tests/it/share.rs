@@ -5,7 +5,7 @@
 use glam::Vec3;
 use proptest::prelude::*;
 use serde_json::json;
-use tidepool::render::settings::format_colour;
+use tidepool::render::style::format_colour;
 use tidepool::scene::limits::EXTENT;
 use tidepool::scene::share::{decode, encode, within_limits};
 use tidepool::scene::{preset, BoxSpec, CameraSpec, Scene, SphereSpec, PRESETS, SCENE_VERSION};
@@ -362,7 +362,7 @@ type Setter = Box<dyn Fn(&mut Scene, f32)>;
 /// Every limit the decoder clamps to, with a way to set that field of a scene: the base
 /// scene holds every kind of field, and each one alone is moved to its range's ends.
 fn limits() -> Vec<(String, tidepool::settings::Range, Setter)> {
-    use tidepool::render::settings::SETTINGS as RENDER;
+    use tidepool::render::style::SETTINGS as RENDER;
     use tidepool::scene::limits::{CAMERA_DISTANCE, CAMERA_PITCH, PARTICLES, RADIUS, SPACING};
     use tidepool::sim::emitter::Emitter;
     use tidepool::sim::params::SETTINGS as SOLVER;
@@ -652,7 +652,7 @@ fn starts_within_the_cap(
     device: &tidepool::app::startup::Device,
     what: &str,
 ) -> Option<String> {
-    use tidepool::app::settings::Settings;
+    use tidepool::app::registry::Settings;
     use tidepool::app::startup::scene_budget;
     let cap = device.budget_cap() as usize;
     let (n, _) = scene_budget(decoded.scene.particles, device.default_particles(), device);

@@ -10,7 +10,7 @@ use glam::{Vec3, Vec4};
 use tidepool::render::camera::OrbitCamera;
 use tidepool::render::marching_cubes::{cpu as mc, table::CaseTable};
 use tidepool::render::method::RenderMode;
-use tidepool::render::settings::DebugView;
+use tidepool::render::style::DebugView;
 use tidepool::render::volume::grid::{VolumeGrid, VolumeLimits};
 use tidepool::render::volume::{cpu, FieldSource};
 use tidepool::render::{Frame, Renderer};

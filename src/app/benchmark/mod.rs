@@ -266,7 +266,7 @@ fn finish(run: &Run, m: &Measure, o: &Observation, frames: u32) -> RunResult {
 mod tests {
     use super::plan::{plan, Defaults};
     use super::*;
-    use crate::app::settings::Limits;
+    use crate::app::registry::Limits;
 
     fn small_plan(json: &str) -> Plan {
         let defaults = Defaults {

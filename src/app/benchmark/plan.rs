@@ -3,7 +3,7 @@
 //! notice; options that cannot mean anything (an unknown mode, a list of nothing, text where
 //! a number belongs) are refused in words.
 
-use crate::app::settings::{find, Limits};
+use crate::app::registry::{find, Limits};
 use crate::render::method::RenderMode;
 use crate::settings::{shorten, Value};
 use serde_json::Value as Json;

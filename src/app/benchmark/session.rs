@@ -5,7 +5,7 @@
 use super::plan::{plan, Defaults};
 use super::report::Report;
 use super::{Observation, Progress, Runner, Step};
-use crate::app::settings::Settings;
+use crate::app::registry::Settings;
 use crate::app::{App, AppError};
 use crate::render::camera::OrbitCamera;
 use crate::settings::{Effect, Value};

@@ -17,8 +17,8 @@ pub mod whitewater;
 
 use super::method::{Method, MethodFrame, RenderMethod};
 use super::pipeline::{begin, draw, filter_steps, Cached, Depth, DepthOps, Draw, ADD};
-use super::settings::{DebugView, Style};
 use super::shaders;
+use super::style::{DebugView, Style};
 use super::uniforms::{FluidUniforms, ViewUniforms};
 use crate::gpu::{bind_group, buffers, uniform, GpuContext};
 use anisotropy::Anisotropy;
@@ -102,7 +102,7 @@ impl Splats {
 
 struct Pipelines {
     spheres: Splats,
-    /// Per [`super::settings::Filter`], in its order.
+    /// Per [`super::style::Filter`], in its order.
     smooth: [wgpu::RenderPipeline; 2],
     blur: wgpu::RenderPipeline,
     normals: wgpu::RenderPipeline,

@@ -1,7 +1,7 @@
 //! The sanitiser: a scene built field by field from untrusted JSON, every value clamped to
 //! its limits or dropped with a word, and the check that a decoded scene lies within them.
 
-use crate::render::settings::{parse_colour, ThicknessResolution};
+use crate::render::style::{parse_colour, ThicknessResolution};
 use crate::render::Style;
 use crate::scene::limits::{
     CAMERA_DISTANCE, CAMERA_PITCH, EXTENT, MAX_BODIES, MAX_NAME_CHARS, MIN_BOX, PARTICLES, RADIUS,
@@ -362,7 +362,7 @@ fn camera(v: Value, ch: &mut dyn FnMut(String)) -> Option<CameraSpec> {
 }
 
 fn render(v: Value, ch: &mut dyn FnMut(String), unknown: &mut Unknown) -> RenderSpec {
-    use crate::render::settings::setting;
+    use crate::render::style::setting;
     let mut style = Style::default();
     let Value::Object(map) = v else {
         ch("Ignored the render settings: they are not an object.".into());
@@ -496,12 +496,12 @@ pub fn within_limits(scene: &Scene) -> bool {
             && ThicknessResolution::ALL
                 .iter()
                 .any(|t| t.scale() == r.thickness_scale)
-            && crate::render::settings::SETTINGS.iter().all(|s| {
-                match (s.valid(), style.get(s.name)) {
+            && crate::render::style::SETTINGS
+                .iter()
+                .all(|s| match (s.valid(), style.get(s.name)) {
                     (Some(range), Some(SettingValue::Number(v))) => range.holds(v as f32),
                     _ => true,
-                }
-            })
+                })
     };
     let c = &scene.container;
     box_ok(&c.min, &c.max)

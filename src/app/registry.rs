@@ -1,5 +1,5 @@
 //! The settings registry: every setting the panel and the JS API offer, each declared once
-//! where its value lives (the solver's in `sim::params`, the look's in `render::settings`,
+//! where its value lives (the solver's in `sim::params`, the look's in `render::style`,
 //! the scene's, tank's, view's and tool's here), listed in panel order; and [`Settings`],
 //! the app's values of all of them.
 
@@ -140,7 +140,7 @@ const GROUPS: [&str; 8] = [
 pub fn registry() -> Vec<&'static Setting> {
     let all: Vec<&'static Setting> = APP_SETTINGS
         .iter()
-        .chain(&crate::render::settings::SETTINGS)
+        .chain(&crate::render::style::SETTINGS)
         .chain(&crate::sim::params::SETTINGS)
         .collect();
     GROUPS
@@ -540,7 +540,7 @@ mod tests {
     fn names_are_unique_every_spec_reads_back_and_sliders_lie_in_range() {
         let all = registry();
         let declared = APP_SETTINGS.len()
-            + crate::render::settings::SETTINGS.len()
+            + crate::render::style::SETTINGS.len()
             + crate::sim::params::SETTINGS.len();
         assert_eq!(
             all.len(),
