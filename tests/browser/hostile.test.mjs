@@ -58,9 +58,12 @@ for (const [name, query, changed] of CASES) {
     assert.ok(particles > 0 && particles <= cap, `${particles} particles, cap ${cap}`);
     if (changed) assert.ok(notices.length > 0, `${name}: no notice`);
     assert.ok(notices.length <= 8 && notices.join(' ').length < 4000, notices.join(' | '));
-    // Paused, a frame at the cap only draws: the screenshot waits for two alike frames.
+    // Paused, a frame at the cap only draws. A page screenshot of the canvas's box: an
+    // element screenshot first waits for two alike animation frames, which at the cap on
+    // SwiftShader can outlast the action's timeout.
     await page.evaluate(() => window.tidepool.pause());
-    const png = PNG.sync.read(await page.locator('#tp-canvas').screenshot());
+    const box = await page.locator('#tp-canvas').boundingBox();
+    const png = PNG.sync.read(await page.screenshot({ clip: box }));
     let blue = 0;
     for (let i = 0; i < png.data.length; i += 4) blue += png.data[i + 2] > png.data[i] + 30 ? 1 : 0;
     assert.ok(blue > png.data.length / 4 / 200, `${name}: only ${blue} water-blue pixels`);
