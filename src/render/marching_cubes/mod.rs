@@ -183,7 +183,8 @@ impl MarchingCubes {
                 "table" => self.table.as_entire_binding(),
                 "offsets" => offsets.as_entire_binding(),
                 "vertices" => vertices.as_entire_binding(),
-                _ => draw_args.as_entire_binding(),
+                "draw_args" => draw_args.as_entire_binding(),
+                other => unreachable!("the mesh passes bind no `{other}`"),
             };
             e.bind_resources(
                 device,
