@@ -11,11 +11,12 @@ fn impostor_point(c: vec3<f32>, corner: vec2<f32>, r: f32) -> vec3<f32> {
 }
 
 // The quad corner `v` of the impostor for a particle at world position `world`, in clip and
-// view space, with the sphere's view-space centre. Needs the view uniforms.
+// view space, with the sphere's view-space centre: all a vertex stage needs to hand on for a
+// pass that draws plain spheres. Needs the view uniforms.
 struct ImpostorQuad {
-    clip: vec4<f32>,
-    on_quad: vec3<f32>,
-    centre: vec3<f32>,
+    @builtin(position) clip: vec4<f32>,
+    @location(0) on_quad: vec3<f32>,
+    @location(1) @interpolate(flat) centre: vec3<f32>,
 }
 
 fn impostor_quad(world: vec3<f32>, v: u32) -> ImpostorQuad {

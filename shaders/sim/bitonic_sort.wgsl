@@ -2,21 +2,6 @@
 // It yields the same neighbour structure: the sorted order, and a start-index table where
 // offsets[k] is the first sorted slot whose key is ≥ k (found by binary search).
 
-struct SortParams {
-    count: u32,
-    table_size: u32,
-    padded: u32,
-    _pad0: u32,
-}
-
-struct BitonicParams {
-    k: u32,
-    j: u32,
-    padded: u32,
-    _pad0: u32,
-}
-
-@group(0) @binding(0) var<uniform> stage: BitonicParams;
 @group(0) @binding(1) var<storage, read_write> pairs: array<vec2<u32>>;
 @group(0) @binding(2) var<uniform> sort: SortParams;
 @group(0) @binding(3) var<storage, read> keys: array<u32>;
@@ -33,13 +18,21 @@ fn init(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
 }
 
+// Each stage of the network reads its own uniform slot (k, j); init and finish read none.
+struct BitonicParams {
+    k: u32,
+    j: u32,
+    padded: u32,
+    _pad0: u32,
+}
+
+@group(0) @binding(0) var<uniform> stage: BitonicParams;
+
 // One thread per compared pair. Ties on key are broken by index, so the result is unique.
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn compare_exchange(@builtin(global_invocation_id) gid: vec3<u32>) {
     let t = gid.x;
-    if (t >= stage.padded / 2u) {
-        return;
-    }
+    if (t >= stage.padded / 2u) { return; }
     let low = ((t & ~(stage.j - 1u)) << 1u) | (t & (stage.j - 1u));
     let high = low | stage.j;
     let a = pairs[low];

@@ -3,13 +3,6 @@
 // The scanned counts are the start-index table: key k owns sorted slots
 // [offsets[k], offsets[k + 1]).
 
-struct SortParams {
-    count: u32,
-    table_size: u32,
-    padded: u32,
-    _pad0: u32,
-}
-
 @group(0) @binding(0) var<uniform> sort: SortParams;
 @group(0) @binding(1) var<storage, read> keys: array<u32>;
 @group(0) @binding(2) var<storage, read_write> counts: array<atomic<u32>>;

@@ -20,9 +20,7 @@ struct PickParams {
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (i >= pick.count) {
-        return;
-    }
+    if (i >= pick.count) { return; }
     let to_p = pos[i].xyz - pick.origin.xyz;
     let along = dot(to_p, pick.dir.xyz);
     let r2 = pick.origin.w * pick.origin.w;

@@ -9,9 +9,7 @@
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (i >= params.particle_count) {
-        return;
-    }
+    if (i >= params.particle_count) { return; }
     let x = pos[i];
     let v0 = vel[i].xyz;
     // w carries PBF's pressure to the next substep's warm start.

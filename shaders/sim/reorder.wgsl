@@ -10,9 +10,7 @@
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (i >= params.particle_count) {
-        return;
-    }
+    if (i >= params.particle_count) { return; }
     let src = order[i];
     pred_out[i] = pred_in[src];
     vel_out[i] = vel_in[src];

@@ -165,6 +165,28 @@ impl Planned {
                 .on_device(device),
         }
     }
+
+    /// The dam break instead of the planned scene, which could not be built (`e`), keeping
+    /// the settings that still apply.
+    fn fall_back(&mut self, e: impl std::fmt::Display) {
+        self.notices.push(format!(
+            "The scene could not be built ({e}); showing the dam break."
+        ));
+        self.settings = Settings::from_scene(share::fallback(), self.particles, self.render_scale)
+            .keeping(&self.settings);
+        self.camera = None;
+        self.spacing = share::fallback().spacing;
+    }
+
+    fn begin(self, sim: Simulation, pending: Vec<Pending>) -> Begin {
+        Begin {
+            sim,
+            settings: self.settings,
+            camera: self.camera,
+            notices: self.notices,
+            pending,
+        }
+    }
 }
 
 /// A simulation and what start-up decided around it, before the app is put together.
@@ -253,36 +275,23 @@ impl App {
         pixel_ratio: f64,
         css: Vec2,
     ) -> Result<Self, AppError> {
-        let Planned {
-            mut notices,
-            render_scale,
-            camera: mut camera_spec,
-            spacing,
-            mut settings,
-            particles,
-        } = Planned::new(options, &device, pixel_ratio);
-        let (built, check) = scope::checked(&ctx.device, || Self::build(&ctx, &settings, spacing));
-        let mut pending = vec![Pending {
-            what: Allocation::Simulation(settings.particles),
-            check,
-        }];
-        let sim = match built {
+        let mut plan = Planned::new(options, &device, pixel_ratio);
+        let mut pending = Vec::new();
+        let mut build = |plan: &Planned| {
+            let (built, check) = scope::checked(&ctx.device, || {
+                Self::build(&ctx, &plan.settings, plan.spacing)
+            });
+            pending.push(Pending {
+                what: Allocation::Simulation(plan.settings.particles),
+                check,
+            });
+            built
+        };
+        let sim = match build(&plan) {
             Ok(sim) => sim,
             Err(e) => {
-                notices.push(format!(
-                    "The scene could not be built ({e}); showing the dam break."
-                ));
-                settings = Settings::from_scene(share::fallback(), particles, render_scale)
-                    .keeping(&settings);
-                camera_spec = None;
-                let (built, check) = scope::checked(&ctx.device, || {
-                    Self::build(&ctx, &settings, share::fallback().spacing)
-                });
-                pending.push(Pending {
-                    what: Allocation::Simulation(settings.particles),
-                    check,
-                });
-                built?
+                plan.fall_back(e);
+                build(&plan)?
             }
         };
         let mut renderer = Renderer::new(&ctx, format);
@@ -294,14 +303,13 @@ impl App {
             ctx,
             renderer,
         }));
-        let start = Begin {
-            sim,
-            settings,
-            camera: camera_spec,
-            notices,
-            pending,
-        };
-        Ok(Self::assemble(engine, start, device, render, css))
+        Ok(Self::assemble(
+            engine,
+            plan.begin(sim, pending),
+            device,
+            render,
+            css,
+        ))
     }
 
     /// Starts the app without a GPU: the solver's CPU twin runs behind `backend` (a worker,
@@ -315,35 +323,17 @@ impl App {
         css: Vec2,
         max_texture: u32,
     ) -> Result<Self, AppError> {
-        let Planned {
-            mut notices,
-            render_scale,
-            mut camera,
-            spacing,
-            mut settings,
-            particles,
-        } = Planned::new(options, &device, pixel_ratio);
-        let setup = match settings.scene(spacing).setup() {
+        let mut plan = Planned::new(options, &device, pixel_ratio);
+        let setup = match plan.settings.scene(plan.spacing).setup() {
             Ok(setup) => setup,
             Err(e) => {
-                notices.push(format!(
-                    "The scene could not be built ({e}); showing the dam break."
-                ));
-                settings = Settings::from_scene(share::fallback(), particles, render_scale)
-                    .keeping(&settings);
-                camera = None;
-                settings.scene(share::fallback().spacing).setup()?
+                plan.fall_back(e);
+                plan.settings.scene(plan.spacing).setup()?
             }
         };
         let mut sim = Simulation::on(backend, &setup)?;
         sim.set_profiling(true);
-        let start = Begin {
-            sim,
-            settings,
-            camera,
-            notices,
-            pending: Vec::new(),
-        };
+        let start = plan.begin(sim, Vec::new());
         let engine = Engine::Host {
             max_texture: max_texture.max(1),
         };

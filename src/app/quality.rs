@@ -187,14 +187,10 @@ pub fn ladder(ceiling: &Knobs, owned: &[Knob], uses_volume: bool) -> Vec<Rung> {
     let mut rungs = Vec::new();
     let free = |k: Knob| !owned.contains(&k);
     if free(Knob::RenderScale) {
-        let mut last = ceiling.render_scale;
-        for f in [0.8, 0.65, 0.5] {
-            let v = ((ceiling.render_scale * f * 100.0).round() / 100.0).max(MIN_RENDER_SCALE);
-            if v < last {
-                rungs.push(Rung::RenderScale(v));
-                last = v;
-            }
-        }
+        let c = ceiling.render_scale;
+        let steps =
+            [0.8, 0.65, 0.5].map(|f| ((c * f * 100.0).round() / 100.0).max(MIN_RENDER_SCALE));
+        push_falling(&mut rungs, c, steps, Rung::RenderScale);
     }
     if free(Knob::FilterPasses) {
         let mut v = ceiling.filter_passes;
@@ -211,27 +207,34 @@ pub fn ladder(ceiling: &Knobs, owned: &[Knob], uses_volume: bool) -> Vec<Rung> {
         }
     }
     if free(Knob::Volume) && uses_volume {
-        let mut last = ceiling.volume;
-        for f in [0.75, 0.5] {
-            let v = ((f64::from(ceiling.volume) * f / 8.0).round() as u32 * 8).max(MIN_VOLUME);
-            if v < last {
-                rungs.push(Rung::Volume(v));
-                last = v;
-            }
-        }
+        let c = f64::from(ceiling.volume);
+        let steps = [0.75, 0.5].map(|f| ((c * f / 8.0).round() as u32 * 8).max(MIN_VOLUME));
+        push_falling(&mut rungs, ceiling.volume, steps, Rung::Volume);
     }
     if free(Knob::Particles) {
         let floor = MIN_PARTICLES.min(ceiling.particles);
-        let mut last = ceiling.particles;
-        for f in [0.7, 0.5] {
-            let v = ((f64::from(ceiling.particles) * f / 100.0).round() as u32 * 100).max(floor);
-            if v < last {
-                rungs.push(Rung::Particles(v));
-                last = v;
-            }
-        }
+        let c = f64::from(ceiling.particles);
+        let steps = [0.7, 0.5].map(|f| ((c * f / 100.0).round() as u32 * 100).max(floor));
+        push_falling(&mut rungs, ceiling.particles, steps, Rung::Particles);
     }
     rungs
+}
+
+/// A rung for each of `steps` below `ceiling` and every step before it: rounding and the
+/// floors can make two steps one value, or leave one no lower than the ceiling.
+fn push_falling<T: PartialOrd + Copy>(
+    rungs: &mut Vec<Rung>,
+    ceiling: T,
+    steps: impl IntoIterator<Item = T>,
+    rung: fn(T) -> Rung,
+) {
+    let mut last = ceiling;
+    for v in steps {
+        if v < last {
+            rungs.push(rung(v));
+            last = v;
+        }
+    }
 }
 
 /// One frame as the controller sees it.

@@ -94,39 +94,28 @@ pub const APP_SETTINGS: [Setting; 11] = [
     tank("container_y", "Tank height", 0.6, 2.0).help("tank size along y"),
     tank("container_z", "Tank width", 0.3, 2.0).help("tank size along z"),
     RENDER_SCALE,
-    choice(
-        "adaptive_quality",
-        "Adaptive quality",
-        "View",
-        Toggle::On.name(),
-        Toggle::names,
-    )
-    .effect(Effect::Device)
-    .help(
-        "lowers the render scale, then the water's detail, then the next reset's particles \
-         to hold the target frame rate; never touches what you set",
-    ),
-    choice(
-        "target_fps",
-        "Target frame rate",
-        "View",
-        TargetFps::DEFAULT.name(),
-        TargetFps::names,
-    )
-    .effect(Effect::Device)
-    .help("fps adaptive quality holds; auto is 60, or 30 on a 30 Hz display or a low, discharging battery"),
+    Toggle::On
+        .choice("adaptive_quality", "Adaptive quality", "View")
+        .effect(Effect::Device)
+        .help(
+            "lowers the render scale, then the water's detail, then the next reset's \
+             particles to hold the target frame rate; never touches what you set",
+        ),
+    TargetFps::DEFAULT
+        .choice("target_fps", "Target frame rate", "View")
+        .effect(Effect::Device)
+        .help(
+            "fps adaptive quality holds; auto is 60, or 30 on a 30 Hz display or a low, \
+             discharging battery",
+        ),
     QUALITY_WINDOW,
-    choice(
-        "tilt_gravity",
-        "Tilt gravity",
-        "Forces",
-        Toggle::Off.name(),
-        Toggle::names,
-    )
-    .effect(Effect::Device)
-    .default_note("on for touch devices whose browser asks no permission")
-    .help("gravity follows the way the device is held, with the scene's strength"),
-    choice("tool", "Tool", "Tool", Tool::DEFAULT.name(), Tool::names)
+    Toggle::Off
+        .choice("tilt_gravity", "Tilt gravity", "Forces")
+        .effect(Effect::Device)
+        .default_note("on for touch devices whose browser asks no permission")
+        .help("gravity follows the way the device is held, with the scene's strength"),
+    Tool::DEFAULT
+        .choice("tool", "Tool", "Tool")
         .effect(Effect::Tool)
         .help("what a press on the water does"),
 ];

@@ -5,6 +5,7 @@
 mod cache;
 pub mod layout;
 pub mod minify;
+mod polled;
 mod readback;
 pub mod scope;
 pub mod shader;
@@ -13,12 +14,13 @@ pub mod track;
 mod util;
 
 pub use cache::Cacheable;
+pub use polled::PolledReadback;
 pub use readback::{read_buffer, read_texture, Readback};
 pub use timer::{GpuTimer, PassTimings};
 pub use track::{Buffer, Texture};
 pub use util::{
-    bind_buffers, bind_group, buffers, compute_pipeline, dispatch, groups, grown, storage, texture,
-    uniform,
+    bind_buffers, bind_group, buffers, compute_pipeline, dispatch, groups, grown, linear_sampler,
+    staging, storage, texture, uniform,
 };
 
 use cache::Cache;
@@ -92,6 +94,20 @@ pub fn shortfall(offered: &wgpu::Limits) -> Vec<Shortfall> {
     short
 }
 
+/// `instance`'s high-performance adapter, asked for before any surface is made.
+pub async fn request_adapter(
+    instance: &wgpu::Instance,
+) -> Result<wgpu::Adapter, wgpu::RequestAdapterError> {
+    instance
+        .request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            force_fallback_adapter: false,
+            compatible_surface: None,
+            apply_limit_buckets: false,
+        })
+        .await
+}
+
 impl GpuContext {
     /// Creates the device on a chosen adapter.
     pub async fn from_adapter(adapter: wgpu::Adapter) -> Result<Self, GpuError> {
@@ -141,13 +157,7 @@ impl GpuContext {
             let instance = wgpu::Instance::new(
                 wgpu::InstanceDescriptor::new_without_display_handle_from_env(),
             );
-            let adapter = instance
-                .request_adapter(&wgpu::RequestAdapterOptions {
-                    power_preference: wgpu::PowerPreference::HighPerformance,
-                    force_fallback_adapter: false,
-                    compatible_surface: None,
-                    apply_limit_buckets: false,
-                })
+            let adapter = request_adapter(&instance)
                 .await
                 .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
             Self::from_adapter(adapter).await

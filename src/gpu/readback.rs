@@ -37,15 +37,7 @@ impl<T: Pod> Readback<T> {
     ) -> Self {
         let bytes = (len * std::mem::size_of::<T>()) as u64;
         let staging = (bytes > 0).then(|| {
-            let staging = crate::gpu::Buffer::new(
-                device,
-                &wgpu::BufferDescriptor {
-                    label: Some("readback"),
-                    size: bytes,
-                    usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                    mapped_at_creation: false,
-                },
-            );
+            let staging = crate::gpu::staging(device, "readback", bytes);
             encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, bytes);
             staging
         });

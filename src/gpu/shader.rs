@@ -27,6 +27,51 @@ macro_rules! wgsl {
 }
 pub(crate) use wgsl;
 
+/// Declares shader modules, one row each, `NAME = "label" [files…];`, every one given
+/// `prelude`, and `$all`, every one of them in the order of the rows.
+macro_rules! shader_modules {
+    (
+        prelude: $prelude:path;
+        $(#[$doc:meta])* $all:ident;
+        $($name:ident = $label:literal [$($file:expr),* $(,)?];)*
+    ) => {
+        $(
+            pub const $name: $crate::gpu::shader::ShaderModuleSource =
+                $crate::gpu::shader::ShaderModuleSource {
+                    label: $label,
+                    prelude: $prelude,
+                    files: &[$($file),*],
+                };
+        )*
+        $(#[$doc])*
+        pub const $all: &[$crate::gpu::shader::ShaderModuleSource] = &[$($name),*];
+    };
+}
+pub(crate) use shader_modules;
+
+/// Declares compute entry points, one row each, `NAME = MODULE.entry(slot name, …);` with the
+/// entry point's bindings as its WGSL names them, and `..SHARED` last for a part several
+/// entry points bind ([`Bindings`]); and `$all`, every one of them in the order of the rows.
+macro_rules! compute_entries {
+    (
+        $(#[$doc:meta])* $all:ident;
+        $($name:ident = $module:ident.$entry:ident(
+            $($slot:literal $binding:ident),* $(, ..$shared:ident)?
+        );)*
+    ) => {
+        $(
+            pub const $name: $crate::gpu::shader::ComputeEntry = $crate::gpu::shader::ComputeEntry {
+                module: $module,
+                entry: stringify!($entry),
+                bindings: &[$($shared,)? &[$(($slot, stringify!($binding))),*]],
+            };
+        )*
+        $(#[$doc])*
+        pub const $all: &[$crate::gpu::shader::ComputeEntry] = &[$($name),*];
+    };
+}
+pub(crate) use compute_entries;
+
 impl ShaderModuleSource {
     /// The complete WGSL text of the module.
     pub fn source(&self) -> String {
@@ -82,6 +127,11 @@ impl ComputeEntry {
     /// Every binding it declares.
     pub fn all(&self) -> impl Iterator<Item = &(u32, &'static str)> {
         self.bindings.iter().flat_map(|part| part.iter())
+    }
+
+    /// Whether it declares a binding `name`.
+    pub fn declares(&self, name: &str) -> bool {
+        self.all().any(|(_, n)| *n == name)
     }
 
     /// The slot of binding `name`.

@@ -1,8 +1,7 @@
 //! Per-pass GPU time from timestamp queries, read back without ever stalling a frame: a frame
 //! records timestamps only while no earlier readback is still in flight.
 
-use std::sync::atomic::{AtomicU8, Ordering};
-use std::sync::Arc;
+use super::PolledReadback;
 
 /// GPU milliseconds per pass, summed over the repeats (substeps) of one timed frame.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -22,19 +21,13 @@ impl PassTimings {
     }
 }
 
-const IDLE: u8 = 0;
-const PENDING: u8 = 1;
-const MAPPED: u8 = 2;
-const FAILED: u8 = 3;
-
 pub struct GpuTimer {
     names: Vec<&'static str>,
     queries: wgpu::QuerySet,
     resolve: crate::gpu::Buffer,
-    readback: crate::gpu::Buffer,
+    readback: PolledReadback,
     capacity: u32,
     period_ns: f64,
-    state: Arc<AtomicU8>,
     /// Substeps recorded into the frame whose readback is in flight.
     in_flight: u32,
     latest: Option<PassTimings>,
@@ -74,18 +67,9 @@ impl GpuTimer {
                     mapped_at_creation: false,
                 },
             ),
-            readback: crate::gpu::Buffer::new(
-                device,
-                &wgpu::BufferDescriptor {
-                    label: Some("timestamp readback"),
-                    size: bytes,
-                    usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                    mapped_at_creation: false,
-                },
-            ),
+            readback: PolledReadback::new(device, "timestamp readback", bytes),
             capacity,
             period_ns: f64::from(queue.get_timestamp_period()),
-            state: Arc::new(AtomicU8::new(IDLE)),
             in_flight: 0,
             latest: None,
             readbacks: 0,
@@ -109,7 +93,7 @@ impl GpuTimer {
     /// Whether this frame may record timestamps (no readback is in flight).
     pub fn can_record(&mut self) -> bool {
         self.collect();
-        self.state.load(Ordering::Acquire) == IDLE
+        self.readback.idle()
     }
 
     fn base(&self, repeat: u32, pass: usize) -> u32 {
@@ -158,43 +142,35 @@ impl GpuTimer {
     pub fn resolve(&mut self, encoder: &mut wgpu::CommandEncoder, substeps: u32) {
         let used = 2 * self.names.len() as u32 * substeps;
         encoder.resolve_query_set(&self.queries, 0..used, &self.resolve, 0);
-        encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.readback, 0, u64::from(used) * 8);
+        encoder.copy_buffer_to_buffer(
+            &self.resolve,
+            0,
+            self.readback.buffer(),
+            0,
+            u64::from(used) * 8,
+        );
         self.in_flight = substeps;
     }
 
     /// Starts the readback of a resolved frame; call after its submission.
     pub fn map(&self) {
-        self.state.store(PENDING, Ordering::Release);
-        let state = self.state.clone();
-        let bytes = u64::from(self.in_flight) * 2 * self.names.len() as u64 * 8;
-        self.readback
-            .map_async(wgpu::MapMode::Read, 0..bytes, move |result| {
-                state.store(
-                    if result.is_ok() { MAPPED } else { FAILED },
-                    Ordering::Release,
-                );
-            });
+        self.readback.map(0..self.in_flight_bytes());
     }
 
     /// Reads a finished readback, if any, into [`Self::latest`].
     fn collect(&mut self) {
-        match self.state.load(Ordering::Acquire) {
-            MAPPED => {
-                let bytes = u64::from(self.in_flight) * 2 * self.names.len() as u64 * 8;
-                let ticks: Vec<u64> = match self.readback.get_mapped_range(0..bytes) {
-                    Ok(view) => bytemuck::pod_collect_to_vec(&view),
-                    Err(_) => Vec::new(),
-                };
-                self.readback.unmap();
-                if !ticks.is_empty() {
-                    self.readbacks += 1;
-                    self.latest = Some(self.summarise(&ticks));
-                }
-                self.state.store(IDLE, Ordering::Release);
-            }
-            FAILED => self.state.store(IDLE, Ordering::Release),
-            _ => {}
+        let ticks: Option<Vec<u64>> = self
+            .readback
+            .collect(0..self.in_flight_bytes(), bytemuck::pod_collect_to_vec);
+        if let Some(ticks) = ticks.filter(|t| !t.is_empty()) {
+            self.readbacks += 1;
+            self.latest = Some(self.summarise(&ticks));
         }
+    }
+
+    /// Bytes of the timestamps of the frame whose readback is in flight.
+    fn in_flight_bytes(&self) -> u64 {
+        u64::from(self.in_flight) * 2 * self.names.len() as u64 * 8
     }
 
     fn summarise(&self, ticks: &[u64]) -> PassTimings {

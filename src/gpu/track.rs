@@ -24,11 +24,47 @@ pub fn live() -> Live {
     }
 }
 
-/// A buffer that is destroyed when dropped. It is not `Clone`: one owner decides when the
-/// memory goes. Bind groups and caches may hold `wgpu::Buffer` clones of it as keys; those
-/// see a destroyed buffer afterwards, never freed memory in use.
-#[derive(Debug)]
-pub struct Buffer(wgpu::Buffer);
+/// `$name`, a `$inner` counted in `$count` while it lives and destroyed when dropped.
+macro_rules! tracked {
+    ($(#[$doc:meta])* $name:ident($inner:ty), $count:ident) => {
+        $(#[$doc])*
+        #[derive(Debug)]
+        pub struct $name($inner);
+
+        impl $name {
+            fn count(inner: $inner) -> Self {
+                $count.fetch_add(1, Ordering::Relaxed);
+                Self(inner)
+            }
+        }
+
+        impl Deref for $name {
+            type Target = $inner;
+            fn deref(&self) -> &$inner {
+                &self.0
+            }
+        }
+
+        impl Drop for $name {
+            fn drop(&mut self) {
+                self.0.destroy();
+                $count.fetch_sub(1, Ordering::Relaxed);
+            }
+        }
+    };
+}
+
+tracked! {
+    /// A buffer that is destroyed when dropped. It is not `Clone`: one owner decides when the
+    /// memory goes. Bind groups and caches may hold `wgpu::Buffer` clones of it as keys; those
+    /// see a destroyed buffer afterwards, never freed memory in use.
+    Buffer(wgpu::Buffer), BUFFERS
+}
+
+tracked! {
+    /// A texture that is destroyed when dropped; see [`Buffer`].
+    Texture(wgpu::Texture), TEXTURES
+}
 
 impl Buffer {
     pub fn new(device: &wgpu::Device, desc: &wgpu::BufferDescriptor<'_>) -> Self {
@@ -39,48 +75,10 @@ impl Buffer {
         use wgpu::util::DeviceExt;
         Self::count(device.create_buffer_init(desc))
     }
-
-    fn count(buffer: wgpu::Buffer) -> Self {
-        BUFFERS.fetch_add(1, Ordering::Relaxed);
-        Self(buffer)
-    }
 }
-
-impl Deref for Buffer {
-    type Target = wgpu::Buffer;
-    fn deref(&self) -> &wgpu::Buffer {
-        &self.0
-    }
-}
-
-impl Drop for Buffer {
-    fn drop(&mut self) {
-        self.0.destroy();
-        BUFFERS.fetch_sub(1, Ordering::Relaxed);
-    }
-}
-
-/// A texture that is destroyed when dropped; see [`Buffer`].
-#[derive(Debug)]
-pub struct Texture(wgpu::Texture);
 
 impl Texture {
     pub fn new(device: &wgpu::Device, desc: &wgpu::TextureDescriptor<'_>) -> Self {
-        TEXTURES.fetch_add(1, Ordering::Relaxed);
-        Self(device.create_texture(desc))
-    }
-}
-
-impl Deref for Texture {
-    type Target = wgpu::Texture;
-    fn deref(&self) -> &wgpu::Texture {
-        &self.0
-    }
-}
-
-impl Drop for Texture {
-    fn drop(&mut self) {
-        self.0.destroy();
-        TEXTURES.fetch_sub(1, Ordering::Relaxed);
+        Self::count(device.create_texture(desc))
     }
 }

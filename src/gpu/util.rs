@@ -69,6 +69,19 @@ pub fn storage(device: &wgpu::Device, label: &str, bytes: u64) -> Buffer {
     )
 }
 
+/// A buffer the CPU maps to read what is copied into it.
+pub fn staging(device: &wgpu::Device, label: &str, bytes: u64) -> Buffer {
+    Buffer::new(
+        device,
+        &wgpu::BufferDescriptor {
+            label: Some(label),
+            size: bytes,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        },
+    )
+}
+
 /// The storage buffer in `slot`, replaced only when it holds fewer than `bytes`: by one with
 /// room to double, so a count that creeps up (an emitter's) does not re-make it every frame,
 /// within what one binding may hold; `None` where `bytes` is more than that.
@@ -97,6 +110,16 @@ pub fn uniform<T: Pod>(device: &wgpu::Device, label: &str, value: &T) -> Buffer 
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         },
     )
+}
+
+/// A sampler that filters linearly, clamped to the edge (wgpu's default).
+pub fn linear_sampler(device: &wgpu::Device, label: &str) -> wgpu::Sampler {
+    device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some(label),
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        ..Default::default()
+    })
 }
 
 /// Workgroups needed for one thread per item.

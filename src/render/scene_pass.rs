@@ -11,7 +11,7 @@ use super::pipeline::{begin, draw, filter_steps, Cached, Depth, DepthOps, Draw, 
 use super::shaders;
 use super::uniforms::ViewUniforms;
 use super::{Frame, BACKGROUND, DEPTH_FORMAT};
-use crate::gpu::{bind_group, buffers, texture, uniform, GpuContext, GpuTimer};
+use crate::gpu::{bind_group, buffers, linear_sampler, texture, uniform, GpuContext, GpuTimer};
 use crate::sim::constants::MAX_OBSTACLES;
 use crate::sim::layout::Obstacles;
 use crate::sim::Obstacle;
@@ -157,12 +157,7 @@ impl Shadow {
                 &[(2, step.as_entire_binding()), (3, R::TextureView(src))],
             )
         };
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("shadow map"),
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
-        });
+        let sampler = linear_sampler(device, "shadow map");
         let floor = bind_group(
             device,
             &pipelines.floor.get_bind_group_layout(0),

@@ -32,6 +32,24 @@ fn water(min: [f32; 3], max: [f32; 3]) -> BoxSpec {
     BoxSpec { min, max }
 }
 
+fn water_ball(centre: [f32; 3], radius: f32) -> SphereSpec {
+    SphereSpec { centre, radius }
+}
+
+fn rock(centre: [f32; 3], radius: f32) -> Obstacle {
+    Obstacle::Sphere {
+        centre: Vec3::from(centre),
+        radius,
+    }
+}
+
+fn block(min: [f32; 3], max: [f32; 3]) -> Obstacle {
+    Obstacle::Box {
+        min: Vec3::from(min),
+        max: Vec3::from(max),
+    }
+}
+
 /// The named preset, or `None`.
 pub fn preset(name: &str) -> Option<Scene> {
     let spacing = 0.015;
@@ -66,10 +84,7 @@ pub fn preset(name: &str) -> Option<Scene> {
         "drop" => Scene {
             container: tank([0.9, 0.8, 0.6]),
             fluid: vec![water([0.0; 3], [0.9, 0.12, 0.6])],
-            fluid_spheres: vec![SphereSpec {
-                centre: [0.45, 0.5, 0.3],
-                radius: 0.13,
-            }],
+            fluid_spheres: vec![water_ball([0.45, 0.5, 0.3], 0.13)],
             ..base
         },
         // A dam break that runs into a rock, a weir, a half-wall and a boulder.
@@ -77,22 +92,10 @@ pub fn preset(name: &str) -> Option<Scene> {
             container: tank([2.0, 0.6, 0.4]),
             fluid: vec![water([0.0; 3], [0.35, 0.45, 0.4])],
             obstacles: vec![
-                Obstacle::Sphere {
-                    centre: Vec3::new(0.7, 0.05, 0.2),
-                    radius: 0.09,
-                },
-                Obstacle::Box {
-                    min: Vec3::new(1.0, 0.0, 0.0),
-                    max: Vec3::new(1.08, 0.12, 0.25),
-                },
-                Obstacle::Box {
-                    min: Vec3::new(1.35, 0.0, 0.15),
-                    max: Vec3::new(1.43, 0.2, 0.4),
-                },
-                Obstacle::Sphere {
-                    centre: Vec3::new(1.72, 0.03, 0.2),
-                    radius: 0.08,
-                },
+                rock([0.7, 0.05, 0.2], 0.09),
+                block([1.0, 0.0, 0.0], [1.08, 0.12, 0.25]),
+                block([1.35, 0.0, 0.15], [1.43, 0.2, 0.4]),
+                rock([1.72, 0.03, 0.2], 0.08),
             ],
             ..base
         },
@@ -131,10 +134,7 @@ pub fn preset(name: &str) -> Option<Scene> {
         "deep-tank" => Scene {
             container: tank([0.5, 1.5, 0.3]),
             fluid: vec![water([0.0; 3], [0.5, 1.0, 0.3])],
-            fluid_spheres: vec![SphereSpec {
-                centre: [0.25, 1.3, 0.15],
-                radius: 0.1,
-            }],
+            fluid_spheres: vec![water_ball([0.25, 1.3, 0.15], 0.1)],
             particles: Some(12_000),
             ..base
         },
@@ -144,10 +144,7 @@ pub fn preset(name: &str) -> Option<Scene> {
         "spheric-2" => Scene {
             container: tank(SPHERIC_TANK),
             fluid: vec![water([1.992, 0.0, 0.0], [3.22, SPHERIC_COLUMN, 1.0])],
-            obstacles: vec![Obstacle::Box {
-                min: Vec3::new(0.6635, 0.0, 0.2985),
-                max: Vec3::new(0.8245, 0.161, 0.7015),
-            }],
+            obstacles: vec![block([0.6635, 0.0, 0.2985], [0.8245, 0.161, 0.7015])],
             particles: Some(20_000),
             ..base
         },

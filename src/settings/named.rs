@@ -31,6 +31,16 @@ macro_rules! named {
                 Self::NAMES.to_vec()
             }
 
+            /// A setting choosing among these names, `self` by default.
+            pub const fn choice(
+                self,
+                name: &'static str,
+                label: &'static str,
+                group: &'static str,
+            ) -> $crate::settings::Setting {
+                $crate::settings::choice(name, label, group, self.name(), Self::names)
+            }
+
             /// The variant called `text`, or a refusal listing the names.
             pub fn parse(text: &str) -> Result<Self, $crate::settings::SettingError> {
                 Self::ALL.iter().copied().find(|v| v.name() == text).ok_or_else(|| {
@@ -93,5 +103,21 @@ mod tests {
         let e = Shape::parse("oval").unwrap_err().to_string();
         assert_eq!(e, "unknown shape \"oval\": use round, square or flat");
         assert!(serde_json::from_str::<Shape>("\"oval\"").is_err());
+    }
+
+    #[test]
+    fn a_choice_offers_every_name_and_defaults_to_its_variant() {
+        let setting = Shape::Flat.choice("shape", "Shape", "Test");
+        match setting.kind {
+            crate::settings::Kind::Choice { default, options } => {
+                assert_eq!(default, "flat");
+                assert_eq!(options(), ["round", "square", "flat"]);
+            }
+            kind => panic!("not a choice: {kind:?}"),
+        }
+        assert_eq!(
+            (setting.name, setting.label, setting.group),
+            ("shape", "Shape", "Test")
+        );
     }
 }

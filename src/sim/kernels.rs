@@ -101,20 +101,14 @@ pub fn lattice_gradient_sum(spacing: f32, h: f32) -> f32 {
 pub fn lattice_gradient_gain(spacing: f32, h: f32) -> f32 {
     let k = KernelCoefficients::new(h);
     let sum = lattice_density_sum(spacing, h);
-    let reach = (h / spacing).ceil() as i32;
     let mut moment = 0.0f64;
-    for z in -reach..=reach {
-        for y in -reach..=reach {
-            for x in -reach..=reach {
-                let r = spacing * ((x * x + y * y + z * z) as f32).sqrt();
-                let q = 1.0 - r * k.inv_h;
-                if r == 0.0 || q <= 0.0 {
-                    continue;
-                }
-                let dy = spacing * y as f32;
-                moment += f64::from(k.density_grad * q * dy * dy / r);
-            }
+    for ([_, y, _], r) in lattice_sites(spacing, h) {
+        let q = 1.0 - r * k.inv_h;
+        if r == 0.0 || q <= 0.0 {
+            continue;
         }
+        let dy = spacing * y as f32;
+        moment += f64::from(k.density_grad * q * dy * dy / r);
     }
     (-moment / f64::from(sum)) as f32
 }
@@ -125,24 +119,18 @@ pub fn lattice_gradient_gain(spacing: f32, h: f32) -> f32 {
 /// misses, were the lattice to go on through them.
 pub fn lattice_deficits(spacing: f32, h: f32) -> (f32, f32, f32) {
     let k = KernelCoefficients::new(h);
-    let reach = (h / spacing).ceil() as i32;
     let (mut all, mut plane, mut edge, mut corner) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
-    for z in -reach..=reach {
-        for y in -reach..=reach {
-            for x in -reach..=reach {
-                let r = spacing * ((x * x + y * y + z * z) as f32).sqrt();
-                let w = f64::from(k.density_kernel(r));
-                all += w;
-                if z <= -1 {
-                    plane += w;
-                }
-                if x <= -1 || y <= -1 {
-                    edge += w;
-                }
-                if x <= -1 || y <= -1 || z <= -1 {
-                    corner += w;
-                }
-            }
+    for ([x, y, z], r) in lattice_sites(spacing, h) {
+        let w = f64::from(k.density_kernel(r));
+        all += w;
+        if z <= -1 {
+            plane += w;
+        }
+        if x <= -1 || y <= -1 {
+            edge += w;
+        }
+        if x <= -1 || y <= -1 || z <= -1 {
+            corner += w;
         }
     }
     (
@@ -153,17 +141,26 @@ pub fn lattice_deficits(spacing: f32, h: f32) -> (f32, f32, f32) {
 }
 
 fn lattice_sum(spacing: f32, h: f32, w: impl Fn(f32) -> f32) -> f32 {
-    let reach = (h / spacing).ceil() as i32;
     let mut sum = 0.0f64;
-    for z in -reach..=reach {
-        for y in -reach..=reach {
-            for x in -reach..=reach {
-                let r = spacing * ((x * x + y * y + z * z) as f32).sqrt();
-                sum += f64::from(w(r));
-            }
-        }
+    for (_, r) in lattice_sites(spacing, h) {
+        sum += f64::from(w(r));
     }
     sum as f32
+}
+
+/// The sites of a cubic lattice of `spacing` around the origin out to `h` on each axis,
+/// x fastest, then y, then z (the order every sum over them adds in), each with its offset
+/// in spacings and its distance from the origin, m.
+fn lattice_sites(spacing: f32, h: f32) -> impl Iterator<Item = ([i32; 3], f32)> {
+    let reach = (h / spacing).ceil() as i32;
+    (-reach..=reach).flat_map(move |z| {
+        (-reach..=reach).flat_map(move |y| {
+            (-reach..=reach).map(move |x| {
+                let r = spacing * ((x * x + y * y + z * z) as f32).sqrt();
+                ([x, y, z], r)
+            })
+        })
+    })
 }
 
 #[cfg(test)]

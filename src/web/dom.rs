@@ -14,25 +14,23 @@ pub fn console_error(message: &str) {
 /// (`detail` holds the message), which the page shows in its banner.
 pub fn report_fatal(message: &str) {
     console_error(message);
-    let Some(w) = window() else {
-        return;
-    };
-    let init = web_sys::CustomEventInit::new();
-    init.set_detail(&message.into());
-    if let Ok(event) = web_sys::CustomEvent::new_with_event_init_dict("tidepool:fatal", &init) {
-        let _ = w.dispatch_event(&event);
-    }
+    dispatch("tidepool:fatal", message);
 }
 
 /// Tells the page something changed while the app ran (a smaller budget after the GPU
 /// refused an allocation, a recovered device), as a `tidepool:notice` event on `window`.
 pub fn report_notice(message: &str) {
+    dispatch("tidepool:notice", message);
+}
+
+/// A `kind` event on `window` whose `detail` is `message`.
+fn dispatch(kind: &str, message: &str) {
     let Some(w) = window() else {
         return;
     };
     let init = web_sys::CustomEventInit::new();
     init.set_detail(&message.into());
-    if let Ok(event) = web_sys::CustomEvent::new_with_event_init_dict("tidepool:notice", &init) {
+    if let Ok(event) = web_sys::CustomEvent::new_with_event_init_dict(kind, &init) {
         let _ = w.dispatch_event(&event);
     }
 }

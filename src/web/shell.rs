@@ -7,7 +7,7 @@ use super::webgl::SpriteRenderer;
 use super::worker::WorkerLink;
 use crate::app::startup::{is_software, Device, Options};
 use crate::app::{max_particles, App, AppError};
-use crate::gpu::GpuContext;
+use crate::gpu::{request_adapter, GpuContext};
 use crate::sim::remote::RemoteBackend;
 use std::sync::{Arc, Mutex};
 use web_sys::HtmlCanvasElement;
@@ -82,13 +82,7 @@ impl Shell {
         });
         // The adapter first: a canvas that once gave a WebGPU context gives no WebGL2 one,
         // and the CPU path needs that.
-        let adapter = instance
-            .request_adapter(&wgpu::RequestAdapterOptions {
-                power_preference: wgpu::PowerPreference::HighPerformance,
-                force_fallback_adapter: false,
-                compatible_surface: None,
-                apply_limit_buckets: false,
-            })
+        let adapter = request_adapter(&instance)
             .await
             .map_err(|e| AppError::NoWebGpu(format!("no WebGPU adapter: {e}")))?;
         let surface = instance

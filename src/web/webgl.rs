@@ -118,6 +118,22 @@ fn buffer(gl: &Gl) -> Result<WebGlBuffer, String> {
         .ok_or_else(|| "WebGL2 made no buffer".into())
 }
 
+/// A new vertex array, bound, so the attributes set next are its own.
+fn vertex_array(gl: &Gl) -> Result<WebGlVertexArrayObject, String> {
+    let vao = gl
+        .create_vertex_array()
+        .ok_or("WebGL2 made no vertex array")?;
+    gl.bind_vertex_array(Some(&vao));
+    Ok(vao)
+}
+
+/// Attribute `index` on, reading `size` floats at `offset` bytes into every `stride` of the
+/// bound array buffer.
+fn attribute(gl: &Gl, index: u32, size: i32, stride: i32, offset: i32) {
+    gl.enable_vertex_attrib_array(index);
+    gl.vertex_attrib_pointer_with_i32(index, size, Gl::FLOAT, false, stride, offset);
+}
+
 impl SpriteRenderer {
     /// A WebGL2 context on `canvas`; an error in words where the browser has none.
     pub fn new(canvas: &HtmlCanvasElement) -> Result<Self, String> {
@@ -139,35 +155,24 @@ impl SpriteRenderer {
         // Both sprite arrays draw the quad per instance: the particles from their centres
         // (their one radius is a constant attribute), the obstacles from centre + radius.
         let sprites = |instances: &WebGlBuffer, stride: i32| {
-            let vao = gl
-                .create_vertex_array()
-                .ok_or("WebGL2 made no vertex array")?;
-            gl.bind_vertex_array(Some(&vao));
+            let vao = vertex_array(&gl)?;
             gl.bind_buffer(Gl::ARRAY_BUFFER, Some(&corners));
-            gl.enable_vertex_attrib_array(0);
-            gl.vertex_attrib_pointer_with_i32(0, 2, Gl::FLOAT, false, 0, 0);
+            attribute(&gl, 0, 2, 0, 0);
             gl.bind_buffer(Gl::ARRAY_BUFFER, Some(instances));
-            gl.enable_vertex_attrib_array(1);
-            gl.vertex_attrib_pointer_with_i32(1, 3, Gl::FLOAT, false, stride, 0);
+            attribute(&gl, 1, 3, stride, 0);
             gl.vertex_attrib_divisor(1, 1);
             if stride > 12 {
-                gl.enable_vertex_attrib_array(2);
-                gl.vertex_attrib_pointer_with_i32(2, 1, Gl::FLOAT, false, stride, 12);
+                attribute(&gl, 2, 1, stride, 12);
                 gl.vertex_attrib_divisor(2, 1);
             }
             Ok::<_, String>(vao)
         };
         let sprite_vao = sprites(&centres, 12)?;
         let sphere_vao = sprites(&spheres, 16)?;
-        let solid_vao = gl
-            .create_vertex_array()
-            .ok_or("WebGL2 made no vertex array")?;
-        gl.bind_vertex_array(Some(&solid_vao));
+        let solid_vao = vertex_array(&gl)?;
         gl.bind_buffer(Gl::ARRAY_BUFFER, Some(&geometry));
-        gl.enable_vertex_attrib_array(0);
-        gl.vertex_attrib_pointer_with_i32(0, 3, Gl::FLOAT, false, 24, 0);
-        gl.enable_vertex_attrib_array(1);
-        gl.vertex_attrib_pointer_with_i32(1, 3, Gl::FLOAT, false, 24, 12);
+        attribute(&gl, 0, 3, 24, 0);
+        attribute(&gl, 1, 3, 24, 12);
         gl.bind_vertex_array(None);
         Ok(Self {
             gl,

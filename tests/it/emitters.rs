@@ -3,16 +3,14 @@
 //! each solver.
 
 use crate::common;
+use crate::common::per_solver;
 
 use tidepool::scene::preset;
+use tidepool::sim::emitter::MAX_EMITTERS;
 use tidepool::sim::{Simulation, Solver};
 
-#[test]
-fn an_emitter_fills_to_the_budget_and_stops() {
-    for solver in [Solver::Pbf, Solver::Wcsph] {
-        emitter_fills(solver);
-    }
-}
+per_solver!(emitter_fills =>
+    an_emitter_fills_to_the_budget_and_stops_pbf, an_emitter_fills_to_the_budget_and_stops_wcsph);
 
 fn emitter_fills(solver: Solver) {
     let ctx = common::gpu();
@@ -77,12 +75,9 @@ fn emitter_fills(solver: Solver) {
     );
 }
 
-#[test]
-fn a_moving_wall_makes_waves_and_keeps_the_water_in() {
-    for solver in [Solver::Pbf, Solver::Wcsph] {
-        moving_wall(solver);
-    }
-}
+per_solver!(moving_wall =>
+    a_moving_wall_makes_waves_and_keeps_the_water_in_pbf,
+    a_moving_wall_makes_waves_and_keeps_the_water_in_wcsph);
 
 fn moving_wall(solver: Solver) {
     let ctx = common::gpu();
@@ -129,21 +124,9 @@ fn moving_wall(solver: Solver) {
 /// at the budget even in buffers kept larger (the builder's room).
 #[test]
 fn wide_fine_nozzles_fill_only_to_the_budget_never_the_buffers() {
-    use tidepool::sim::emitter::{Emitter, MAX_EMITTERS};
     let mut scene = preset("fountain").unwrap();
-    scene.spacing = 0.001;
-    scene.params.smoothing_radius = 0.002;
+    common::wide_fine_nozzles(&mut scene, [0.3, 0.3, 0.15], MAX_EMITTERS);
     scene.fluid[0].max = [0.02, 0.01, 0.02];
-    scene.emitters = vec![
-        Emitter {
-            position: [0.3, 0.3, 0.15],
-            direction: [0.0, -1.0, 0.0],
-            rate: 1e6,
-            speed: 50.0,
-            radius: 5.0,
-        };
-        MAX_EMITTERS
-    ];
     scene.particles = Some(3_000);
     let mut setup = scene.setup().unwrap();
     assert_eq!(setup.capacity, 3_000);

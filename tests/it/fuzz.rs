@@ -3,6 +3,7 @@
 //! software adapter, within its particle cap. A few thousand cases run by default; a million
 //! with `cargo test --release --locked --test it fuzz:: -- --ignored --nocapture`.
 
+use crate::common;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
@@ -11,7 +12,6 @@ use tidepool::app::registry::Settings;
 use tidepool::app::startup::{scene_budget, Device};
 use tidepool::scene::share::{decode, encode, fallback, from_json, within_limits, Decoded};
 use tidepool::scene::{preset, PRESETS, SCENE_VERSION};
-use tidepool::sim::emitter::Emitter;
 use tidepool::sim::Simulation;
 
 fn software() -> Device {
@@ -55,18 +55,7 @@ fn hostile_json(rng: &mut StdRng) -> String {
     // Nozzles as wide and fine as a link may ask for: a layer of millions of points.
     if rng.random_bool(0.3) {
         let n = rng.random_range(1..=8);
-        scene.emitters = vec![
-            Emitter {
-                position: [0.5, 0.5, 0.2],
-                direction: [0.0, -1.0, 0.0],
-                rate: 1e6,
-                speed: 50.0,
-                radius: 5.0,
-            };
-            n
-        ];
-        scene.spacing = 0.001;
-        scene.params.smoothing_radius = 0.002;
+        common::wide_fine_nozzles(&mut scene, [0.5, 0.5, 0.2], n);
     }
     let mut text = serde_json::to_string(&scene).unwrap();
     let numbers = number_spans(&text);

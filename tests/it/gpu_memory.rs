@@ -35,6 +35,13 @@ fn options(particles: u32) -> Options {
     }
 }
 
+/// The app on the test GPU, with the dam break at `particles`.
+fn start(particles: u32) -> App {
+    let ctx = common::gpu();
+    let dev = device(&ctx, max_particles(&ctx));
+    App::new(ctx, FORMAT, dev, &options(particles), 1.0, CSS).unwrap()
+}
+
 fn draw(app: &mut App) {
     let (w, h) = app.stats().canvas.into();
     let (_target, view) = offscreen::target(app.context().expect("a GPU app"), (w, h), FORMAT);
@@ -106,17 +113,7 @@ fn device_for_small() -> Device {
 rusty_fork_test! {
     #[test]
     fn rebuilds_and_resizes_leave_the_live_buffer_and_texture_counts_flat() {
-        let ctx = common::gpu();
-        let max = max_particles(&ctx);
-        let mut app = App::new(
-            ctx,
-            FORMAT,
-            device(&common::gpu(), max),
-            &options(2_000),
-            1.0,
-            CSS,
-        )
-        .unwrap();
+        let mut app = start(2_000);
         app.resize(CSS, 1.0);
         app.frame(0.0);
         draw(&mut app);
@@ -144,18 +141,9 @@ rusty_fork_test! {
 
 #[test]
 fn a_huge_canvas_draws_within_the_devices_memory_budget() {
-    let ctx = common::gpu();
-    let max = max_particles(&ctx);
-    let budget = ctx.device.limits().max_buffer_size;
-    let mut app = App::new(
-        ctx,
-        FORMAT,
-        device(&common::gpu(), max),
-        &options(1_000),
-        1.0,
-        CSS,
-    )
-    .unwrap();
+    let mut app = start(1_000);
+    let limits = app.context().expect("a GPU app").device.limits();
+    let budget = limits.max_buffer_size;
     let (w, h) = app.resize(Vec2::splat(8000.0), 1.0).expect("a new size");
     let bytes = u64::from(w) * u64::from(h) * tidepool::render::target_bytes_per_pixel(FORMAT);
     assert!(bytes <= budget, "{w}×{h}: {bytes} B over {budget} B");

@@ -2,7 +2,7 @@
 
 use crate::common;
 
-use crate::common::{on_cpu, on_gpu, read, twins_apart};
+use crate::common::{on_cpu, on_gpu, read, sized_preset, twins_apart};
 use glam::Vec3;
 use rand::{Rng, SeedableRng};
 use tidepool::scene::preset;
@@ -107,9 +107,7 @@ fn each_solver(
     ctx: &tidepool::gpu::GpuContext,
     preset_name: &str,
 ) -> (InitialState, Vec<(Solver, tidepool::sim::Simulation)>) {
-    let mut scene = preset(preset_name).unwrap();
-    scene.particles = Some(2000);
-    let (state, params) = scene.build().unwrap();
+    let (state, params) = sized_preset(preset_name, 2000);
     let sims = [Solver::Pbf, Solver::Wcsph]
         .into_iter()
         .map(|solver| {
@@ -153,29 +151,34 @@ fn density_matches_brute_force_far_from_origin() {
     check_density_against_brute_force(Vec3::new(1e4, -1e4, 5e3), 11);
 }
 
-/// The GPU solver and its twin from `state`, `substeps` substeps of the largest dt apart:
-/// positions agree to 10⁻⁴·h, velocities to 10⁻³ relative. PBF runs a fixed 8 iterations
-/// (no tolerance): where the tolerance would stop them, rounding could stop one backend an
-/// iteration before the other (`iterations_stop_where_the_twin_stops` holds the decision).
-fn twins_agree(
+/// With each solver, the GPU solver and its twin from `state`, `substeps` substeps of the
+/// largest dt apart: positions agree to 10⁻⁴·h, velocities to 10⁻³ relative. PBF runs a fixed
+/// 8 iterations (no tolerance): where the tolerance would stop them, rounding could stop one
+/// backend an iteration before the other (`iterations_stop_where_the_twin_stops` holds the
+/// decision).
+fn each_solver_agrees(
     ctx: &tidepool::gpu::GpuContext,
     state: &InitialState,
     params: &Params,
     substeps: u32,
     what: &str,
 ) {
-    let params = &Params {
-        iterations: 8,
-        density_tolerance: 0.0,
-        density_tolerance_max: 0.0,
-        ..params.clone()
-    };
-    let mut gpu = on_gpu(ctx, state, params);
-    let mut cpu = on_cpu(state, params);
-    let (dx, dv) = twins_apart(&mut gpu, &mut cpu, substeps, params.max_dt());
-    println!("{what}: dx {dx:e}·h, dv {dv:e}");
-    assert!(dx < 1e-4, "{what}: positions differ by {dx:e}·h");
-    assert!(dv < 1e-3, "{what}: velocities differ by {dv:e} relative");
+    for solver in [Solver::Wcsph, Solver::Pbf] {
+        let what = format!("{solver:?} {what}");
+        let params = &Params {
+            solver,
+            iterations: 8,
+            density_tolerance: 0.0,
+            density_tolerance_max: 0.0,
+            ..params.clone()
+        };
+        let mut gpu = on_gpu(ctx, state, params);
+        let mut cpu = on_cpu(state, params);
+        let (dx, dv) = twins_apart(&mut gpu, &mut cpu, substeps, params.max_dt());
+        println!("{what}: dx {dx:e}·h, dv {dv:e}");
+        assert!(dx < 1e-4, "{what}: positions differ by {dx:e}·h");
+        assert!(dv < 1e-3, "{what}: velocities differ by {dv:e} relative");
+    }
 }
 
 #[test]
@@ -189,15 +192,12 @@ fn gpu_substep_matches_cpu_twin() {
     for v in &mut state.velocities {
         *v = Vec3::new(rng.random(), rng.random(), rng.random()) - 0.5;
     }
-    for solver in [Solver::Wcsph, Solver::Pbf] {
-        for sort in [SortMethod::Counting, SortMethod::Bitonic] {
-            let params = Params {
-                sort,
-                solver,
-                ..params.clone()
-            };
-            twins_agree(&ctx, &state, &params, 1, &format!("{solver:?} {sort:?}"));
-        }
+    for sort in [SortMethod::Counting, SortMethod::Bitonic] {
+        let params = Params {
+            sort,
+            ..params.clone()
+        };
+        each_solver_agrees(&ctx, &state, &params, 1, &format!("{sort:?}"));
     }
 }
 
@@ -210,9 +210,7 @@ fn gpu_substep_matches_cpu_twin() {
 #[test]
 fn crowded_particles_match_the_cpu_twin() {
     let ctx = common::gpu();
-    let mut scene = preset("dam-break").unwrap();
-    scene.particles = Some(3000);
-    let (state, params) = scene.build().unwrap();
+    let (state, params) = sized_preset("dam-break", 3000);
     let spacing = state.spacing;
     let h = 3.5 * spacing;
     let most = state
@@ -229,24 +227,19 @@ fn crowded_particles_match_the_cpu_twin() {
         .unwrap();
     let listed = tidepool::sim::constants::MAX_NEIGHBOURS as usize;
     assert!(most > listed, "only {most} neighbours: no list overflows");
-    for solver in [Solver::Wcsph, Solver::Pbf] {
-        let params = Params {
-            solver,
-            smoothing_radius: h,
-            relaxation: 2.0,
-            sort: SortMethod::Bitonic,
-            ..params.clone()
-        };
-        twins_agree(&ctx, &state, &params, 2, &format!("{solver:?}"));
-    }
+    let params = Params {
+        smoothing_radius: h,
+        relaxation: 2.0,
+        sort: SortMethod::Bitonic,
+        ..params
+    };
+    each_solver_agrees(&ctx, &state, &params, 2, "crowded");
 }
 
 #[test]
 fn live_changes_container_params_sort_and_timings() {
     let ctx = common::gpu();
-    let mut scene = preset("pool").unwrap();
-    scene.particles = Some(2000);
-    let (state, params) = scene.build().unwrap();
+    let (state, params) = sized_preset("pool", 2000);
     let mut solver = on_gpu(&ctx, &state, &params);
     solver.set_profiling(true);
     solver.step(1.0 / 60.0);
@@ -361,9 +354,7 @@ fn an_injected_nan_is_recovered_by_both_solvers() {
 #[test]
 fn iterations_stop_where_the_twin_stops() {
     let ctx = common::gpu();
-    let mut scene = preset("dam-break").unwrap();
-    scene.particles = Some(3000);
-    let (state, params) = scene.build().unwrap();
+    let (state, params) = sized_preset("dam-break", 3000);
     let mut gpu = on_gpu(&ctx, &state, &params);
     let mut cpu = on_cpu(&state, &params);
     for frame in 0..6 {

@@ -2,23 +2,16 @@
 
 use crate::common;
 
-use crate::common::{on_cpu, on_gpu, read, twins_apart};
+use crate::common::{on_cpu, on_gpu, read, sized_preset, twins_apart};
 use glam::Vec3;
 use rand::{Rng, SeedableRng};
-use tidepool::scene::preset;
 use tidepool::sim::pick::nearest_hit;
 use tidepool::sim::{Params, ParticleState, Pointer, Ray, Solver};
-
-fn pool(particles: u32) -> (tidepool::sim::InitialState, Params) {
-    let mut scene = preset("pool").unwrap();
-    scene.particles = Some(particles);
-    scene.build().unwrap()
-}
 
 #[test]
 fn gpu_substep_with_tool_matches_cpu_twin() {
     let ctx = common::gpu();
-    let (state, params) = pool(2500);
+    let (state, params) = sized_preset("pool", 2500);
     let centre = Vec3::new(0.3, 0.18, 0.15);
     for (solver, pull) in [Solver::Pbf, Solver::Wcsph]
         .into_iter()
@@ -59,7 +52,7 @@ fn outward_speed(state: &ParticleState, centre: Vec3, radius: f32) -> f32 {
 /// Mean outward speed under the tool after four frames, with the tool pushing, pulling or
 /// (for `None`) off.
 fn outward_after(ctx: &tidepool::gpu::GpuContext, pull: Option<bool>) -> f32 {
-    let (state, params) = pool(3000);
+    let (state, params) = sized_preset("pool", 3000);
     let centre = Vec3::new(0.3, 0.2, 0.15);
     let mut solver = on_gpu(ctx, &state, &params);
     solver.set_pointer(pull.map(|pull| Pointer {
@@ -89,7 +82,7 @@ fn push_drives_fluid_away_and_pull_draws_it_in() {
 #[test]
 fn a_non_finite_tool_point_turns_the_tool_off() {
     let ctx = common::gpu();
-    let (state, params) = pool(500);
+    let (state, params) = sized_preset("pool", 500);
     let mut solver = on_gpu(&ctx, &state, &params);
     solver.set_pointer(Some(Pointer {
         point: Vec3::new(0.1, f32::NAN, 0.1),
@@ -101,7 +94,7 @@ fn a_non_finite_tool_point_turns_the_tool_off() {
 #[test]
 fn gpu_pick_matches_cpu_twin() {
     let ctx = common::gpu();
-    let (state, params) = pool(2000);
+    let (state, params) = sized_preset("pool", 2000);
     let solver = on_gpu(&ctx, &state, &params);
     let cpu_twin = on_cpu(&state, &params);
     let radius = state.spacing;

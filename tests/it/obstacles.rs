@@ -3,10 +3,9 @@
 
 use crate::common;
 
-use crate::common::{on_cpu, on_gpu, read, twins_apart};
+use crate::common::{on_cpu, on_gpu, read, sized_preset, twins_apart};
 use glam::Vec3;
-use tidepool::scene::preset;
-use tidepool::sim::{InitialState, Obstacle, Params, Solver};
+use tidepool::sim::{InitialState, Obstacle, Params, Simulation, Solver};
 
 fn obstacles() -> Vec<Obstacle> {
     vec![
@@ -19,12 +18,6 @@ fn obstacles() -> Vec<Obstacle> {
             max: Vec3::new(1.0, 0.15, 0.25),
         },
     ]
-}
-
-fn dam_break(particles: u32) -> (InitialState, Params) {
-    let mut scene = preset("dam-break").unwrap();
-    scene.particles = Some(particles);
-    scene.build().unwrap()
 }
 
 /// Whether `p` lies inside `o` deeper than `margin`, a box's faces on or past a tank wall
@@ -40,7 +33,7 @@ fn inside(o: &Obstacle, p: Vec3, tank: tidepool::sim::Aabb, margin: f32) -> bool
     }
 }
 
-fn assert_outside(sim: &tidepool::sim::Simulation, obstacles: &[Obstacle], when: &str) {
+fn assert_outside(sim: &Simulation, obstacles: &[Obstacle], when: &str) {
     for p in &read(sim).particles {
         for o in obstacles {
             assert!(
@@ -53,10 +46,24 @@ fn assert_outside(sim: &tidepool::sim::Simulation, obstacles: &[Obstacle], when:
     }
 }
 
+/// `state` and `params` around `obstacles`, on the GPU solver and the CPU twin.
+fn twins_around(
+    ctx: &tidepool::gpu::GpuContext,
+    state: &InitialState,
+    params: &Params,
+    obstacles: &[Obstacle],
+) -> (Simulation, Simulation) {
+    let mut gpu = on_gpu(ctx, state, params);
+    let mut cpu = on_cpu(state, params);
+    gpu.set_obstacles(obstacles).unwrap();
+    cpu.set_obstacles(obstacles).unwrap();
+    (gpu, cpu)
+}
+
 #[test]
 fn collision_response_matches_the_cpu_twin() {
     let ctx = common::gpu();
-    let (state, params) = dam_break(2500);
+    let (state, params) = sized_preset("dam-break", 2500);
     // Obstacles cutting through the resting column, so the first substep pushes particles out.
     let inside = vec![
         Obstacle::Sphere {
@@ -73,10 +80,7 @@ fn collision_response_matches_the_cpu_twin() {
             solver,
             ..params.clone()
         };
-        let mut gpu = on_gpu(&ctx, &state, &params);
-        let mut cpu = on_cpu(&state, &params);
-        gpu.set_obstacles(&inside).unwrap();
-        cpu.set_obstacles(&inside).unwrap();
+        let (mut gpu, mut cpu) = twins_around(&ctx, &state, &params, &inside);
         let (dx, _) = twins_apart(&mut gpu, &mut cpu, 3, params.max_dt());
         assert!(dx < 1e-3, "{solver:?}: positions differ by {dx:e}·h");
         assert_outside(&gpu, &inside, "GPU");
@@ -87,12 +91,9 @@ fn collision_response_matches_the_cpu_twin() {
 #[test]
 fn a_dam_break_never_enters_the_obstacles_in_its_path() {
     let ctx = common::gpu();
-    let (state, params) = dam_break(2000);
+    let (state, params) = sized_preset("dam-break", 2000);
     let obstacles = obstacles();
-    let mut gpu = on_gpu(&ctx, &state, &params);
-    let mut cpu = on_cpu(&state, &params);
-    gpu.set_obstacles(&obstacles).unwrap();
-    cpu.set_obstacles(&obstacles).unwrap();
+    let (mut gpu, mut cpu) = twins_around(&ctx, &state, &params, &obstacles);
     let mut reached = 0.0f32;
     for frame in 0..60 {
         gpu.step(1.0 / 60.0);
@@ -115,9 +116,8 @@ fn a_dam_break_never_enters_the_obstacles_in_its_path() {
 
 #[test]
 fn bad_obstacle_lists_are_refused_and_change_nothing() {
-    let ctx = common::gpu();
-    let (state, params) = dam_break(500);
-    let mut gpu = on_gpu(&ctx, &state, &params);
+    let (state, params) = sized_preset("dam-break", 500);
+    let mut gpu = on_gpu(&common::gpu(), &state, &params);
     gpu.set_obstacles(&obstacles()).unwrap();
     let many = vec![obstacles()[0]; 17];
     let e = gpu.set_obstacles(&many).unwrap_err().to_string();
@@ -163,10 +163,7 @@ fn a_fast_block_never_passes_through_a_thin_wall() {
             solver,
             ..Params::default()
         };
-        let mut gpu = on_gpu(&ctx, &state, &params);
-        let mut cpu = on_cpu(&state, &params);
-        gpu.set_obstacles(&wall).unwrap();
-        cpu.set_obstacles(&wall).unwrap();
+        let (mut gpu, mut cpu) = twins_around(&ctx, &state, &params, &wall);
         let (dx, _) = twins_apart(&mut gpu, &mut cpu, 3, params.max_dt());
         assert!(dx < 1e-3, "{solver:?}: positions differ by {dx:e}·h");
         for _ in 0..20 {

@@ -2,7 +2,7 @@
 
 use crate::common;
 
-use crate::common::read;
+use crate::common::{per_solver, read};
 use tidepool::scene::{preset, Scene, DAM_COLUMN};
 use tidepool::sim::{InitialState, Params, Setup, Simulation, Solver};
 
@@ -168,31 +168,17 @@ fn front_follows_martin_moyce(which: Solver) {
     );
 }
 
-#[test]
-fn dam_break_front_follows_martin_moyce_pbf() {
-    front_follows_martin_moyce(Solver::Pbf);
-}
+per_solver!(front_follows_martin_moyce =>
+    dam_break_front_follows_martin_moyce_pbf, dam_break_front_follows_martin_moyce_wcsph);
 
-#[test]
-fn dam_break_front_follows_martin_moyce_wcsph() {
-    front_follows_martin_moyce(Solver::Wcsph);
-}
+per_solver!(dam_break_settles =>
+    dam_break_settles_at_rest_density_pbf, dam_break_settles_at_rest_density_wcsph);
 
 /// A dam break in a short tank runs down: particles conserved, finite and inside, kinetic
 /// energy after 2.5 s under 15% of its peak, and the fluid at rest density (median within 1%;
 /// the free-surface layer, which lacks neighbours, is under-dense by construction and pulls
 /// the mean down, not the median). The walls push back without losing energy, as glass does,
 /// so the water still sloshes then; only its viscosity damps it.
-#[test]
-fn dam_break_settles_at_rest_density_pbf() {
-    dam_break_settles(Solver::Pbf);
-}
-
-#[test]
-fn dam_break_settles_at_rest_density_wcsph() {
-    dam_break_settles(Solver::Wcsph);
-}
-
 fn dam_break_settles(which: Solver) {
     let mut scene = preset("dam-break").unwrap();
     scene.container.max[0] = 0.6;
@@ -402,15 +388,8 @@ fn spheric_heights(which: Solver) {
     }
 }
 
-#[test]
-fn spheric_2_heights_follow_the_experiment_pbf() {
-    spheric_heights(Solver::Pbf);
-}
-
-#[test]
-fn spheric_2_heights_follow_the_experiment_wcsph() {
-    spheric_heights(Solver::Wcsph);
-}
+per_solver!(spheric_heights =>
+    spheric_2_heights_follow_the_experiment_pbf, spheric_2_heights_follow_the_experiment_wcsph);
 
 /// A tank of still water `layers` particles deep (2 cm apart) left for 1 s: no more than 2%
 /// of the particles sit within a tenth of a pitch of a wall or the floor, the water carries
@@ -541,15 +520,8 @@ fn hydrostatic(which: Solver, layers: u32) {
     );
 }
 
-#[test]
-fn still_water_stays_still_pbf() {
-    hydrostatic(Solver::Pbf, 26);
-}
-
-#[test]
-fn still_water_stays_still_wcsph() {
-    hydrostatic(Solver::Wcsph, 26);
-}
+per_solver!(hydrostatic, 26 =>
+    still_water_stays_still_pbf, still_water_stays_still_wcsph);
 
 /// How far a cloud of particles is from a ball: over 26 directions (faces, edges and corners
 /// of a cube), the largest reach from the centroid over the smallest, less one. A cube's is
@@ -630,15 +602,8 @@ fn cube_rounds_into_a_ball(which: Solver) {
     );
 }
 
-#[test]
-fn surface_tension_rounds_a_cube_pbf() {
-    cube_rounds_into_a_ball(Solver::Pbf);
-}
-
-#[test]
-fn surface_tension_rounds_a_cube_wcsph() {
-    cube_rounds_into_a_ball(Solver::Wcsph);
-}
+per_solver!(cube_rounds_into_a_ball =>
+    surface_tension_rounds_a_cube_pbf, surface_tension_rounds_a_cube_wcsph);
 
 /// Water pulled off a wall by a sideways gravity leaves it dry without adhesion and a film
 /// on it with: the particles within two pitches of the wall it left, after 1.5 s.
@@ -686,12 +651,5 @@ fn adhesion_holds_a_film(which: Solver) {
     }
 }
 
-#[test]
-fn adhesion_holds_a_film_and_none_without_pbf() {
-    adhesion_holds_a_film(Solver::Pbf);
-}
-
-#[test]
-fn adhesion_holds_a_film_and_none_without_wcsph() {
-    adhesion_holds_a_film(Solver::Wcsph);
-}
+per_solver!(adhesion_holds_a_film =>
+    adhesion_holds_a_film_and_none_without_pbf, adhesion_holds_a_film_and_none_without_wcsph);

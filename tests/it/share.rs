@@ -106,6 +106,17 @@ proptest! {
     }
 }
 
+/// Links of 256 random scenes, the same every run, for the mutation test to cut and change:
+/// encoding (deflate at its highest level) costs far more than a decode, so the 40 000
+/// mutations share them rather than each encoding a scene of its own.
+fn real_links() -> Vec<String> {
+    use proptest::strategy::ValueTree;
+    let mut runner = proptest::test_runner::TestRunner::deterministic();
+    (0..256)
+        .map(|_| encode(&scene().new_tree(&mut runner).unwrap().current()))
+        .collect()
+}
+
 proptest! {
     // 100 000 hostile inputs: random text, random bytes behind a version mark, and real
     // links cut short or with characters changed.
@@ -123,11 +134,10 @@ proptest! {
 
     #[test]
     fn mutated_links_always_decode_within_limits(
-        s in scene(),
+        link in prop::sample::select(real_links()),
         cut in 0usize..400,
         flips in prop::collection::vec((0usize..400, any::<u8>()), 0..4),
     ) {
-        let link = encode(&s);
         let mut bytes: Vec<u8> = link.into_bytes();
         for (at, b) in flips {
             if !bytes.is_empty() {

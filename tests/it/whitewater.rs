@@ -181,25 +181,24 @@ fn the_gpu_passes_match_their_cpu_twins() {
         shed.len()
     );
     assert!(trapped > 20 && crest > 5, "both potentials shed");
-    let expected: Vec<Diffuse> = shed
-        .iter()
-        .map(|d| advect(&params(1), &fluid, &grid, *d))
-        .collect();
-    let ring: Vec<Diffuse> = read(&ctx, ww.diffuse(), capacity as usize);
-    let first = alive(&ring);
-    assert_same_particles(&first, &expected);
+    // The twin's ring after a frame: `particles` advected with the frame's parameters.
+    let advected = |seed, particles: &[Diffuse]| -> Vec<Diffuse> {
+        let params = params(seed);
+        particles
+            .iter()
+            .map(|d| advect(&params, &fluid, &grid, *d))
+            .collect()
+    };
+    let alive_in = |ww: &Whitewater| alive(&read(&ctx, ww.diffuse(), capacity as usize));
+    let first = alive_in(&ww);
+    assert_same_particles(&first, &advected(1, &shed));
 
     // The next frame, after an odd number of substeps, moves those and sheds more.
     step(&mut ww, 2.0 * FRAME, 1);
     let surface: Vec<Vec4> = read(&ctx, ww.surface().unwrap(), n);
-    let mut expected = first.clone();
-    expected.extend(spawn(&params(2), &fluid, &surface));
-    let expected: Vec<Diffuse> = expected
-        .iter()
-        .map(|d| advect(&params(2), &fluid, &grid, *d))
-        .collect();
-    let ring: Vec<Diffuse> = read(&ctx, ww.diffuse(), capacity as usize);
-    let second = alive(&ring);
+    let mut unmoved = first.clone();
+    unmoved.extend(spawn(&params(2), &fluid, &surface));
+    let second = alive_in(&ww);
     let kinds = |k| second.iter().filter(|d| d.kind() == k).count();
     println!(
         "second frame: {} alive: {} spray, {} foam, {} bubbles",
@@ -208,7 +207,7 @@ fn the_gpu_passes_match_their_cpu_twins() {
         kinds(1),
         kinds(2)
     );
-    assert_same_particles(&second, &expected);
+    assert_same_particles(&second, &advected(2, &unmoved));
     assert!(
         kinds(0) > 0 && kinds(1) > 0 && kinds(2) > 0,
         "every kind is made"
@@ -216,8 +215,7 @@ fn the_gpu_passes_match_their_cpu_twins() {
 
     // Time going back (a restart) empties the ring.
     step(&mut ww, 0.0, 0);
-    let ring: Vec<Diffuse> = read(&ctx, ww.diffuse(), capacity as usize);
-    assert!(alive(&ring).is_empty());
+    assert!(alive_in(&ww).is_empty());
 }
 
 /// A fluid of `points` moving at `velocity`, listed by brute force, and the one-cell grid.

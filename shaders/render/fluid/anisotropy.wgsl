@@ -52,9 +52,7 @@ fn rotate(a: ptr<function, mat3x3<f32>>, v: ptr<function, mat3x3<f32>>, p: u32, 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (i >= shape.count) {
-        return;
-    }
+    if (i >= shape.count) { return; }
     let xi = pos[i].xyz;
     var e = Ellipsoid(
         vec4<f32>(xi, 1.0),

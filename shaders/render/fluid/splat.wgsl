@@ -3,16 +3,9 @@
 
 @group(0) @binding(2) var<storage, read> pos: array<vec4<f32>>;
 
-struct Splat {
-    @builtin(position) clip: vec4<f32>,
-    @location(0) on_quad: vec3<f32>,
-    @location(1) @interpolate(flat) centre: vec3<f32>,
-}
-
 @vertex
-fn vs_main(@builtin(vertex_index) v: u32, @builtin(instance_index) i: u32) -> Splat {
-    let quad = impostor_quad(pos[i].xyz, v);
-    return Splat(quad.clip, quad.on_quad, quad.centre);
+fn vs_main(@builtin(vertex_index) v: u32, @builtin(instance_index) i: u32) -> ImpostorQuad {
+    return impostor_quad(pos[i].xyz, v);
 }
 
 struct DepthOut {
@@ -30,7 +23,7 @@ fn depth_out(p: vec3<f32>) -> DepthOut {
 }
 
 @fragment
-fn fs_depth(in: Splat) -> DepthOut {
+fn fs_depth(in: ImpostorQuad) -> DepthOut {
     let dir = normalize(in.on_quad);
     let hit = sphere_hit(dir, in.centre, view.particle_radius);
     if (hit.y < 0.0) {
@@ -40,7 +33,7 @@ fn fs_depth(in: Splat) -> DepthOut {
 }
 
 @fragment
-fn fs_thickness(in: Splat) -> @location(0) vec4<f32> {
+fn fs_thickness(in: ImpostorQuad) -> @location(0) vec4<f32> {
     let dir = normalize(in.on_quad);
     let hit = sphere_hit(dir, in.centre, view.particle_radius);
     if (hit.y < 0.0) {

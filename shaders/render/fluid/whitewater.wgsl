@@ -47,9 +47,7 @@ fn listed(i: u32) -> u32 {
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn surface_normals(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (i >= fluid_count()) {
-        return;
-    }
+    if (i >= fluid_count()) { return; }
     let xi = pred[i].xyz;
     var away = vec3<f32>(0.0);
     var total = 0.0;
@@ -75,9 +73,7 @@ fn surface_normals(@builtin(global_invocation_id) gid: vec3<u32>) {
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn spawn(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (i >= fluid_count()) {
-        return;
-    }
+    if (i >= fluid_count()) { return; }
     let xi = pred[i].xyz;
     let vi = vel[i].xyz;
     if (!is_finite3(xi) || !is_finite3(vi)) {
@@ -141,9 +137,7 @@ fn spawn(@builtin(global_invocation_id) gid: vec3<u32>) {
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn advect(@builtin(global_invocation_id) gid: vec3<u32>) {
     let k = gid.x;
-    if (k >= ww.capacity) {
-        return;
-    }
+    if (k >= ww.capacity) { return; }
     let p = diffuse[k];
     if (!(p.pos.w > 0.0)) {
         return;

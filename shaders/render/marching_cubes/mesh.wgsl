@@ -83,9 +83,7 @@ fn edge_vertex(cell: vec3<u32>, e: u32) -> vec4<u32> {
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn emit(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (i >= cell_count()) {
-        return;
-    }
+    if (i >= cell_count()) { return; }
     let cell = cell_of(i);
     let c = case_of(cell);
     let first = table[c];

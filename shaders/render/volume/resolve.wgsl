@@ -13,9 +13,7 @@ fn field_at(c: vec3<i32>) -> f32 {
 
 @compute @workgroup_size(4, 4, 4)
 fn resolve(@builtin(global_invocation_id) gid: vec3<u32>) {
-    if (any(gid >= vol.dims.xyz)) {
-        return;
-    }
+    if (any(gid >= vol.dims.xyz)) { return; }
     let c = vec3<i32>(gid);
     let x = vec3<i32>(1, 0, 0);
     let y = vec3<i32>(0, 1, 0);
@@ -30,9 +28,7 @@ fn resolve(@builtin(global_invocation_id) gid: vec3<u32>) {
 
 @compute @workgroup_size(4, 4, 4)
 fn occupancy(@builtin(global_invocation_id) gid: vec3<u32>) {
-    if (any(gid >= vol.blocks.xyz)) {
-        return;
-    }
+    if (any(gid >= vol.blocks.xyz)) { return; }
     let lo = gid * vol.blocks.w;
     let hi = min(lo + vol.blocks.w, vol.dims.xyz - 1u);
     var m = 0u;

@@ -7,9 +7,7 @@
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn splat(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (i >= vol.dims.w) {
-        return;
-    }
+    if (i >= vol.dims.w) { return; }
     let p = positions[i].xyz;
     let local = lattice(p);
     let reach = vol.h / vol.origin.w;

@@ -7,8 +7,6 @@
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (i >= params.particle_count) {
-        return;
-    }
+    if (i >= params.particle_count) { return; }
     pos_out[i] = pos_in[i];
 }

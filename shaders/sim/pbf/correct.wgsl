@@ -9,20 +9,15 @@
 var<private> lambda_i: f32;
 var<private> dp: vec3<f32>;
 
-fn visit(j: u32) {
-    let p = other(j);
-    if (!p.near) {
-        return;
-    }
+fn visit_pair(j: u32, p: Pair) {
+    if (j == self_index) { return; }
     dp += (lambda_i + density[j].y) * constraint_gradient(p.q) * p.dir;
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (!start(i)) {
-        return;
-    }
+    if (!start(i)) { return; }
     lambda_i = density[i].y;
     for_each_neighbour(i);
     dp += (BOUNDARY_PUSH * lambda_i) * boundary(x_i.xyz).grad;

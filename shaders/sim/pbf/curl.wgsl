@@ -10,11 +10,8 @@ var<private> v_i: vec3<f32>;
 var<private> omega: vec3<f32>;
 var<private> normal: vec3<f32>;
 
-fn visit(j: u32) {
-    let p = other(j);
-    if (!p.near) {
-        return;
-    }
+fn visit_pair(j: u32, p: Pair) {
+    if (j == self_index) { return; }
     let grad = params.density_grad_coeff * p.q * p.dir;
     omega += (params.mass / density[j].x) * cross(grad, vel[j].xyz - v_i);
     normal -= params.mass * params.inv_rest_density * grad;
@@ -23,9 +20,7 @@ fn visit(j: u32) {
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (!start(i)) {
-        return;
-    }
+    if (!start(i)) { return; }
     v_i = vel[i].xyz;
     for_each_neighbour(i);
     surface_out[i] = vec4<f32>(omega, 0.0);

@@ -15,15 +15,9 @@ var<private> grad_sq: f32;
 var<workgroup> group_sum: atomic<u32>;
 var<workgroup> group_max: atomic<u32>;
 
-fn visit(j: u32) {
-    let p = pair(j);
-    if (!p.near) {
-        return;
-    }
+fn visit_pair(j: u32, p: Pair) {
     sum += p.q * p.q;
-    if (j == self_index) {
-        return;
-    }
+    if (j == self_index) { return; }
     let g = constraint_gradient(p.q) * p.dir;
     grad_i += g;
     grad_sq += dot(g, g);

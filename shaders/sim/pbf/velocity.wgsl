@@ -14,9 +14,7 @@
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (i >= params.particle_count) {
-        return;
-    }
+    if (i >= params.particle_count) { return; }
     let x0 = sorted[i].xyz;
     let id = pos_io[i].w;
     let lo = params.box_min.xyz;

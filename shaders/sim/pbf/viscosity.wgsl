@@ -16,17 +16,11 @@ var<private> blend: vec3<f32>;
 var<private> eta: vec3<f32>;
 var<private> pull: vec3<f32>;
 
-fn visit(j: u32) {
-    let p = pair(j);
-    if (!p.near) {
-        return;
-    }
+fn visit_pair(j: u32, p: Pair) {
     let vol = params.mass / density[j].x;
     let w = params.h2 - p.r2;
     blend += vol * (vel[j].xyz - v_i) * (w * w * w);
-    if (j == self_index) {
-        return;
-    }
+    if (j == self_index) { return; }
     if (params.vorticity > 0.0) {
         let grad = params.density_grad_coeff * p.q * p.dir;
         eta += vol * (length(surface[j].xyz) - mag_i) * grad;
@@ -40,9 +34,7 @@ fn visit(j: u32) {
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (!start(i)) {
-        return;
-    }
+    if (!start(i)) { return; }
     v_i = vel[i].xyz;
     rho_i = density[i].x;
     let confine = params.vorticity > 0.0;

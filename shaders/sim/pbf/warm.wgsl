@@ -16,11 +16,8 @@ fn carried(j: u32) -> f32 {
     return -vel_pred[j].w * params.dt * params.dt * params.warm_start;
 }
 
-fn visit(j: u32) {
-    let p = other(j);
-    if (!p.near) {
-        return;
-    }
+fn visit_pair(j: u32, p: Pair) {
+    if (j == self_index) { return; }
     let t2 = p.q * params.scorr_inv_q * p.q * params.scorr_inv_q;
     let t4 = t2 * t2;
     let s_corr = -params.scorr_k * t4 * t4;
@@ -30,9 +27,7 @@ fn visit(j: u32) {
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (!start(i)) {
-        return;
-    }
+    if (!start(i)) { return; }
     lambda_i = carried(i);
     for_each_neighbour(i);
     dp += (BOUNDARY_PUSH * lambda_i) * boundary(x_i.xyz).grad;

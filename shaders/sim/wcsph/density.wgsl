@@ -9,28 +9,19 @@ var<private> sum: f32;
 var<private> near_sum: f32;
 var<private> normal: vec3<f32>;
 
-fn visit(j: u32) {
-    let r2 = near(j, x_i.xyz);
-    if (r2 >= 0.0) {
-        let r = sqrt(r2);
-        let q = 1.0 - r * params.inv_h;
-        let q2 = q * q;
-        sum += q2;
-        near_sum += q2 * q;
-        if (j != self_index) {
-            let xj = pred[j];
-            let dir = pair_dir(x_i.xyz - xj.xyz, r, x_i.w, xj.w);
-            normal -= params.mass * params.inv_rest_density * params.density_grad_coeff * q * dir;
-        }
+fn visit_pair(j: u32, p: Pair) {
+    let q2 = p.q * p.q;
+    sum += q2;
+    near_sum += q2 * p.q;
+    if (j != self_index) {
+        normal -= params.mass * params.inv_rest_density * params.density_grad_coeff * p.q * p.dir;
     }
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (!start(i)) {
-        return;
-    }
+    if (!start(i)) { return; }
     for_each_neighbour(i);
     density[i] = vec4<f32>(
         params.mass * params.density_coeff * sum + params.rest_density * boundary(x_i.xyz).gamma,

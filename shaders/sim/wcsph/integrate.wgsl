@@ -15,9 +15,7 @@ var<private> blend: vec3<f32>;
 
 fn visit(j: u32) {
     let r2 = near(j, x_i.xyz);
-    if (r2 < 0.0) {
-        return;
-    }
+    if (r2 < 0.0) { return; }
     // A particle's own term is zero (u_i − u_i), so it needs no skipping.
     let w = params.h2 - r2;
     blend += (params.mass / density[j].x) * (vel_in[j].xyz - u_i) * (w * w * w);
@@ -26,9 +24,7 @@ fn visit(j: u32) {
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (!start(i)) {
-        return;
-    }
+    if (!start(i)) { return; }
     let xi = x_i;
     let pi = xi.xyz;
     let ui = vel_in[i].xyz;

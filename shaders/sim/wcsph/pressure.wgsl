@@ -32,11 +32,8 @@ var<private> n_i: vec3<f32>;
 var<private> acc: vec3<f32>;
 var<private> pull: vec3<f32>;
 
-fn visit(j: u32) {
-    let p = other(j);
-    if (!p.near) {
-        return;
-    }
+fn visit_pair(j: u32, p: Pair) {
+    if (j == self_index) { return; }
     let q = p.q;
     let rho_j = density[j];
     let inv_j = 1.0 / (rho_j.x * rho_j.x);
@@ -53,9 +50,7 @@ fn visit(j: u32) {
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (!start(i)) {
-        return;
-    }
+    if (!start(i)) { return; }
     let d = density[i];
     rho_i = d.x;
     let inv_i = 1.0 / (d.x * d.x);

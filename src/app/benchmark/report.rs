@@ -168,10 +168,7 @@ impl Report {
             self.frames,
             self.scene
         )];
-        let mut modes: Vec<&str> = self.runs.iter().map(|r| r.mode).collect();
-        dedup_unsorted(&mut modes);
-        for m in modes {
-            let runs: Vec<&RunResult> = self.runs.iter().filter(|r| r.mode == m).collect();
+        for (m, runs) in grouped_by(&self.runs, |r| r.mode) {
             let gpu = mean(runs.iter().filter_map(|r| r.render_total_ms()));
             lines.push(format!(
                 "{m}: {:.1} fps{}",
@@ -179,10 +176,7 @@ impl Report {
                 gpu.map_or(String::new(), |ms| format!(", GPU render {ms:.2} ms"))
             ));
         }
-        let mut solvers: Vec<&str> = self.runs.iter().map(|r| r.solver).collect();
-        dedup_unsorted(&mut solvers);
-        for s in solvers {
-            let runs: Vec<&RunResult> = self.runs.iter().filter(|r| r.solver == s).collect();
+        for (s, runs) in grouped_by(&self.runs, |r| r.solver) {
             let gpu = mean(runs.iter().filter_map(|r| r.solver_total_ms()));
             lines.push(format!(
                 "{}: realtime {:.2}{}",
@@ -226,14 +220,19 @@ pub fn gpu_unavailable(timestamps: bool) -> &'static str {
     }
 }
 
-/// Each value once, in the order first seen.
-fn dedup_unsorted(v: &mut Vec<&str>) {
-    let mut seen = Vec::new();
-    v.retain(|x| {
-        let new = !seen.contains(x);
-        seen.push(*x);
-        new
-    });
+/// `runs` grouped by `key`, the groups in the order their keys first appear.
+fn grouped_by(
+    runs: &[RunResult],
+    key: fn(&RunResult) -> &'static str,
+) -> Vec<(&'static str, Vec<&RunResult>)> {
+    let mut groups: Vec<(&str, Vec<&RunResult>)> = Vec::new();
+    for r in runs {
+        match groups.iter_mut().find(|(k, _)| *k == key(r)) {
+            Some((_, group)) => group.push(r),
+            None => groups.push((key(r), vec![r])),
+        }
+    }
+    groups
 }
 
 fn mean(values: impl Iterator<Item = f64>) -> Option<f64> {

@@ -233,11 +233,6 @@ fn print_row(row: &Row, header: bool) {
             "particles", "solver", "sort", "sub", "iter", "sub/s", "ms/substep", "ns/p/sub", "ms/sim s", "realtime", "ρ med", "ρ max", "B/p"
         );
     }
-    let passes: Vec<String> = row
-        .passes
-        .iter()
-        .map(|(n, ms)| format!("{n} {ms:.3}"))
-        .collect();
     println!(
         "{:>9} {:>6} {:>8} {:>4} {:>5.1} {:>7.0} {:>10.3} {:>9.2} {:>10.0} {:>8.4} {:>6.2}% {:>6.2}% {:>5.0} | {} ({})",
         row.particles,
@@ -253,7 +248,7 @@ fn print_row(row: &Row, header: bool) {
         100.0 * row.median_density_error,
         100.0 * row.max_density_error,
         row.bytes_per_particle,
-        passes.join(", "),
+        crate::passes_text(&row.passes, 3),
         row.clock
     );
 }

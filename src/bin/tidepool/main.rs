@@ -36,6 +36,15 @@ impl Timing {
     }
 }
 
+/// Each pass's name and ms to `decimals` places, `, ` between them.
+pub fn passes_text(passes: &[(&str, f64)], decimals: usize) -> String {
+    let texts: Vec<String> = passes
+        .iter()
+        .map(|(n, ms)| format!("{n} {ms:.decimals$}"))
+        .collect();
+    texts.join(", ")
+}
+
 pub fn print_json(report: &impl serde::Serialize) -> Result<(), String> {
     let text = serde_json::to_string_pretty(report).map_err(|e| e.to_string())?;
     println!("{text}");

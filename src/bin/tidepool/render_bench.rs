@@ -182,16 +182,11 @@ pub fn run(args: Args) -> Result<(), String> {
         report.particles, size.0, size.1, frames
     );
     for row in &report.rows {
-        let passes: Vec<String> = row
-            .passes
-            .iter()
-            .map(|(n, ms)| format!("{n} {ms:.2}"))
-            .collect();
         println!(
             "{:>12}: {:8.2} ms  ({})",
             row.mode,
             row.total_ms,
-            passes.join(", ")
+            crate::passes_text(&row.passes, 2)
         );
     }
     Ok(())

@@ -20,7 +20,7 @@ use super::pipeline::{begin, draw, filter_steps, Cached, Depth, DepthOps, Draw, 
 use super::shaders;
 use super::style::{DebugView, Style};
 use super::uniforms::{FluidUniforms, ViewUniforms};
-use crate::gpu::{bind_group, buffers, uniform, GpuContext};
+use crate::gpu::{bind_group, buffers, linear_sampler, uniform, GpuContext};
 use anisotropy::Anisotropy;
 use std::sync::Arc;
 use targets::Targets;
@@ -180,12 +180,7 @@ impl FluidSurface {
                 out_view: uniform(device, "shade view", &ViewUniforms::default()),
                 fluid: uniform(device, "fluid", &FluidUniforms::default()),
                 steps: filter_steps(device),
-                sampler: device.create_sampler(&wgpu::SamplerDescriptor {
-                    label: Some("linear clamp"),
-                    mag_filter: wgpu::FilterMode::Linear,
-                    min_filter: wgpu::FilterMode::Linear,
-                    ..Default::default()
-                }),
+                sampler: linear_sampler(device, "linear clamp"),
             },
             targets: None,
             groups: Cached::default(),

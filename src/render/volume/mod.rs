@@ -14,7 +14,7 @@ pub mod grid;
 
 use super::shaders;
 use super::uniforms::VolumeUniforms;
-use crate::gpu::{groups, storage, uniform, GpuContext};
+use crate::gpu::{groups, linear_sampler, storage, uniform, GpuContext};
 use crate::sim::constants::WORKGROUP_SIZE;
 use grid::{VolumeGrid, VolumeLimits, BLOCK, MIN_CELL_PER_H};
 use std::sync::Arc;
@@ -272,12 +272,7 @@ impl VolumeSurface {
                 "volume material",
                 &super::uniforms::FluidUniforms::default(),
             ),
-            sampler: device.create_sampler(&wgpu::SamplerDescriptor {
-                label: Some("volume linear clamp"),
-                mag_filter: wgpu::FilterMode::Linear,
-                min_filter: wgpu::FilterMode::Linear,
-                ..Default::default()
-            }),
+            sampler: linear_sampler(device, "volume linear clamp"),
             volume: None,
         }
     }

@@ -63,43 +63,30 @@ impl Pipelines {
 
     /// The groups of the substep that starts from set `c`.
     pub fn bind(&self, device: &wgpu::Device, c: usize, b: &Buffers<'_>) -> Groups {
-        let u = b.uniforms;
         let (here, there) = (c, 1 - c);
         Groups {
-            predict: PREDICT_MAIN.bind(
+            predict: b.bind(
                 device,
+                &PREDICT_MAIN,
                 &self.predict,
                 &[
-                    ("params", u),
                     ("pos", &b.pos[here]),
                     ("vel", &b.vel[here]),
                     ("pred_out", &b.pos[there]),
-                    ("keys", b.keys),
-                    ("obstacles", b.obstacles),
                 ],
             ),
-            reorder: REORDER_MAIN.bind(
+            reorder: b.bind(
                 device,
+                &REORDER_MAIN,
                 &self.reorder,
                 &[
-                    ("params", u),
-                    ("order", b.order),
                     ("pred_in", &b.pos[there]),
                     ("vel_in", &b.vel[here]),
                     ("pred_out", &b.pos[here]),
                     ("vel_out", &b.vel[there]),
                 ],
             ),
-            list: LIST_MAIN.bind(
-                device,
-                &self.list,
-                &[
-                    ("params", u),
-                    ("offsets", b.offsets),
-                    ("pred", &b.pos[here]),
-                    ("list", b.list),
-                ],
-            ),
+            list: b.bind(device, &LIST_MAIN, &self.list, &[("pred", &b.pos[here])]),
             solvers: self.solvers.iter().map(|s| s.bind(device, c, b)).collect(),
         }
     }

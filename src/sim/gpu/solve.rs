@@ -27,8 +27,7 @@ gpu_struct! {
         pub _pad3: u32,
     }
 }
-use std::sync::atomic::{AtomicU8, Ordering};
-use std::sync::Arc;
+use crate::gpu::PolledReadback;
 
 /// Bytes of `Solve` in `solve.wgsl`.
 const STATE_BYTES: u64 = std::mem::size_of::<SolveState>() as u64;
@@ -38,16 +37,10 @@ const FRAME_BYTES: u64 = STATE_BYTES - FRAME_AT;
 /// Byte offset of the copy's arguments in the indirect buffer.
 pub const COPY_ARGS: u64 = 12;
 
-const IDLE: u8 = 0;
-const PENDING: u8 = 1;
-const MAPPED: u8 = 2;
-const FAILED: u8 = 3;
-
 pub struct SolveBuffers {
     pub state: crate::gpu::Buffer,
     pub args: crate::gpu::Buffer,
-    readback: crate::gpu::Buffer,
-    mapping: Arc<AtomicU8>,
+    readback: PolledReadback,
     latest: Option<Solve>,
 }
 
@@ -62,20 +55,11 @@ impl SolveBuffers {
                 usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::INDIRECT,
             },
         );
-        let readback = crate::gpu::Buffer::new(
-            device,
-            &wgpu::BufferDescriptor {
-                label: Some("pbf solve readback"),
-                size: FRAME_BYTES,
-                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            },
-        );
+        let readback = PolledReadback::new(device, "pbf solve readback", FRAME_BYTES);
         Self {
             state,
             args,
             readback,
-            mapping: Arc::new(AtomicU8::new(IDLE)),
             latest: None,
         }
     }
@@ -89,46 +73,33 @@ impl SolveBuffers {
     /// is still on its way; returns whether it did (then call [`Self::map`] after submitting).
     pub fn end_frame(&mut self, encoder: &mut wgpu::CommandEncoder) -> bool {
         self.collect();
-        if self.mapping.load(Ordering::Acquire) != IDLE {
+        if !self.readback.idle() {
             return false;
         }
-        encoder.copy_buffer_to_buffer(&self.state, FRAME_AT, &self.readback, 0, FRAME_BYTES);
+        let readback = self.readback.buffer();
+        encoder.copy_buffer_to_buffer(&self.state, FRAME_AT, readback, 0, FRAME_BYTES);
         true
     }
 
     pub fn map(&self) {
-        self.mapping.store(PENDING, Ordering::Release);
-        let mapping = self.mapping.clone();
-        self.readback
-            .map_async(wgpu::MapMode::Read, .., move |result| {
-                mapping.store(
-                    if result.is_ok() { MAPPED } else { FAILED },
-                    Ordering::Release,
-                );
-            });
+        self.readback.map(..);
     }
 
     fn collect(&mut self) {
-        match self.mapping.load(Ordering::Acquire) {
-            MAPPED => {
-                if let Ok(view) = self.readback.get_mapped_range(..) {
-                    // The frame's part of the state, as the whole struct's tail.
-                    let mut whole = [0u8; STATE_BYTES as usize];
-                    whole[FRAME_AT as usize..].copy_from_slice(&view);
-                    drop(view);
-                    let s: SolveState = bytemuck::pod_read_unaligned(&whole);
-                    self.latest = Some(Solve {
-                        substeps: s.frame_substeps,
-                        iterations: s.frame_iterations,
-                        capped: s.frame_capped,
-                        error: [s.last_mean, s.last_max],
-                    });
-                }
-                self.readback.unmap();
-                self.mapping.store(IDLE, Ordering::Release);
+        let solve = self.readback.collect(.., |view| {
+            // The frame's part of the state, as the whole struct's tail.
+            let mut whole = [0u8; STATE_BYTES as usize];
+            whole[FRAME_AT as usize..].copy_from_slice(view);
+            let s: SolveState = bytemuck::pod_read_unaligned(&whole);
+            Solve {
+                substeps: s.frame_substeps,
+                iterations: s.frame_iterations,
+                capped: s.frame_capped,
+                error: [s.last_mean, s.last_max],
             }
-            FAILED => self.mapping.store(IDLE, Ordering::Release),
-            _ => {}
+        });
+        if solve.is_some() {
+            self.latest = solve;
         }
     }
 

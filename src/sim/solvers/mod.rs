@@ -9,6 +9,7 @@ pub mod wcsph;
 
 use super::cpu::neighbours::{Neighbours, Stepped};
 use super::params::{Params, Solver};
+use crate::gpu::shader::ComputeEntry;
 use crate::gpu::Cacheable;
 use glam::Vec3;
 
@@ -121,22 +122,39 @@ pub struct Buffers<'a> {
 }
 
 impl<'a> Buffers<'a> {
-    /// What every pass that visits the neighbour lists binds (the uniforms, the grid's
-    /// offsets for a crowded particle's walk, the positions it measures at, density and the
-    /// lists), then its own.
-    pub fn visiting(
-        &self,
-        at: &'a wgpu::Buffer,
-        own: &[(&'static str, &'a wgpu::Buffer)],
-    ) -> Vec<(&'static str, &'a wgpu::Buffer)> {
-        let mut list = vec![
+    /// The buffers that are the same in every pass, by the names the WGSL gives them.
+    fn common(&self) -> [(&'static str, &'a wgpu::Buffer); 11] {
+        [
             ("params", self.uniforms),
-            ("offsets", self.offsets),
-            ("pred", at),
+            ("obstacles", self.obstacles),
             ("density", self.density),
             ("list", self.list),
-        ];
-        list.extend_from_slice(own);
-        list
+            ("recovered", self.recovered),
+            ("offsets", self.offsets),
+            ("keys", self.keys),
+            ("order", self.order),
+            ("solve", self.solve),
+            ("args", self.args),
+            ("boundary_table", self.table),
+        ]
+    }
+
+    /// The bind group of `pipeline`, made from `entry`: `own`, what is particular to the
+    /// pass (the positions and velocities it moves between, which swap with the parity and
+    /// the iteration), and the [`Self::common`] buffer of every other binding it declares.
+    pub fn bind(
+        &self,
+        device: &wgpu::Device,
+        entry: &ComputeEntry,
+        pipeline: &wgpu::ComputePipeline,
+        own: &[(&'static str, &'a wgpu::Buffer)],
+    ) -> wgpu::BindGroup {
+        let mut named = own.to_vec();
+        named.extend(
+            self.common()
+                .into_iter()
+                .filter(|(name, _)| entry.declares(name)),
+        );
+        entry.bind(device, pipeline, &named)
     }
 }

@@ -8,6 +8,23 @@ pub mod still;
 use tidepool::gpu::GpuContext;
 use tidepool::sim::{InitialState, Params, ParticleState, Setup, Simulation};
 
+/// A test for each solver: `$pbf` and `$wcsph` call `$check` with theirs (and any `$arg`
+/// after it), so each solver passes or fails on its own.
+macro_rules! per_solver {
+    ($check:ident $(, $arg:expr)* => $pbf:ident, $wcsph:ident) => {
+        #[test]
+        fn $pbf() {
+            $check(tidepool::sim::Solver::Pbf $(, $arg)*);
+        }
+
+        #[test]
+        fn $wcsph() {
+            $check(tidepool::sim::Solver::Wcsph $(, $arg)*);
+        }
+    };
+}
+pub(crate) use per_solver;
+
 /// The machine's wgpu adapter. There is no silent skip: a missing adapter fails the test,
 /// with the fix in the message (the README's test command installs lavapipe).
 pub fn gpu() -> GpuContext {
@@ -27,6 +44,30 @@ pub fn on_gpu(ctx: &GpuContext, state: &InitialState, params: &Params) -> Simula
 /// `state` and `params` on the CPU twin.
 pub fn on_cpu(state: &InitialState, params: &Params) -> Simulation {
     Simulation::cpu(&Setup::new(state.clone(), params.clone())).unwrap()
+}
+
+/// The preset `name` refilled with about `particles` particles, as it starts.
+pub fn sized_preset(name: &str, particles: u32) -> (InitialState, Params) {
+    let mut scene = tidepool::scene::preset(name).unwrap();
+    scene.particles = Some(particles);
+    scene.build().unwrap()
+}
+
+/// `n` nozzles 5 m wide at `position` in `scene`, made 1 mm fine: a layer of about 78
+/// million points each, as wide and fine as a scene may ask for.
+pub fn wide_fine_nozzles(scene: &mut tidepool::scene::Scene, position: [f32; 3], n: usize) {
+    scene.spacing = 0.001;
+    scene.params.smoothing_radius = 0.002;
+    scene.emitters = vec![
+        tidepool::sim::emitter::Emitter {
+            position,
+            direction: [0.0, -1.0, 0.0],
+            rate: 1e6,
+            speed: 50.0,
+            radius: 5.0,
+        };
+        n
+    ];
 }
 
 pub fn read(sim: &Simulation) -> ParticleState {

@@ -90,109 +90,84 @@ struct Groups {
 impl GpuPasses for Pipelines {
     fn bind(&self, device: &wgpu::Device, c: usize, b: &Buffers<'_>) -> Box<dyn BoundPasses> {
         let p = &self.0;
-        let (u, table) = (b.uniforms, b.table);
         let (sorted, result) = (&b.pos[c], &b.pos[1 - c]);
+        let (v_new, v_pred) = (&b.vel[c], &b.vel[1 - c]);
         let at = |slot: Slot| match slot {
             Slot::Result => result,
             Slot::Scratch => b.scratch,
         };
         let lambda = |from: Slot| {
-            LAMBDA_MAIN.bind(
+            b.bind(
                 device,
+                &LAMBDA_MAIN,
                 &p.lambda,
-                &b.visiting(
-                    at(from),
-                    &[
-                        ("sorted", sorted),
-                        ("obstacles", b.obstacles),
-                        ("boundary_table", table),
-                        ("solve", b.solve),
-                    ],
-                ),
+                &[("pred", at(from)), ("sorted", sorted)],
             )
         };
         let correct = |from: Slot| {
-            CORRECT_MAIN.bind(
-                device,
-                &p.correct,
-                &b.visiting(
-                    at(from),
-                    &[
-                        ("sorted", sorted),
-                        ("pos_out", at(from.other())),
-                        ("obstacles", b.obstacles),
-                        ("boundary_table", table),
-                    ],
-                ),
-            )
+            let own = [
+                ("pred", at(from)),
+                ("sorted", sorted),
+                ("pos_out", at(from.other())),
+            ];
+            b.bind(device, &CORRECT_MAIN, &p.correct, &own)
         };
-        let decision = [("params", u), ("solve", b.solve), ("args", b.args)];
-        let (v_new, v_pred) = (&b.vel[c], &b.vel[1 - c]);
         Box::new(Groups {
             stages: p.clone(),
-            begin: DECIDE_BEGIN.bind(device, &p.begin, &decision),
-            warm: WARM_MAIN.bind(
+            begin: b.bind(device, &DECIDE_BEGIN, &p.begin, &[]),
+            warm: b.bind(
                 device,
+                &WARM_MAIN,
                 &p.warm,
-                &b.visiting(
-                    sorted,
-                    &[
-                        ("sorted", sorted),
-                        ("pos_out", result),
-                        ("vel_pred", v_pred),
-                        ("obstacles", b.obstacles),
-                        ("boundary_table", table),
-                    ],
-                ),
+                &[
+                    ("pred", sorted),
+                    ("sorted", sorted),
+                    ("pos_out", result),
+                    ("vel_pred", v_pred),
+                ],
             ),
             lambda: [Slot::Result, Slot::Scratch].map(lambda),
-            decide: DECIDE_MAIN.bind(device, &p.decide, &decision),
+            decide: b.bind(device, &DECIDE_MAIN, &p.decide, &[]),
             correct: [Slot::Result, Slot::Scratch].map(correct),
-            copy: COPY_MAIN.bind(
+            copy: b.bind(
                 device,
+                &COPY_MAIN,
                 &p.copy,
-                &[("params", u), ("pos_in", b.scratch), ("pos_out", result)],
+                &[("pos_in", b.scratch), ("pos_out", result)],
             ),
-            velocity: VELOCITY_MAIN.bind(
+            velocity: b.bind(
                 device,
+                &VELOCITY_MAIN,
                 &p.velocity,
                 &[
-                    ("params", u),
                     ("sorted", sorted),
                     ("vel_pred", v_pred),
                     ("pos_io", result),
                     ("vel_out", v_new),
-                    ("recovered", b.recovered),
-                    ("density", b.density),
-                    ("obstacles", b.obstacles),
-                    ("boundary_table", table),
-                    ("solve", b.solve),
                 ],
             ),
-            curl: CURL_MAIN.bind(
+            curl: b.bind(
                 device,
+                &CURL_MAIN,
                 &p.curl,
-                &b.visiting(
-                    result,
-                    &[
-                        ("sorted", sorted),
-                        ("vel", v_new),
-                        ("surface_out", b.scratch),
-                    ],
-                ),
+                &[
+                    ("pred", result),
+                    ("sorted", sorted),
+                    ("vel", v_new),
+                    ("surface_out", b.scratch),
+                ],
             ),
-            viscosity: VISCOSITY_MAIN.bind(
+            viscosity: b.bind(
                 device,
+                &VISCOSITY_MAIN,
                 &p.viscosity,
-                &b.visiting(
-                    result,
-                    &[
-                        ("sorted", sorted),
-                        ("vel", v_new),
-                        ("surface", b.scratch),
-                        ("vel_out", v_pred),
-                    ],
-                ),
+                &[
+                    ("pred", result),
+                    ("sorted", sorted),
+                    ("vel", v_new),
+                    ("surface", b.scratch),
+                    ("vel_out", v_pred),
+                ],
             ),
         })
     }

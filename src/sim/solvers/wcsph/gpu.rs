@@ -34,47 +34,36 @@ impl GpuPasses for Pipelines {
     fn bind(&self, device: &wgpu::Device, c: usize, b: &Buffers<'_>) -> Box<dyn BoundPasses> {
         let p = &self.0;
         let (here, there) = (c, 1 - c);
+        let at = &b.pos[here];
         Box::new(Groups {
             stages: p.clone(),
-            density: DENSITY_MAIN.bind(
+            density: b.bind(
                 device,
+                &DENSITY_MAIN,
                 &p.density,
-                &b.visiting(
-                    &b.pos[here],
-                    &[
-                        ("normals", b.scratch),
-                        ("obstacles", b.obstacles),
-                        ("boundary_table", b.table),
-                    ],
-                ),
+                &[("pred", at), ("normals", b.scratch)],
             ),
-            pressure: PRESSURE_MAIN.bind(
+            pressure: b.bind(
                 device,
+                &PRESSURE_MAIN,
                 &p.pressure,
-                &b.visiting(
-                    &b.pos[here],
-                    &[
-                        ("vel_in", &b.vel[there]),
-                        ("vel_out", &b.vel[here]),
-                        ("normals", b.scratch),
-                        ("obstacles", b.obstacles),
-                        ("boundary_table", b.table),
-                    ],
-                ),
+                &[
+                    ("pred", at),
+                    ("vel_in", &b.vel[there]),
+                    ("vel_out", &b.vel[here]),
+                    ("normals", b.scratch),
+                ],
             ),
-            integrate: INTEGRATE_MAIN.bind(
+            integrate: b.bind(
                 device,
+                &INTEGRATE_MAIN,
                 &p.integrate,
-                &b.visiting(
-                    &b.pos[here],
-                    &[
-                        ("vel_in", &b.vel[here]),
-                        ("vel_io", &b.vel[there]),
-                        ("pos_out", &b.pos[there]),
-                        ("recovered", b.recovered),
-                        ("obstacles", b.obstacles),
-                    ],
-                ),
+                &[
+                    ("pred", at),
+                    ("vel_in", &b.vel[here]),
+                    ("vel_io", &b.vel[there]),
+                    ("pos_out", &b.pos[there]),
+                ],
             ),
         })
     }
