@@ -74,14 +74,9 @@ pub const SETTINGS: [Setting; 17] = [
         RenderMode::names,
     )
     .help("how the water is drawn"),
-    choice(
-        "colormap",
-        "Colormap",
-        "View",
-        Colormap::DEFAULT.name(),
-        Colormap::names,
-    )
-    .help("particle colours by speed"),
+    Colormap::DEFAULT
+        .choice("colormap", "Colormap", "View")
+        .help("particle colours by speed"),
     number(
         "speed_range",
         "Colour range",
@@ -94,14 +89,9 @@ pub const SETTINGS: [Setting; 17] = [
     .step(0.1)
     .effect(crate::settings::Effect::Style)
     .help("speed at the top of the colormap"),
-    choice(
-        "filter",
-        "Smoothing filter",
-        WATER,
-        Filter::DEFAULT.name(),
-        Filter::names,
-    )
-    .help("depth smoothing of the screen-space surface"),
+    Filter::DEFAULT
+        .choice("filter", "Smoothing filter", WATER)
+        .help("depth smoothing of the screen-space surface"),
     number(
         "filter_radius",
         "Smoothing radius",
@@ -126,25 +116,13 @@ pub const SETTINGS: [Setting; 17] = [
     .integer()
     .effect(crate::settings::Effect::Style)
     .help("separable smoothing iterations; 0 turns smoothing off"),
-    choice(
-        "anisotropy",
-        "Anisotropic splats",
-        WATER,
-        Toggle::Off.name(),
-        Toggle::names,
-    )
-    .help(
-        "each particle drawn as an ellipsoid shaped by its neighbours (Yu & Turk), so flat \
+    Toggle::Off
+        .choice("anisotropy", "Anisotropic splats", WATER)
+        .help(
+            "each particle drawn as an ellipsoid shaped by its neighbours (Yu & Turk), so flat \
          water is flat and sheets stay thin; needs the GPU solver",
-    ),
-    choice(
-        "whitewater",
-        "Whitewater",
-        WATER,
-        Toggle::Off.name(),
-        Toggle::names,
-    )
-    .help(
+        ),
+    Toggle::Off.choice("whitewater", "Whitewater", WATER).help(
         "spray, foam and bubbles where the water breaks, traps air or moves fast (Ihmsen et \
          al.), drawn over the surface; needs the GPU solver",
     ),
@@ -161,37 +139,22 @@ pub const SETTINGS: [Setting; 17] = [
     .integer()
     .effect(crate::settings::Effect::Style)
     .help("most spray, foam and bubble particles alive at once; past it the oldest go"),
-    choice(
-        "thickness_resolution",
-        "Thickness resolution",
-        WATER,
-        ThicknessResolution::DEFAULT.name(),
-        ThicknessResolution::names,
-    )
-    .help("size of the thickness target relative to the canvas"),
+    ThicknessResolution::DEFAULT
+        .choice("thickness_resolution", "Thickness resolution", WATER)
+        .help("size of the thickness target relative to the canvas"),
     colour("water_colour", "Water colour", WATER, "#2781b3").help("what thick water tints toward"),
     number("absorption", "Absorption", WATER, "1/m", 10.0, (0.0, 200.0))
         .slider(0.0, 30.0)
         .step(0.5)
         .effect(crate::settings::Effect::Style)
         .help("Beer–Lambert absorption of the colour's complement"),
-    choice(
-        "shadows",
-        "Shadows",
-        WATER,
-        Toggle::On.name(),
-        Toggle::names,
-    )
-    .default_note("on (off on a software adapter)")
-    .help("the water's shadow and caustics on the floor (WebGPU)"),
-    choice(
-        "debug_view",
-        "Debug view",
-        WATER,
-        DebugView::DEFAULT.name(),
-        DebugView::names,
-    )
-    .help("show depth, normals or thickness of the water instead of shading it"),
+    Toggle::On
+        .choice("shadows", "Shadows", WATER)
+        .default_note("on (off on a software adapter)")
+        .help("the water's shadow and caustics on the floor (WebGPU)"),
+    DebugView::DEFAULT
+        .choice("debug_view", "Debug view", WATER)
+        .help("show depth, normals or thickness of the water instead of shading it"),
     number(
         "volume_resolution",
         "Volume resolution",

@@ -2,7 +2,7 @@
 //! which their defaults, validation and accessors follow; and the per-frame substep plan
 //! derived from them.
 
-use crate::settings::{choice, named, number, shortest, Setting, SettingError, Value};
+use crate::settings::{named, number, shortest, Setting, SettingError, Value};
 use serde::{Deserialize, Serialize};
 
 named! {
@@ -136,13 +136,7 @@ pub const SETTINGS: [Setting; 29] = [
         .slider(0.0, 0.2)
         .step(0.005)
         .help("PBF: vorticity confinement ε, restores swirl the iterations damp"),
-    choice(
-        "solver",
-        "Solver",
-        "Solver",
-        Solver::DEFAULT.name(),
-        Solver::names,
-    )
+    Solver::DEFAULT.choice("solver", "Solver", "Solver")
     .effect(crate::settings::Effect::Params)
     .help(
         "pbf: incompressible, a few substeps a frame; wcsph: the seed's weakly compressible model",
@@ -204,13 +198,7 @@ pub const SETTINGS: [Setting; 29] = [
     )
     .step(0.01)
     .help("PBF: Δq, the distance where s_corr is k, as a share of h"),
-    choice(
-        "sort",
-        "Neighbour sort",
-        "Solver",
-        SortMethod::DEFAULT.name(),
-        SortMethod::names,
-    )
+    SortMethod::DEFAULT.choice("sort", "Neighbour sort", "Solver")
     .effect(crate::settings::Effect::Params)
     .help("neighbour-structure sort"),
     number(
