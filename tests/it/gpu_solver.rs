@@ -108,8 +108,9 @@ fn each_solver(
     preset_name: &str,
 ) -> (InitialState, Vec<(Solver, tidepool::sim::Simulation)>) {
     let (state, params) = sized_preset(preset_name, 2000);
-    let sims = [Solver::Pbf, Solver::Wcsph]
-        .into_iter()
+    let sims = Solver::ALL
+        .iter()
+        .copied()
         .map(|solver| {
             let params = Params {
                 solver,
@@ -163,7 +164,7 @@ fn each_solver_agrees(
     substeps: u32,
     what: &str,
 ) {
-    for solver in [Solver::Wcsph, Solver::Pbf] {
+    for &solver in Solver::ALL {
         let what = format!("{solver:?} {what}");
         let params = &Params {
             solver,

@@ -13,8 +13,9 @@ fn gpu_substep_with_tool_matches_cpu_twin() {
     let ctx = common::gpu();
     let (state, params) = sized_preset("pool", 2500);
     let centre = Vec3::new(0.3, 0.18, 0.15);
-    for (solver, pull) in [Solver::Pbf, Solver::Wcsph]
-        .into_iter()
+    for (solver, pull) in Solver::ALL
+        .iter()
+        .copied()
         .flat_map(|s| [(s, false), (s, true)])
     {
         let params = Params {

@@ -75,7 +75,7 @@ fn collision_response_matches_the_cpu_twin() {
             max: Vec3::new(0.1, 0.3, 0.1),
         },
     ];
-    for solver in [Solver::Pbf, Solver::Wcsph] {
+    for &solver in Solver::ALL {
         let params = Params {
             solver,
             ..params.clone()
@@ -156,7 +156,7 @@ fn a_fast_block_never_passes_through_a_thin_wall() {
         min: Vec3::new(0.4, 0.0, 0.0),
         max: Vec3::new(0.41, 0.5, 0.5),
     }];
-    for solver in [Solver::Pbf, Solver::Wcsph] {
+    for &solver in Solver::ALL {
         let params = Params {
             gravity: [0.0; 3],
             smoothing_radius: 2.0 * spacing,
