@@ -19,8 +19,8 @@ pub use readback::{read_buffer, read_texture, Readback};
 pub use timer::{GpuTimer, PassTimings};
 pub use track::{Buffer, Texture};
 pub use util::{
-    bind_buffers, bind_group, buffers, compute_pipeline, dispatch, groups, grown, linear_sampler,
-    staging, storage, texture, uniform,
+    bind_group, compute_pipeline, dispatch, groups, grown, linear_sampler, staging, storage,
+    texture, uniform,
 };
 
 use cache::Cache;

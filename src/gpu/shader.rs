@@ -96,16 +96,115 @@ impl ShaderModuleSource {
 /// An entry point's group-0 bindings, `(slot, name)`, the names its WGSL gives them.
 pub type Bindings = &'static [(u32, &'static str)];
 
-/// One compute entry point of a module and the bindings it uses: declared once, beside the
-/// module, bound by name ([`Self::bind`]), and held by `tests/it/shaders.rs` to the globals
-/// naga finds the entry point using, so a binding the WGSL and the Rust disagree on fails a
-/// test rather than a GPU run.
+/// Declares draws, one row each, `NAME = MODULE.vertex/fragment(slot name, …);` with the
+/// bindings the two entry points use between them as their WGSL names them; and `$all`,
+/// every one of them in the order of the rows.
+macro_rules! draw_entries {
+    (
+        $(#[$doc:meta])* $all:ident;
+        $($name:ident = $module:ident.$vertex:ident / $fragment:ident(
+            $($slot:literal $binding:ident),*
+        );)*
+    ) => {
+        $(
+            pub const $name: $crate::gpu::shader::DrawEntry = $crate::gpu::shader::DrawEntry {
+                module: $module,
+                vertex: stringify!($vertex),
+                fragment: stringify!($fragment),
+                bindings: &[&[$(($slot, stringify!($binding))),*]],
+            };
+        )*
+        $(#[$doc])*
+        pub const $all: &[$crate::gpu::shader::DrawEntry] = &[$($name),*];
+    };
+}
+pub(crate) use draw_entries;
+
+/// What a pipeline binds, declared once beside its module and bound by name
+/// ([`Self::group`]); `tests/it/shaders.rs` holds it to the globals naga finds its entry
+/// points using, so a binding the WGSL and the Rust disagree on fails a test rather than a
+/// GPU run.
+pub trait Declared {
+    /// The module the entry points are in.
+    fn module(&self) -> ShaderModuleSource;
+    /// The entry points the pipeline runs.
+    fn entry_points(&self) -> Vec<&'static str>;
+    /// Its bindings, in parts (bindings several pipelines share, then its own).
+    fn parts(&self) -> &'static [Bindings];
+
+    /// Every binding it declares.
+    fn all(&self) -> impl Iterator<Item = &'static (u32, &'static str)> {
+        self.parts().iter().flat_map(|part| part.iter())
+    }
+
+    /// Whether it declares a binding `name`.
+    fn declares(&self, name: &str) -> bool {
+        self.all().any(|(_, n)| *n == name)
+    }
+
+    /// The slot of binding `name`.
+    fn slot(&self, name: &str) -> u32 {
+        self.all()
+            .find(|(_, n)| *n == name)
+            .map(|(slot, _)| *slot)
+            .unwrap_or_else(|| panic!("{} has no binding `{name}`", self.label()))
+    }
+
+    /// A bind group on `layout` (its pipeline's group 0) over resources given by name:
+    /// every binding it declares, each once, and nothing else.
+    fn group(
+        &self,
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        named: Vec<(&str, wgpu::BindingResource<'_>)>,
+    ) -> wgpu::BindGroup {
+        let mut names: Vec<&str> = named.iter().map(|(n, _)| *n).collect();
+        names.sort_unstable();
+        let mut declared: Vec<&str> = self.all().map(|(_, n)| *n).collect();
+        declared.sort_unstable();
+        assert_eq!(
+            names,
+            declared,
+            "{}: every binding, each once",
+            self.label()
+        );
+        let entries: Vec<(u32, wgpu::BindingResource<'_>)> = named
+            .into_iter()
+            .map(|(name, resource)| (self.slot(name), resource))
+            .collect();
+        super::bind_group(device, layout, &entries)
+    }
+
+    fn label(&self) -> String {
+        format!(
+            "{} ({})",
+            self.module().label,
+            self.entry_points().join("/")
+        )
+    }
+}
+
+/// One compute entry point of a module and the bindings it uses.
 #[derive(Clone, Copy, Debug)]
 pub struct ComputeEntry {
     pub module: ShaderModuleSource,
     pub entry: &'static str,
     /// Its bindings, in parts (bindings several entry points share, then its own).
     pub bindings: &'static [Bindings],
+}
+
+impl Declared for ComputeEntry {
+    fn module(&self) -> ShaderModuleSource {
+        self.module
+    }
+
+    fn entry_points(&self) -> Vec<&'static str> {
+        vec![self.entry]
+    }
+
+    fn parts(&self) -> &'static [Bindings] {
+        self.bindings
+    }
 }
 
 impl ComputeEntry {
@@ -124,24 +223,6 @@ impl ComputeEntry {
         super::compute_pipeline(device, module, self.entry)
     }
 
-    /// Every binding it declares.
-    pub fn all(&self) -> impl Iterator<Item = &(u32, &'static str)> {
-        self.bindings.iter().flat_map(|part| part.iter())
-    }
-
-    /// Whether it declares a binding `name`.
-    pub fn declares(&self, name: &str) -> bool {
-        self.all().any(|(_, n)| *n == name)
-    }
-
-    /// The slot of binding `name`.
-    pub fn slot(&self, name: &str) -> u32 {
-        self.all()
-            .find(|(_, n)| *n == name)
-            .map(|(slot, _)| *slot)
-            .unwrap_or_else(|| panic!("{} has no binding `{name}`", self.label()))
-    }
-
     /// The bind group of `pipeline` (made from this entry) over whole buffers given by
     /// name: every binding it declares, each once, and nothing else.
     pub fn bind(
@@ -150,21 +231,11 @@ impl ComputeEntry {
         pipeline: &wgpu::ComputePipeline,
         named: &[(&str, &wgpu::Buffer)],
     ) -> wgpu::BindGroup {
-        for (name, _) in named {
-            self.slot(name);
-        }
-        let list: Vec<(u32, &wgpu::Buffer)> = self
-            .all()
-            .map(|(slot, name)| {
-                let buffer = named
-                    .iter()
-                    .find(|(n, _)| n == name)
-                    .unwrap_or_else(|| panic!("{}: no buffer for `{name}`", self.label()))
-                    .1;
-                (*slot, buffer)
-            })
+        let named = named
+            .iter()
+            .map(|(name, buffer)| (*name, buffer.as_entire_binding()))
             .collect();
-        super::bind_buffers(device, pipeline, &list)
+        self.group(device, &pipeline.get_bind_group_layout(0), named)
     }
 
     /// The same over any resources (textures, views), given by name.
@@ -174,20 +245,30 @@ impl ComputeEntry {
         pipeline: &wgpu::ComputePipeline,
         named: Vec<(&str, wgpu::BindingResource<'_>)>,
     ) -> wgpu::BindGroup {
-        assert_eq!(
-            named.len(),
-            self.all().count(),
-            "{}: every binding, each once",
-            self.label()
-        );
-        let entries: Vec<(u32, wgpu::BindingResource<'_>)> = named
-            .into_iter()
-            .map(|(name, resource)| (self.slot(name), resource))
-            .collect();
-        super::bind_group(device, &pipeline.get_bind_group_layout(0), &entries)
+        self.group(device, &pipeline.get_bind_group_layout(0), named)
+    }
+}
+
+/// One draw: a vertex and a fragment entry point of a module and the bindings they use
+/// between them (a pipeline whose layout WGSL implies has one group of both stages').
+#[derive(Clone, Copy, Debug)]
+pub struct DrawEntry {
+    pub module: ShaderModuleSource,
+    pub vertex: &'static str,
+    pub fragment: &'static str,
+    pub bindings: &'static [Bindings],
+}
+
+impl Declared for DrawEntry {
+    fn module(&self) -> ShaderModuleSource {
+        self.module
     }
 
-    fn label(&self) -> String {
-        format!("{} ({})", self.module.label, self.entry)
+    fn entry_points(&self) -> Vec<&'static str> {
+        vec![self.vertex, self.fragment]
+    }
+
+    fn parts(&self) -> &'static [Bindings] {
+        self.bindings
     }
 }

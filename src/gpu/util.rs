@@ -39,22 +39,6 @@ pub fn bind_group(
     })
 }
 
-/// `(binding, buffer)` pairs as whole-buffer bindings, for [`bind_group`].
-pub fn buffers<'a>(list: &[(u32, &'a wgpu::Buffer)]) -> Vec<(u32, wgpu::BindingResource<'a>)> {
-    list.iter()
-        .map(|(binding, buffer)| (*binding, buffer.as_entire_binding()))
-        .collect()
-}
-
-/// A bind group of whole buffers on `pipeline`'s first group, its layout implied by WGSL.
-pub fn bind_buffers(
-    device: &wgpu::Device,
-    pipeline: &wgpu::ComputePipeline,
-    list: &[(u32, &wgpu::Buffer)],
-) -> wgpu::BindGroup {
-    bind_group(device, &pipeline.get_bind_group_layout(0), &buffers(list))
-}
-
 pub fn storage(device: &wgpu::Device, label: &str, bytes: u64) -> Buffer {
     Buffer::new(
         device,

@@ -2,10 +2,10 @@
 //! instanced straight from the solver's position and velocity buffers over the scene.
 
 use super::method::{Method, MethodFrame, RenderMethod};
-use super::pipeline::{begin, draw, Cached, Depth, DepthOps, Draw};
+use super::pipeline::{begin, draw, Cached, Depth, DepthOps, Draw, DrawPipeline};
 use super::uniforms::ViewUniforms;
 use super::{shaders, Style};
-use crate::gpu::{bind_group, buffers, uniform, GpuContext};
+use crate::gpu::{uniform, GpuContext};
 use std::sync::Arc;
 use wgpu::BindingResource as R;
 
@@ -18,19 +18,17 @@ pub const METHOD: Method = Method {
 
 struct Pipelines {
     /// Copies the scene into the output, encoding it for the output's format.
-    composite: wgpu::RenderPipeline,
-    spheres: wgpu::RenderPipeline,
+    composite: DrawPipeline,
+    spheres: DrawPipeline,
 }
 
 impl Pipelines {
     fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
-        let composite = shaders::COMPOSITE.create(device);
-        let spheres = shaders::PARTICLES.create(device);
         Self {
-            composite: Draw::fullscreen(&composite, format)
+            composite: Draw::new(shaders::COMPOSITE_MAIN, format)
                 .depth(Depth::Ignore)
                 .pipeline(device),
-            spheres: Draw::new(&spheres, format)
+            spheres: Draw::new(shaders::PARTICLES_MAIN, format)
                 .depth(Depth::Test(wgpu::CompareFunction::LessEqual))
                 .pipeline(device),
         }
@@ -69,14 +67,23 @@ impl RenderMethod for ParticleView {
         let view = &self.view;
         let scene = &f.scene.colour_view;
         let composite = self.composite.get(scene, || {
-            let entries = [(0, view.as_entire_binding()), (3, R::TextureView(scene))];
-            bind_group(device, &p.composite.get_bind_group_layout(0), &entries)
+            p.composite.bind(
+                device,
+                vec![
+                    ("view", view.as_entire_binding()),
+                    ("scene_colour", R::TextureView(scene)),
+                ],
+            )
         });
         let b = f.frame.particles;
         let spheres = &self.spheres.get(b.positions[0], || {
             [0, 1].map(|c| {
-                let entries = buffers(&[(0, view), (1, b.positions[c]), (2, b.velocities[c])]);
-                bind_group(device, &p.spheres.get_bind_group_layout(0), &entries)
+                let named = [
+                    ("view", &**view),
+                    ("pos", b.positions[c]),
+                    ("vel", b.velocities[c]),
+                ];
+                p.spheres.bind_buffers(device, &named)
             })
         })[b.current];
         let timestamps = f.stamps.writes(0, true, true);

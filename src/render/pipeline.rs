@@ -2,6 +2,7 @@
 //! vertex index, one colour target, an optional depth test.
 
 use super::DEPTH_FORMAT;
+use crate::gpu::shader::{Declared, DrawEntry};
 
 /// How a pipeline uses the pass's depth attachment.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -24,10 +25,12 @@ pub const ADD: wgpu::BlendState = wgpu::BlendState {
     alpha: wgpu::BlendComponent::REPLACE,
 };
 
+/// A render pipeline as it is being described: a draw of [`DrawEntry`].
 pub struct Draw<'a> {
-    pub module: &'a wgpu::ShaderModule,
-    pub vertex: &'a str,
-    pub fragment: &'a str,
+    pub entry: DrawEntry,
+    /// Made from `entry.module` for draws that share it; `None` compiles the module for
+    /// this pipeline alone.
+    pub module: Option<&'a wgpu::ShaderModule>,
     pub format: wgpu::TextureFormat,
     pub topology: wgpu::PrimitiveTopology,
     pub depth: Depth,
@@ -35,12 +38,11 @@ pub struct Draw<'a> {
 }
 
 impl<'a> Draw<'a> {
-    /// `vs_main`/`fs_main` triangles, no depth, no blending.
-    pub fn new(module: &'a wgpu::ShaderModule, format: wgpu::TextureFormat) -> Self {
+    /// Triangles, no depth, no blending.
+    pub fn new(entry: DrawEntry, format: wgpu::TextureFormat) -> Self {
         Self {
-            module,
-            vertex: "vs_main",
-            fragment: "fs_main",
+            entry,
+            module: None,
             format,
             topology: wgpu::PrimitiveTopology::TriangleList,
             depth: Depth::None,
@@ -48,19 +50,19 @@ impl<'a> Draw<'a> {
         }
     }
 
-    /// The full-screen triangle of `fullscreen.wgsl`.
-    pub fn fullscreen(module: &'a wgpu::ShaderModule, format: wgpu::TextureFormat) -> Self {
-        Self {
-            vertex: "vs_fullscreen",
-            ..Self::new(module, format)
-        }
-    }
-
     pub fn depth(self, depth: Depth) -> Self {
         Self { depth, ..self }
     }
 
-    pub fn pipeline(&self, device: &wgpu::Device) -> wgpu::RenderPipeline {
+    /// From `module`, made from the entry's module and shared with other draws.
+    pub fn of(self, module: &'a wgpu::ShaderModule) -> Self {
+        Self {
+            module: Some(module),
+            ..self
+        }
+    }
+
+    pub fn pipeline(&self, device: &wgpu::Device) -> DrawPipeline {
         let depth_stencil = match self.depth {
             Depth::None => None,
             Depth::Test(compare) => Some((true, compare)),
@@ -73,12 +75,20 @@ impl<'a> Draw<'a> {
             stencil: Default::default(),
             bias: Default::default(),
         });
-        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some(self.fragment),
+        let own;
+        let module = match self.module {
+            Some(m) => m,
+            None => {
+                own = self.entry.module.create(device);
+                &own
+            }
+        };
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(self.entry.fragment),
             layout: None,
             vertex: wgpu::VertexState {
-                module: self.module,
-                entry_point: Some(self.vertex),
+                module,
+                entry_point: Some(self.entry.vertex),
                 compilation_options: Default::default(),
                 buffers: &[],
             },
@@ -89,8 +99,8 @@ impl<'a> Draw<'a> {
             depth_stencil,
             multisample: Default::default(),
             fragment: Some(wgpu::FragmentState {
-                module: self.module,
-                entry_point: Some(self.fragment),
+                module,
+                entry_point: Some(self.entry.fragment),
                 compilation_options: Default::default(),
                 targets: &[Some(wgpu::ColorTargetState {
                     format: self.format,
@@ -100,7 +110,43 @@ impl<'a> Draw<'a> {
             }),
             multiview_mask: None,
             cache: None,
-        })
+        });
+        DrawPipeline {
+            entry: self.entry,
+            pipeline,
+        }
+    }
+}
+
+/// A render pipeline and the draw it was made for, which names what it binds.
+pub struct DrawPipeline {
+    pub entry: DrawEntry,
+    pub pipeline: wgpu::RenderPipeline,
+}
+
+impl DrawPipeline {
+    /// Its bind group over resources given by name: every binding its draw declares, each
+    /// once.
+    pub fn bind(
+        &self,
+        device: &wgpu::Device,
+        named: Vec<(&str, wgpu::BindingResource<'_>)>,
+    ) -> wgpu::BindGroup {
+        self.entry
+            .group(device, &self.pipeline.get_bind_group_layout(0), named)
+    }
+
+    /// The same over whole buffers.
+    pub fn bind_buffers(
+        &self,
+        device: &wgpu::Device,
+        named: &[(&str, &wgpu::Buffer)],
+    ) -> wgpu::BindGroup {
+        let named = named
+            .iter()
+            .map(|(name, buffer)| (*name, buffer.as_entire_binding()))
+            .collect();
+        self.bind(device, named)
     }
 }
 
@@ -212,12 +258,12 @@ impl<K: PartialEq + Clone, T> Cached<K, T> {
 /// Sets `pipeline` and `group` and draws `vertices` × `instances`.
 pub fn draw(
     pass: &mut wgpu::RenderPass<'_>,
-    pipeline: &wgpu::RenderPipeline,
+    pipeline: &DrawPipeline,
     group: &wgpu::BindGroup,
     vertices: u32,
     instances: u32,
 ) {
-    pass.set_pipeline(pipeline);
+    pass.set_pipeline(&pipeline.pipeline);
     pass.set_bind_group(0, group, &[]);
     pass.draw(0..vertices, 0..instances);
 }

@@ -8,10 +8,10 @@
 //! | ray march | volume, block maxima, scene colour and depth | the output target |
 
 use super::method::{Method, MethodFrame, RenderMethod};
-use super::pipeline::{begin, draw, Cached, Draw};
+use super::pipeline::{begin, draw, Cached, Draw, DrawPipeline};
 use super::volume::VolumeSurface;
 use super::{shaders, Style};
-use crate::gpu::{bind_group, GpuContext};
+use crate::gpu::GpuContext;
 use std::sync::Arc;
 use wgpu::BindingResource as R;
 
@@ -26,7 +26,7 @@ pub const METHOD: Method = Method {
 pub const PASSES: [&str; 2] = [super::method::VOLUME_PASS, "ray march"];
 
 struct Pipelines {
-    march: wgpu::RenderPipeline,
+    march: DrawPipeline,
 }
 
 pub struct RayMarch {
@@ -40,7 +40,7 @@ impl RayMarch {
     pub fn new(ctx: &GpuContext, format: wgpu::TextureFormat) -> Self {
         Self {
             pipelines: ctx.shared(format, |d| Pipelines {
-                march: Draw::fullscreen(&shaders::RAY_MARCH.create(d), format).pipeline(d),
+                march: Draw::new(shaders::RAY_MARCH_MAIN, format).pipeline(d),
             }),
             surface: VolumeSurface::new(ctx),
             group: Cached::default(),
@@ -59,18 +59,17 @@ impl RenderMethod for RayMarch {
         };
         let key = (scene.colour_view.clone(), volume.view.clone());
         let group = self.group.get(&key, || {
-            bind_group(
+            p.march.bind(
                 &f.ctx.device,
-                &p.march.get_bind_group_layout(0),
-                &[
-                    (0, s.view.as_entire_binding()),
-                    (1, s.fluid.as_entire_binding()),
-                    (3, R::TextureView(&scene.colour_view)),
-                    (8, R::Sampler(&s.sampler)),
-                    (9, R::TextureView(&scene.depth_view)),
-                    (10, volume.uniforms.as_entire_binding()),
-                    (11, R::TextureView(&volume.view)),
-                    (12, R::TextureView(&volume.occupancy_view)),
+                vec![
+                    ("view", s.view.as_entire_binding()),
+                    ("fluid", s.fluid.as_entire_binding()),
+                    ("scene_colour", R::TextureView(&scene.colour_view)),
+                    ("linear_clamp", R::Sampler(&s.sampler)),
+                    ("scene_depth", R::TextureView(&scene.depth_view)),
+                    ("vol", volume.uniforms.as_entire_binding()),
+                    ("volume", R::TextureView(&volume.view)),
+                    ("occupancy", R::TextureView(&volume.occupancy_view)),
                 ],
             )
         });

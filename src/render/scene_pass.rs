@@ -7,11 +7,13 @@
 //! that asks for them, so a device that never shows shadows never compiles them.
 
 use super::fluid::targets::THICKNESS;
-use super::pipeline::{begin, draw, filter_steps, Cached, Depth, DepthOps, Draw, ADD};
+use super::pipeline::{
+    begin, draw, filter_steps, Cached, Depth, DepthOps, Draw, DrawPipeline, ADD,
+};
 use super::shaders;
 use super::uniforms::ViewUniforms;
 use super::{Frame, BACKGROUND, DEPTH_FORMAT};
-use crate::gpu::{bind_group, buffers, linear_sampler, texture, uniform, GpuContext, GpuTimer};
+use crate::gpu::{linear_sampler, texture, uniform, GpuContext, GpuTimer};
 use crate::sim::constants::MAX_OBSTACLES;
 use crate::sim::layout::Obstacles;
 use crate::sim::Obstacle;
@@ -54,27 +56,24 @@ impl SceneTargets {
 const SCENE_DEPTH: Depth = Depth::Test(wgpu::CompareFunction::LessEqual);
 
 struct Pipelines {
-    floor: wgpu::RenderPipeline,
-    solids: wgpu::RenderPipeline,
-    edges: wgpu::RenderPipeline,
+    floor: DrawPipeline,
+    solids: DrawPipeline,
+    edges: DrawPipeline,
 }
 
 impl Pipelines {
     fn new(device: &wgpu::Device) -> Self {
-        let depth = SCENE_DEPTH;
-        let make = |source: crate::gpu::shader::ShaderModuleSource| {
-            let module = source.create(device);
-            Draw::new(&module, SCENE_FORMAT)
-                .depth(depth)
+        let make = |entry| {
+            Draw::new(entry, SCENE_FORMAT)
+                .depth(SCENE_DEPTH)
                 .pipeline(device)
         };
-        let edges = shaders::CONTAINER.create(device);
         Self {
-            floor: make(shaders::FLOOR),
-            solids: make(shaders::SOLIDS),
+            floor: make(shaders::FLOOR_MAIN),
+            solids: make(shaders::SOLIDS_MAIN),
             edges: Draw {
                 topology: wgpu::PrimitiveTopology::LineList,
-                ..Draw::new(&edges, SCENE_FORMAT).depth(depth)
+                ..Draw::new(shaders::CONTAINER_MAIN, SCENE_FORMAT).depth(SCENE_DEPTH)
             }
             .pipeline(device),
         }
@@ -82,10 +81,10 @@ impl Pipelines {
 }
 
 struct ShadowPipelines {
-    splat: wgpu::RenderPipeline,
-    blur: wgpu::RenderPipeline,
+    splat: DrawPipeline,
+    blur: DrawPipeline,
     /// The floor in the water's shadow.
-    floor: wgpu::RenderPipeline,
+    floor: DrawPipeline,
 }
 
 impl ShadowPipelines {
@@ -93,16 +92,13 @@ impl ShadowPipelines {
         Self {
             splat: Draw {
                 blend: Some(ADD),
-                ..Draw::new(&shaders::SHADOW.create(device), THICKNESS)
+                ..Draw::new(shaders::SHADOW_MAIN, THICKNESS)
             }
             .pipeline(device),
-            blur: Draw::fullscreen(&shaders::BLUR_THICKNESS.create(device), THICKNESS)
+            blur: Draw::new(shaders::BLUR_THICKNESS_MAIN, THICKNESS).pipeline(device),
+            floor: Draw::new(shaders::FLOOR_SHADOWED, SCENE_FORMAT)
+                .depth(SCENE_DEPTH)
                 .pipeline(device),
-            floor: Draw {
-                fragment: "fs_shadowed",
-                ..Draw::new(&shaders::FLOOR.create(device), SCENE_FORMAT).depth(SCENE_DEPTH)
-            }
-            .pipeline(device),
         }
     }
 }
@@ -151,20 +147,21 @@ impl Shadow {
         let (temp, temp_view) = texture(device, "shadow map temp", size, THICKNESS, usage);
         let steps = filter_steps(device);
         let blur = |step: &wgpu::Buffer, src: &wgpu::TextureView| {
-            bind_group(
+            pipelines.blur.bind(
                 device,
-                &pipelines.blur.get_bind_group_layout(0),
-                &[(2, step.as_entire_binding()), (3, R::TextureView(src))],
+                vec![
+                    ("pass_step", step.as_entire_binding()),
+                    ("source", R::TextureView(src)),
+                ],
             )
         };
         let sampler = linear_sampler(device, "shadow map");
-        let floor = bind_group(
+        let floor = pipelines.floor.bind(
             device,
-            &pipelines.floor.get_bind_group_layout(0),
-            &[
-                (0, view.as_entire_binding()),
-                (1, R::TextureView(&map_view)),
-                (2, R::Sampler(&sampler)),
+            vec![
+                ("view", view.as_entire_binding()),
+                ("shadow_map", R::TextureView(&map_view)),
+                ("shadow_sampler", R::Sampler(&sampler)),
             ],
         );
         Self {
@@ -194,11 +191,8 @@ impl Shadow {
         let b = frame.particles;
         let groups = self.splats.get(b.positions[0], || {
             [0, 1].map(|c| {
-                bind_group(
-                    device,
-                    &p.splat.get_bind_group_layout(0),
-                    &buffers(&[(0, view), (2, b.positions[c])]),
-                )
+                p.splat
+                    .bind_buffers(device, &[("view", view), ("pos", b.positions[c])])
             })
         });
         let zero = wgpu::Color::TRANSPARENT;
@@ -229,14 +223,13 @@ impl ScenePass {
         let pipelines = ctx.shared((), Pipelines::new);
         let view = uniform(device, "scene view", &ViewUniforms::default());
         let obstacle_block = uniform(device, "obstacles to draw", &Obstacles::new(&[]));
-        let group = |p: &wgpu::RenderPipeline, list: &[(u32, &wgpu::Buffer)]| {
-            bind_group(device, &p.get_bind_group_layout(0), &buffers(list))
-        };
         Self {
-            floor: group(&pipelines.floor, &[(0, &view)]),
+            floor: pipelines.floor.bind_buffers(device, &[("view", &view)]),
             shadow: None,
-            solids: group(&pipelines.solids, &[(0, &view), (1, &obstacle_block)]),
-            edges: group(&pipelines.edges, &[(0, &view)]),
+            solids: pipelines
+                .solids
+                .bind_buffers(device, &[("view", &view), ("obstacles", &obstacle_block)]),
+            edges: pipelines.edges.bind_buffers(device, &[("view", &view)]),
             pipelines,
             view,
             obstacle_block,

@@ -1,7 +1,7 @@
 //! The renderer's WGSL modules, each given the solver's constants and the renderer's own.
 
 use super::shader_prelude as prelude;
-use crate::gpu::shader::{compute_entries, shader_modules, wgsl};
+use crate::gpu::shader::{compute_entries, draw_entries, shader_modules, wgsl};
 use crate::sim::shaders::{COMMON as SIM_COMMON, NEIGHBOURS, OBSTACLES};
 
 const VIEW: (&str, &str) = wgsl!("render/view.wgsl");
@@ -74,4 +74,46 @@ compute_entries! {
     MC_CLASSIFY = MC_MESH.classify(10 vol, 11 volume, 17 table, 18 offsets);
     MC_EMIT = MC_MESH.emit(10 vol, 11 volume, 17 table, 18 offsets, 19 vertices);
     MC_FINISH = MC_MESH.finish(10 vol, 18 offsets, 20 draw_args);
+}
+
+draw_entries! {
+    /// Every draw of the renderer's modules, for the binding test.
+    DRAWS;
+    FLOOR_MAIN = FLOOR.vs_main/fs_main(0 view);
+    FLOOR_SHADOWED = FLOOR.vs_main/fs_shadowed(0 view, 1 shadow_map, 2 shadow_sampler);
+    SOLIDS_MAIN = SOLIDS.vs_main/fs_main(0 view, 1 obstacles);
+    CONTAINER_MAIN = CONTAINER.vs_main/fs_main(0 view);
+    SHADOW_MAIN = SHADOW.vs_main/fs_main(0 view, 2 pos);
+    BLUR_THICKNESS_MAIN = BLUR_THICKNESS.vs_fullscreen/fs_main(2 pass_step, 3 source);
+    COMPOSITE_MAIN = COMPOSITE.vs_fullscreen/fs_main(0 view, 3 scene_colour);
+    PARTICLES_MAIN = PARTICLES.vs_main/fs_main(0 view, 1 pos, 2 vel);
+    WHITEWATER_SPRITE = WHITEWATER_SPRITES.vs_sprite/fs_sprite(
+        0 view, 1 diffuse, 2 surface_distance, 3 scene_depth
+    );
+    SPLAT_DEPTH = FLUID_SPLAT.vs_main/fs_depth(0 view, 2 pos);
+    SPLAT_THICKNESS = FLUID_SPLAT.vs_main/fs_thickness(0 view, 2 pos);
+    SPLAT_DEPTH_ELLIPSOID = FLUID_SPLAT.vs_ellipsoid/fs_depth_ellipsoid(0 view, 3 shapes);
+    SPLAT_THICKNESS_ELLIPSOID = FLUID_SPLAT.vs_ellipsoid/fs_thickness_ellipsoid(
+        0 view, 3 shapes
+    );
+    SMOOTH_BILATERAL_MAIN = SMOOTH_BILATERAL.vs_fullscreen/fs_main(
+        1 fluid, 2 pass_step, 3 source
+    );
+    SMOOTH_NARROW_RANGE_MAIN = SMOOTH_NARROW_RANGE.vs_fullscreen/fs_main(
+        1 fluid, 2 pass_step, 3 source
+    );
+    FLUID_NORMALS_MAIN = FLUID_NORMALS.vs_fullscreen/fs_main(0 view, 1 fluid, 3 depth);
+    FLUID_SHADE_MAIN = FLUID_SHADE.vs_fullscreen/fs_main(
+        0 view, 1 fluid, 3 scene_colour, 4 smoothed, 5 normals, 6 thickness, 7 raw_depth,
+        8 linear_clamp, 9 scene_depth
+    );
+    RAY_MARCH_MAIN = RAY_MARCH.vs_fullscreen/fs_main(
+        0 view, 1 fluid, 3 scene_colour, 8 linear_clamp, 9 scene_depth, 10 vol, 11 volume,
+        12 occupancy
+    );
+    MC_THICKNESS = MC_DRAW.vs_mesh/fs_thickness(0 view, 19 vertices);
+    MC_SHADE = MC_DRAW.vs_mesh/fs_shade(
+        0 view, 1 fluid, 3 scene_colour, 8 linear_clamp, 19 vertices, 21 thickness
+    );
+    MC_BEHIND = MC_DRAW.vs_fullscreen/fs_behind(0 view, 1 fluid, 3 scene_colour);
 }

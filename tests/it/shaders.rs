@@ -5,7 +5,8 @@ use naga::valid::{Capabilities, ValidationFlags, Validator};
 use std::path::{Path, PathBuf};
 use tidepool::gpu::layout::GpuLayout;
 use tidepool::gpu::minify::minify;
-use tidepool::gpu::shader::ComputeEntry;
+use tidepool::gpu::shader::{ComputeEntry, Declared, DrawEntry};
+use tidepool::render::shaders::DRAWS;
 use tidepool::shaders::all;
 use tidepool::sim::layout::{BitonicParams, PickParams, ScanParams, SimParams, SortParams};
 use tidepool::sim::shaders::ENTRIES;
@@ -118,56 +119,92 @@ fn gpu_layout_matches_wgsl() {
     check_layout::<tidepool::render::fluid::whitewater::WhitewaterParams>();
 }
 
-/// What `entry` binds, `(group, slot, name)`, as naga finds its code using them.
-fn used_bindings(e: &ComputeEntry) -> Vec<(u32, u32, String)> {
-    let label = format!("{} ({})", e.module.label, e.entry);
-    let (module, info) = validate(&label, &e.module.source());
-    let index = module
-        .entry_points
-        .iter()
-        .position(|ep| ep.name == e.entry)
-        .unwrap_or_else(|| panic!("{label}: no such entry point"));
-    let uses = info.get_entry_point(index);
-    let mut used: Vec<(u32, u32, String)> = module
-        .global_variables
-        .iter()
-        .filter(|(handle, _)| !uses[*handle].is_empty())
-        .filter_map(|(_, var)| {
-            let b = var.binding.as_ref()?;
-            Some((b.group, b.binding, var.name.clone().unwrap_or_default()))
-        })
-        .collect();
+/// What `e`'s entry points bind between them, `(group, slot, name)`, as naga finds their
+/// code using them.
+fn used_bindings(e: &impl Declared) -> Vec<(u32, u32, String)> {
+    let label = e.label();
+    let (module, info) = validate(&label, &e.module().source());
+    let mut used = Vec::new();
+    for name in e.entry_points() {
+        let index = module
+            .entry_points
+            .iter()
+            .position(|ep| ep.name == name)
+            .unwrap_or_else(|| panic!("{label}: no entry point {name}"));
+        let uses = info.get_entry_point(index);
+        used.extend(
+            module
+                .global_variables
+                .iter()
+                .filter(|(handle, _)| !uses[*handle].is_empty())
+                .filter_map(|(_, var)| {
+                    let b = var.binding.as_ref()?;
+                    Some((b.group, b.binding, var.name.clone().unwrap_or_default()))
+                }),
+        );
+    }
     used.sort();
+    used.dedup();
     used
 }
 
-/// Every compute entry point's bindings, declared once in Rust by name, are exactly the ones
-/// its WGSL uses, slot for slot and name for name: a pipeline whose Rust and WGSL disagree
-/// fails here, not at bind-group creation on a GPU.
+fn declared(e: &impl Declared) -> Vec<(u32, u32, String)> {
+    let mut declared: Vec<(u32, u32, String)> = e
+        .all()
+        .map(|(slot, name)| (0, *slot, name.to_string()))
+        .collect();
+    declared.sort();
+    declared
+}
+
+/// Every pipeline's bindings, declared once in Rust by name (a compute entry point's, a
+/// draw's vertex and fragment stages' between them), are exactly the ones its WGSL uses,
+/// slot for slot and name for name: a pipeline whose Rust and WGSL disagree fails here, not
+/// at bind-group creation on a GPU.
 #[test]
-fn every_entry_point_declares_the_bindings_its_wgsl_uses() {
-    let entries = [ENTRIES, tidepool::render::shaders::ENTRIES].concat();
-    assert!(!entries.is_empty());
-    let mut wrong = Vec::new();
-    for e in &entries {
-        let mut declared: Vec<(u32, u32, String)> = e
-            .all()
-            .map(|(slot, name)| (0, *slot, name.to_string()))
-            .collect();
-        declared.sort();
-        let used = used_bindings(e);
-        if declared != used {
-            wrong.push(format!(
-                "{} ({}): declared {declared:?}, the WGSL uses {used:?}",
-                e.module.label, e.entry
-            ));
-        }
-    }
+fn every_pipeline_declares_the_bindings_its_wgsl_uses() {
+    let computes = [ENTRIES, tidepool::render::shaders::ENTRIES].concat();
+    assert!(!computes.is_empty() && !DRAWS.is_empty());
+    let checked = computes
+        .iter()
+        .map(|e| (e.label(), declared(e), used_bindings(e)))
+        .chain(
+            DRAWS
+                .iter()
+                .map(|e| (e.label(), declared(e), used_bindings(e))),
+        );
+    let wrong: Vec<String> = checked
+        .filter(|(_, declared, used)| declared != used)
+        .map(|(label, declared, used)| {
+            format!("{label}: declared {declared:?}, the WGSL uses {used:?}")
+        })
+        .collect();
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
 
-/// The check can fail: an entry point declared with one binding renamed and one left out is
-/// caught.
+/// Every entry point of every module is declared, so none is bound without a check: each
+/// compute entry point by a [`ComputeEntry`], each vertex and fragment one by a draw.
+#[test]
+fn every_entry_point_is_declared() {
+    let computes = [ENTRIES, tidepool::render::shaders::ENTRIES].concat();
+    let mut named: Vec<(&str, &str)> = computes.iter().map(|e| (e.module.label, e.entry)).collect();
+    for e in DRAWS {
+        named.extend(e.entry_points().into_iter().map(|n| (e.module.label, n)));
+    }
+    let mut missing = Vec::new();
+    for m in all() {
+        let (module, _) = validate(m.label, &m.source());
+        for ep in &module.entry_points {
+            if !named.contains(&(m.label, ep.name.as_str())) {
+                missing.push(format!("{} ({})", m.label, ep.name));
+            }
+        }
+    }
+    assert!(missing.is_empty(), "declared nowhere: {missing:?}");
+}
+
+/// The check can fail: a compute entry point declared with one binding renamed and one left
+/// out, and a draw declared without its fragment stage's bindings, are caught.
 #[test]
 fn a_binding_declared_wrong_is_caught() {
     let real = tidepool::sim::shaders::PICK_MAIN;
@@ -176,10 +213,14 @@ fn a_binding_declared_wrong_is_caught() {
         ..real
     };
     let used = used_bindings(&wrong);
-    let declared: Vec<(u32, u32, String)> = wrong
-        .all()
-        .map(|(slot, name)| (0, *slot, name.to_string()))
-        .collect();
-    assert_ne!(declared, used);
+    assert_ne!(declared(&wrong), used);
     assert_eq!(used.len(), real.all().count());
+
+    let real = tidepool::render::shaders::FLOOR_SHADOWED;
+    let wrong = DrawEntry {
+        bindings: &[&[(0, "view")]],
+        ..real
+    };
+    assert_ne!(declared(&wrong), used_bindings(&wrong));
+    assert_eq!(declared(&real), used_bindings(&real));
 }

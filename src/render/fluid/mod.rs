@@ -16,11 +16,14 @@ pub mod targets;
 pub mod whitewater;
 
 use super::method::{Method, MethodFrame, RenderMethod};
-use super::pipeline::{begin, draw, filter_steps, Cached, Depth, DepthOps, Draw, ADD};
+use super::pipeline::{
+    begin, draw, filter_steps, Cached, Depth, DepthOps, Draw, DrawPipeline, ADD,
+};
 use super::shaders;
 use super::style::{DebugView, Style};
 use super::uniforms::{FluidUniforms, ViewUniforms};
-use crate::gpu::{bind_group, buffers, linear_sampler, uniform, GpuContext};
+use crate::gpu::shader::DrawEntry;
+use crate::gpu::{linear_sampler, uniform, GpuContext};
 use anisotropy::Anisotropy;
 use std::sync::Arc;
 use targets::Targets;
@@ -53,49 +56,43 @@ const REFRACTION: f32 = 0.15;
 
 /// The depth and thickness splats, each particle its sphere or (anisotropic) its ellipsoid.
 struct Splats {
-    depth: wgpu::RenderPipeline,
-    thickness: wgpu::RenderPipeline,
+    depth: DrawPipeline,
+    thickness: DrawPipeline,
 }
 
 impl Splats {
-    fn new(device: &wgpu::Device, (vertex, depth, thickness): (&str, &str, &str)) -> Self {
+    fn new(device: &wgpu::Device, (depth, thickness): (DrawEntry, DrawEntry)) -> Self {
         let splat = shaders::FLUID_SPLAT.create(device);
         Self {
-            depth: Draw {
-                vertex,
-                fragment: depth,
-                ..Draw::new(&splat, targets::DEPTH).depth(Depth::Test(wgpu::CompareFunction::Less))
-            }
-            .pipeline(device),
+            depth: Draw::new(depth, targets::DEPTH)
+                .of(&splat)
+                .depth(Depth::Test(wgpu::CompareFunction::Less))
+                .pipeline(device),
             thickness: Draw {
-                vertex,
-                fragment: thickness,
                 blend: Some(ADD),
-                ..Draw::new(&splat, targets::THICKNESS)
+                ..Draw::new(thickness, targets::THICKNESS).of(&splat)
             }
             .pipeline(device),
         }
     }
 
-    const SPHERES: (&'static str, &'static str, &'static str) =
-        ("vs_main", "fs_depth", "fs_thickness");
-    const ELLIPSOIDS: (&'static str, &'static str, &'static str) = (
-        "vs_ellipsoid",
-        "fs_depth_ellipsoid",
-        "fs_thickness_ellipsoid",
+    const SPHERES: (DrawEntry, DrawEntry) = (shaders::SPLAT_DEPTH, shaders::SPLAT_THICKNESS);
+    const ELLIPSOIDS: (DrawEntry, DrawEntry) = (
+        shaders::SPLAT_DEPTH_ELLIPSOID,
+        shaders::SPLAT_THICKNESS_ELLIPSOID,
     );
 
-    /// Its (depth, thickness) groups over `buffer` at `binding`.
+    /// Its (depth, thickness) groups over `buffer` as the binding `name`.
     fn groups(
         &self,
         device: &wgpu::Device,
         view: &wgpu::Buffer,
-        (binding, buffer): (u32, &wgpu::Buffer),
+        (name, buffer): (&str, &wgpu::Buffer),
     ) -> (wgpu::BindGroup, wgpu::BindGroup) {
-        let entries = buffers(&[(0, view), (binding, buffer)]);
+        let named = [("view", view), (name, buffer)];
         (
-            group(device, &self.depth, &entries),
-            group(device, &self.thickness, &entries),
+            self.depth.bind_buffers(device, &named),
+            self.thickness.bind_buffers(device, &named),
         )
     }
 }
@@ -103,27 +100,25 @@ impl Splats {
 struct Pipelines {
     spheres: Splats,
     /// Per [`super::style::Filter`], in its order.
-    smooth: [wgpu::RenderPipeline; 2],
-    blur: wgpu::RenderPipeline,
-    normals: wgpu::RenderPipeline,
-    shade: wgpu::RenderPipeline,
+    smooth: [DrawPipeline; 2],
+    blur: DrawPipeline,
+    normals: DrawPipeline,
+    shade: DrawPipeline,
 }
 
 impl Pipelines {
     fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
         use targets::{DEPTH, NORMALS, THICKNESS};
-        let fullscreen = |source: crate::gpu::shader::ShaderModuleSource, format| {
-            Draw::fullscreen(&source.create(device), format).pipeline(device)
-        };
+        let fullscreen = |entry, format| Draw::new(entry, format).pipeline(device);
         Self {
             spheres: Splats::new(device, Splats::SPHERES),
             smooth: [
-                fullscreen(shaders::SMOOTH_BILATERAL, DEPTH),
-                fullscreen(shaders::SMOOTH_NARROW_RANGE, DEPTH),
+                fullscreen(shaders::SMOOTH_BILATERAL_MAIN, DEPTH),
+                fullscreen(shaders::SMOOTH_NARROW_RANGE_MAIN, DEPTH),
             ],
-            blur: fullscreen(shaders::BLUR_THICKNESS, THICKNESS),
-            normals: fullscreen(shaders::FLUID_NORMALS, NORMALS),
-            shade: fullscreen(shaders::FLUID_SHADE, format),
+            blur: fullscreen(shaders::BLUR_THICKNESS_MAIN, THICKNESS),
+            normals: fullscreen(shaders::FLUID_NORMALS_MAIN, NORMALS),
+            shade: fullscreen(shaders::FLUID_SHADE_MAIN, format),
         }
     }
 }
@@ -193,14 +188,6 @@ impl FluidSurface {
     }
 }
 
-fn group(
-    device: &wgpu::Device,
-    pipeline: &wgpu::RenderPipeline,
-    entries: &[(u32, R<'_>)],
-) -> wgpu::BindGroup {
-    bind_group(device, &pipeline.get_bind_group_layout(0), entries)
-}
-
 impl Bindings {
     fn groups(
         &self,
@@ -212,14 +199,13 @@ impl Bindings {
         let linear = self.linear_view.as_entire_binding();
         let fluid = self.fluid.as_entire_binding();
         let [sx, sy] = &self.steps;
-        let pass = |pl, step: &wgpu::Buffer, src: &wgpu::TextureView| {
-            group(
+        let pass = |pl: &DrawPipeline, step: &wgpu::Buffer, src: &wgpu::TextureView| {
+            pl.bind(
                 device,
-                pl,
-                &[
-                    (1, fluid.clone()),
-                    (2, step.as_entire_binding()),
-                    (3, R::TextureView(src)),
+                vec![
+                    ("fluid", fluid.clone()),
+                    ("pass_step", step.as_entire_binding()),
+                    ("source", R::TextureView(src)),
                 ],
             )
         };
@@ -233,10 +219,12 @@ impl Bindings {
             ]
         };
         let blur = |step: &wgpu::Buffer, src: &wgpu::TextureView| {
-            group(
+            p.blur.bind(
                 device,
-                &p.blur,
-                &[(2, step.as_entire_binding()), (3, R::TextureView(src))],
+                vec![
+                    ("pass_step", step.as_entire_binding()),
+                    ("source", R::TextureView(src)),
+                ],
             )
         };
         Groups {
@@ -245,28 +233,26 @@ impl Bindings {
                 blur(sx, &t.thickness.view),
                 blur(sy, &t.thickness_temp.view),
             ],
-            normals: group(
+            normals: p.normals.bind(
                 device,
-                &p.normals,
-                &[
-                    (0, linear),
-                    (1, fluid.clone()),
-                    (3, R::TextureView(&t.smoothed.view)),
+                vec![
+                    ("view", linear),
+                    ("fluid", fluid.clone()),
+                    ("depth", R::TextureView(&t.smoothed.view)),
                 ],
             ),
-            shade: group(
+            shade: p.shade.bind(
                 device,
-                &p.shade,
-                &[
-                    (0, self.out_view.as_entire_binding()),
-                    (1, fluid),
-                    (3, R::TextureView(&scene.colour_view)),
-                    (4, R::TextureView(&t.smoothed.view)),
-                    (5, R::TextureView(&t.normals.view)),
-                    (6, R::TextureView(&t.thickness.view)),
-                    (7, R::TextureView(&t.raw.view)),
-                    (8, R::Sampler(&self.sampler)),
-                    (9, R::TextureView(&scene.depth_view)),
+                vec![
+                    ("view", self.out_view.as_entire_binding()),
+                    ("fluid", fluid),
+                    ("scene_colour", R::TextureView(&scene.colour_view)),
+                    ("smoothed", R::TextureView(&t.smoothed.view)),
+                    ("normals", R::TextureView(&t.normals.view)),
+                    ("thickness", R::TextureView(&t.thickness.view)),
+                    ("raw_depth", R::TextureView(&t.raw.view)),
+                    ("linear_clamp", R::Sampler(&self.sampler)),
+                    ("scene_depth", R::TextureView(&scene.depth_view)),
                 ],
             ),
         }
@@ -367,7 +353,7 @@ impl RenderMethod for FluidSurface {
             (Some(shapes), Some((_, splats))) => (
                 &**splats,
                 self.ellipsoids.get(shapes, || {
-                    splats.groups(device, &bind.linear_view, (3, shapes))
+                    splats.groups(device, &bind.linear_view, ("shapes", shapes))
                 }),
             ),
             _ => (
@@ -375,7 +361,7 @@ impl RenderMethod for FluidSurface {
                 &self.splats.get(b.positions[0], || {
                     [0, 1].map(|c| {
                         p.spheres
-                            .groups(device, &bind.linear_view, (2, b.positions[c]))
+                            .groups(device, &bind.linear_view, ("pos", b.positions[c]))
                     })
                 })[b.current],
             ),
@@ -416,7 +402,7 @@ impl RenderMethod for FluidSurface {
         ),
                         (index, first, last): (usize, bool, bool),
                         (pipeline, group, vertices, instances): (
-            &wgpu::RenderPipeline,
+            &DrawPipeline,
             &wgpu::BindGroup,
             u32,
             u32,

@@ -10,8 +10,8 @@
 //! grows with the splash.
 
 use crate::gpu::layout::gpu_struct;
-use crate::gpu::{bind_group, dispatch, groups, grown, storage, uniform, GpuContext};
-use crate::render::pipeline::{Cached, Draw};
+use crate::gpu::{dispatch, groups, grown, storage, uniform, GpuContext};
+use crate::render::pipeline::{Cached, Draw, DrawPipeline};
 use crate::render::shaders::{WHITEWATER_ADVECT, WHITEWATER_SPAWN, WHITEWATER_SURFACE};
 use crate::sim::constants::{MAX_NEIGHBOURS, WORKGROUP_SIZE};
 use crate::sim::grid::Grid;
@@ -344,7 +344,7 @@ type StepKey = [wgpu::Buffer; 6];
 /// The diffuse particles and the passes that move and draw them.
 pub struct Whitewater {
     pipelines: Arc<Pipelines>,
-    sprites: Arc<wgpu::RenderPipeline>,
+    sprites: Arc<DrawPipeline>,
     params: crate::gpu::Buffer,
     head: crate::gpu::Buffer,
     diffuse: crate::gpu::Buffer,
@@ -375,12 +375,9 @@ impl Whitewater {
                 }
             }),
             sprites: ctx.shared(("whitewater sprites", format), |device| {
-                let module = crate::render::shaders::WHITEWATER_SPRITES.create(device);
                 Draw {
-                    vertex: "vs_sprite",
-                    fragment: "fs_sprite",
                     blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
-                    ..Draw::new(&module, format)
+                    ..Draw::new(crate::render::shaders::WHITEWATER_SPRITE, format)
                 }
                 .pipeline(device)
             }),
@@ -549,14 +546,13 @@ impl Whitewater {
             ),
             || {
                 use wgpu::BindingResource as R;
-                bind_group(
+                sprites.bind(
                     device,
-                    &sprites.get_bind_group_layout(0),
-                    &[
-                        (0, view.as_entire_binding()),
-                        (1, diffuse.as_entire_binding()),
-                        (2, R::TextureView(surface_distance)),
-                        (3, R::TextureView(scene_depth)),
+                    vec![
+                        ("view", view.as_entire_binding()),
+                        ("diffuse", diffuse.as_entire_binding()),
+                        ("surface_distance", R::TextureView(surface_distance)),
+                        ("scene_depth", R::TextureView(scene_depth)),
                     ],
                 )
             },

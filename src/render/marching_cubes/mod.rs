@@ -13,11 +13,11 @@ pub mod cpu;
 pub mod table;
 
 use super::method::{Method, MethodFrame, RenderMethod};
-use super::pipeline::{begin, draw, Depth, DepthOps, Draw, ADD};
+use super::pipeline::{begin, draw, Depth, DepthOps, Draw, DrawPipeline, ADD};
 use super::volume::VolumeSurface;
 use super::{shaders, Style};
-use crate::gpu::shader::ComputeEntry;
-use crate::gpu::{bind_group, storage, GpuContext};
+use crate::gpu::shader::{ComputeEntry, Declared};
+use crate::gpu::{storage, GpuContext};
 use crate::sim::constants::WORKGROUP_SIZE;
 use crate::sim::gpu::scan::{Scan, ScanPipelines};
 use std::sync::Arc;
@@ -60,20 +60,16 @@ struct Pipelines {
     emit: wgpu::ComputePipeline,
     finish: wgpu::ComputePipeline,
     scan: ScanPipelines,
-    thickness: wgpu::RenderPipeline,
-    behind: wgpu::RenderPipeline,
-    shade: wgpu::RenderPipeline,
+    thickness: DrawPipeline,
+    behind: DrawPipeline,
+    shade: DrawPipeline,
 }
 
 impl Pipelines {
     fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
         let mesh = shaders::MC_MESH.create(device);
         let drawn = shaders::MC_DRAW.create(device);
-        let surface = |fragment| Draw {
-            vertex: "vs_mesh",
-            fragment,
-            ..Draw::new(&drawn, format)
-        };
+        let surface = |entry| Draw::new(entry, format).of(&drawn);
         Self {
             classify: shaders::MC_CLASSIFY.pipeline_of(device, &mesh),
             emit: shaders::MC_EMIT.pipeline_of(device, &mesh),
@@ -82,16 +78,13 @@ impl Pipelines {
             thickness: Draw {
                 format: THICKNESS_FORMAT,
                 blend: Some(ADD),
-                ..surface("fs_thickness")
+                ..surface(shaders::MC_THICKNESS)
             }
             .pipeline(device),
-            behind: Draw {
-                fragment: "fs_behind",
-                ..Draw::fullscreen(&drawn, format)
-            }
-            .depth(Depth::Ignore)
-            .pipeline(device),
-            shade: surface("fs_shade")
+            behind: surface(shaders::MC_BEHIND)
+                .depth(Depth::Ignore)
+                .pipeline(device),
+            shade: surface(shaders::MC_SHADE)
                 .depth(Depth::Test(wgpu::CompareFunction::Less))
                 .pipeline(device),
         }
@@ -253,28 +246,29 @@ impl RenderMethod for MarchingCubes {
         {
             let vertices = mesh.vertices.as_entire_binding();
             let (view, fluid) = (s.view.as_entire_binding(), s.fluid.as_entire_binding());
-            let group = |pl: &wgpu::RenderPipeline, entries: &[(u32, R<'_>)]| {
-                bind_group(&ctx.device, &pl.get_bind_group_layout(0), entries)
-            };
+            let device = &ctx.device;
             let groups = [
-                group(&p.thickness, &[(0, view.clone()), (19, vertices.clone())]),
-                group(
-                    &p.shade,
-                    &[
-                        (0, view.clone()),
-                        (1, fluid.clone()),
-                        (3, R::TextureView(&scene.colour_view)),
-                        (8, R::Sampler(&s.sampler)),
-                        (19, vertices),
-                        (21, R::TextureView(thickness)),
+                p.thickness.bind(
+                    device,
+                    vec![("view", view.clone()), ("vertices", vertices.clone())],
+                ),
+                p.shade.bind(
+                    device,
+                    vec![
+                        ("view", view.clone()),
+                        ("fluid", fluid.clone()),
+                        ("scene_colour", R::TextureView(&scene.colour_view)),
+                        ("linear_clamp", R::Sampler(&s.sampler)),
+                        ("vertices", vertices),
+                        ("thickness", R::TextureView(thickness)),
                     ],
                 ),
-                group(
-                    &p.behind,
-                    &[
-                        (0, view),
-                        (1, fluid),
-                        (3, R::TextureView(&scene.colour_view)),
+                p.behind.bind(
+                    device,
+                    vec![
+                        ("view", view),
+                        ("fluid", fluid),
+                        ("scene_colour", R::TextureView(&scene.colour_view)),
                     ],
                 ),
             ];
@@ -317,7 +311,7 @@ impl RenderMethod for MarchingCubes {
                 None,
                 f.stamps.writes(2, true, true),
             );
-            pass.set_pipeline(&p.thickness);
+            pass.set_pipeline(&p.thickness.pipeline);
             pass.set_bind_group(0, &draws[0], &[]);
             pass.draw_indirect(&mesh.draw_args, 0);
         }
@@ -330,7 +324,7 @@ impl RenderMethod for MarchingCubes {
             f.stamps.writes(3, true, true),
         );
         draw(&mut pass, &p.behind, &draws[2], 3, 1);
-        pass.set_pipeline(&p.shade);
+        pass.set_pipeline(&p.shade.pipeline);
         pass.set_bind_group(0, &draws[1], &[]);
         pass.draw_indirect(&mesh.draw_args, 0);
     }

@@ -3,7 +3,7 @@
 //! and bitonic sort produce the same structure and can be swapped between substeps.
 
 use super::scan::{Scan, ScanPipelines};
-use crate::gpu::{bind_group, dispatch, groups, storage, uniform, GpuContext};
+use crate::gpu::{dispatch, groups, storage, uniform, GpuContext};
 use crate::sim::constants::{SCAN_BLOCK, WORKGROUP_SIZE};
 use crate::sim::layout::{BitonicParams, SortParams};
 use crate::sim::params::SortMethod;
@@ -288,7 +288,6 @@ impl BitonicSort {
                 usage: wgpu::BufferUsages::UNIFORM,
             },
         );
-        let layout = p.compare.get_bind_group_layout(0);
         let stages = (0..steps.len() as u64)
             .map(|s| {
                 let stage = wgpu::BindingResource::Buffer(wgpu::BufferBinding {
@@ -296,13 +295,10 @@ impl BitonicSort {
                     offset: s * stride,
                     size: wgpu::BufferSize::new(16),
                 });
-                bind_group(
+                BITONIC_COMPARE.bind_resources(
                     device,
-                    &layout,
-                    &[
-                        (BITONIC_COMPARE.slot("stage"), stage),
-                        (BITONIC_COMPARE.slot("pairs"), pairs.as_entire_binding()),
-                    ],
+                    &p.compare,
+                    vec![("stage", stage), ("pairs", pairs.as_entire_binding())],
                 )
             })
             .collect();

@@ -9,7 +9,7 @@ pub mod wcsph;
 
 use super::cpu::neighbours::{Neighbours, Stepped};
 use super::params::{Params, Solver};
-use crate::gpu::shader::ComputeEntry;
+use crate::gpu::shader::{ComputeEntry, Declared};
 use crate::gpu::Cacheable;
 use glam::Vec3;
 
