@@ -72,13 +72,14 @@ struct Particles {
     vel: [crate::gpu::Buffer; 2],
     /// PBF's third position buffer, then its vorticities and surface normals (WCSPH's
     /// normals too); only the bind groups use it.
-    _scratch: crate::gpu::Buffer,
+    scratch: crate::gpu::Buffer,
     list: crate::gpu::Buffer,
     density: crate::gpu::Buffer,
     recovered: crate::gpu::Buffer,
     sort: GpuSort,
     solve: SolveBuffers,
-    groups: [Groups; 2],
+    /// Per parity.
+    groups: Vec<Groups>,
 }
 
 /// Bytes of each particle's density record: ρ, then WCSPH's near-density or PBF's last
@@ -111,39 +112,50 @@ impl Particles {
             table_size(capacity),
         );
         let solve = SolveBuffers::new(device);
-        let groups = [0, 1].map(|c| {
-            pipelines.bind(
-                device,
-                c,
-                &Buffers {
-                    uniforms,
-                    obstacles,
-                    pos: &pos,
-                    vel: &vel,
-                    scratch: &scratch,
-                    density: &density,
-                    list: &list,
-                    recovered: &recovered,
-                    offsets: &sort.offsets,
-                    keys: &sort.keys,
-                    order: &sort.order,
-                    solve: &solve.state,
-                    args: &solve.args,
-                    table: &pipelines.table,
-                },
-            )
-        });
-        Self {
+        let mut particles = Self {
             capacity,
             pos,
             vel,
-            _scratch: scratch,
+            scratch,
             list,
             density,
             recovered,
             sort,
             solve,
-            groups,
+            groups: Vec::new(),
+        };
+        particles.groups = (0..2)
+            .map(|c| {
+                let b = particles.buffers(uniforms, obstacles, &pipelines.table);
+                pipelines.bind(device, c, &b)
+            })
+            .collect();
+        particles
+    }
+
+    /// Everything the passes bind, with the backend's `uniforms` and `obstacles` and the
+    /// boundary `table`.
+    fn buffers<'a>(
+        &'a self,
+        uniforms: &'a wgpu::Buffer,
+        obstacles: &'a wgpu::Buffer,
+        table: &'a wgpu::Buffer,
+    ) -> Buffers<'a> {
+        Buffers {
+            uniforms,
+            obstacles,
+            pos: &self.pos,
+            vel: &self.vel,
+            scratch: &self.scratch,
+            density: &self.density,
+            list: &self.list,
+            recovered: &self.recovered,
+            offsets: &self.sort.offsets,
+            keys: &self.sort.keys,
+            order: &self.sort.order,
+            solve: &self.solve.state,
+            args: &self.solve.args,
+            table,
         }
     }
 }
@@ -459,7 +471,17 @@ impl GpuBackend {
                     dispatch(&mut pass, &p.reorder, &g.reorder, n);
                     dispatch(&mut pass, &p.list, &g.list, n);
                 }
-                own => g.solver(params.solver).encode(own - 3, &mut pass, &run),
+                own => {
+                    let bind = || {
+                        let b =
+                            self.particles
+                                .buffers(&self.uniforms, &self.obstacle_block, &p.table);
+                        p.solver(&self.device, params.solver)
+                            .bind(&self.device, self.cur, &b)
+                    };
+                    g.solver(params.solver, bind)
+                        .encode(own - 3, &mut pass, &run)
+                }
             }
         }
     }

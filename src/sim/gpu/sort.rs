@@ -10,7 +10,7 @@ use crate::sim::params::SortMethod;
 use crate::sim::shaders::{
     self, BITONIC_COMPARE, BITONIC_FINISH, BITONIC_INIT, SORT_CLEAR, SORT_HISTOGRAM, SORT_SCATTER,
 };
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 use wgpu::ComputePass;
 
 /// The sorts' pipelines, built once per device.
@@ -19,6 +19,11 @@ pub struct SortPipelines {
     histogram: wgpu::ComputePipeline,
     scatter: wgpu::ComputePipeline,
     scan: ScanPipelines,
+    /// Compiled the first time bitonic sort is chosen: most pages never choose it.
+    bitonic: OnceLock<BitonicPipelines>,
+}
+
+struct BitonicPipelines {
     init: wgpu::ComputePipeline,
     compare: wgpu::ComputePipeline,
     finish: wgpu::ComputePipeline,
@@ -27,16 +32,24 @@ pub struct SortPipelines {
 impl SortPipelines {
     pub fn new(device: &wgpu::Device) -> Self {
         let counting = shaders::COUNTING_SORT.create(device);
-        let bitonic = shaders::BITONIC_SORT.create(device);
         Self {
             clear: SORT_CLEAR.pipeline_of(device, &counting),
             histogram: SORT_HISTOGRAM.pipeline_of(device, &counting),
             scatter: SORT_SCATTER.pipeline_of(device, &counting),
             scan: ScanPipelines::new(device),
-            init: BITONIC_INIT.pipeline_of(device, &bitonic),
-            compare: BITONIC_COMPARE.pipeline_of(device, &bitonic),
-            finish: BITONIC_FINISH.pipeline_of(device, &bitonic),
+            bitonic: OnceLock::new(),
         }
+    }
+
+    fn bitonic(&self, device: &wgpu::Device) -> &BitonicPipelines {
+        self.bitonic.get_or_init(|| {
+            let bitonic = shaders::BITONIC_SORT.create(device);
+            BitonicPipelines {
+                init: BITONIC_INIT.pipeline_of(device, &bitonic),
+                compare: BITONIC_COMPARE.pipeline_of(device, &bitonic),
+                finish: BITONIC_FINISH.pipeline_of(device, &bitonic),
+            }
+        })
     }
 }
 
@@ -158,10 +171,10 @@ impl GpuSort {
                 self.counting
                     .encode(&self.pipelines, pass, (self.count, self.table_size))
             }
-            SortMethod::Bitonic => match &self.bitonic {
-                Some(b) => b.encode(&self.pipelines, pass, (self.count, self.table_size)),
+            SortMethod::Bitonic => match (&self.bitonic, self.pipelines.bitonic.get()) {
+                (Some(b), Some(p)) => b.encode(p, pass, (self.count, self.table_size)),
                 // Not prepared: the counting sort yields the same structure.
-                None => self
+                _ => self
                     .counting
                     .encode(&self.pipelines, pass, (self.count, self.table_size)),
             },
@@ -235,7 +248,7 @@ impl CountingSort {
 
 impl BitonicSort {
     fn new(device: &wgpu::Device, sort: &GpuSort) -> Self {
-        let p = &sort.pipelines;
+        let p = sort.pipelines.bitonic(device);
         let padded = sort.capacity.next_power_of_two();
         let pairs = storage(device, "bitonic pairs", u64::from(padded) * 8);
         let init = BITONIC_INIT.bind(
@@ -311,7 +324,7 @@ impl BitonicSort {
         }
     }
 
-    fn encode(&self, p: &SortPipelines, pass: &mut ComputePass<'_>, (count, table): (u32, u32)) {
+    fn encode(&self, p: &BitonicPipelines, pass: &mut ComputePass<'_>, (count, table): (u32, u32)) {
         dispatch(
             pass,
             &p.init,
