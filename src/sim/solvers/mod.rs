@@ -25,7 +25,7 @@ pub trait SolverKind: Sync {
     /// The pressure of a particle read back of `density` (kg/m³) whose velocity's w held
     /// `kinematic`, Pa.
     fn pressure(&self, model: &PressureModel, density: f32, kinematic: f32) -> f32;
-    /// Its compute pipelines, built once per device.
+    /// Its compute pipelines, built once per device, the first time it steps there.
     fn pipelines(&self, device: &wgpu::Device) -> Box<dyn GpuPasses>;
     /// The CPU twin of its stages: from the sorted predicted positions in `nb`, the sorted
     /// predicted velocities `vpred` and each particle's last pressure over ρ0.
