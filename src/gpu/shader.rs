@@ -175,6 +175,20 @@ pub trait Declared {
         super::bind_group(device, layout, &entries)
     }
 
+    /// The same over whole buffers.
+    fn group_of_buffers(
+        &self,
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        named: &[(&str, &wgpu::Buffer)],
+    ) -> wgpu::BindGroup {
+        let named = named
+            .iter()
+            .map(|(name, buffer)| (*name, buffer.as_entire_binding()))
+            .collect();
+        self.group(device, layout, named)
+    }
+
     fn label(&self) -> String {
         format!(
             "{} ({})",
@@ -193,18 +207,31 @@ pub struct ComputeEntry {
     pub bindings: &'static [Bindings],
 }
 
-impl Declared for ComputeEntry {
-    fn module(&self) -> ShaderModuleSource {
-        self.module
-    }
+/// `Declared` for entry structs with a `module`, `bindings` and the named entry-point
+/// fields.
+macro_rules! declared {
+    ($($ty:ident: $($stage:ident),+;)*) => {
+        $(
+            impl Declared for $ty {
+                fn module(&self) -> ShaderModuleSource {
+                    self.module
+                }
 
-    fn entry_points(&self) -> Vec<&'static str> {
-        vec![self.entry]
-    }
+                fn entry_points(&self) -> Vec<&'static str> {
+                    vec![$(self.$stage),+]
+                }
 
-    fn parts(&self) -> &'static [Bindings] {
-        self.bindings
-    }
+                fn parts(&self) -> &'static [Bindings] {
+                    self.bindings
+                }
+            }
+        )*
+    };
+}
+
+declared! {
+    ComputeEntry: entry;
+    DrawEntry: vertex, fragment;
 }
 
 impl ComputeEntry {
@@ -231,11 +258,7 @@ impl ComputeEntry {
         pipeline: &wgpu::ComputePipeline,
         named: &[(&str, &wgpu::Buffer)],
     ) -> wgpu::BindGroup {
-        let named = named
-            .iter()
-            .map(|(name, buffer)| (*name, buffer.as_entire_binding()))
-            .collect();
-        self.group(device, &pipeline.get_bind_group_layout(0), named)
+        self.group_of_buffers(device, &pipeline.get_bind_group_layout(0), named)
     }
 
     /// The same over any resources (textures, views), given by name.
@@ -257,18 +280,4 @@ pub struct DrawEntry {
     pub vertex: &'static str,
     pub fragment: &'static str,
     pub bindings: &'static [Bindings],
-}
-
-impl Declared for DrawEntry {
-    fn module(&self) -> ShaderModuleSource {
-        self.module
-    }
-
-    fn entry_points(&self) -> Vec<&'static str> {
-        vec![self.vertex, self.fragment]
-    }
-
-    fn parts(&self) -> &'static [Bindings] {
-        self.bindings
-    }
 }

@@ -142,11 +142,8 @@ impl DrawPipeline {
         device: &wgpu::Device,
         named: &[(&str, &wgpu::Buffer)],
     ) -> wgpu::BindGroup {
-        let named = named
-            .iter()
-            .map(|(name, buffer)| (*name, buffer.as_entire_binding()))
-            .collect();
-        self.bind(device, named)
+        self.entry
+            .group_of_buffers(device, &self.pipeline.get_bind_group_layout(0), named)
     }
 }
 
@@ -266,6 +263,19 @@ pub fn draw(
     pass.set_pipeline(&pipeline.pipeline);
     pass.set_bind_group(0, group, &[]);
     pass.draw(0..vertices, 0..instances);
+}
+
+/// The group of a separable filter pass (`fluid/filter.wgsl`) on `pipeline`: its step
+/// uniforms, the texture it reads, and `more` that the pass binds.
+pub fn filter_group<'a>(
+    device: &wgpu::Device,
+    pipeline: &DrawPipeline,
+    (step, source): (&'a wgpu::Buffer, &'a wgpu::TextureView),
+    mut more: Vec<(&str, wgpu::BindingResource<'a>)>,
+) -> wgpu::BindGroup {
+    more.push(("pass_step", step.as_entire_binding()));
+    more.push(("source", wgpu::BindingResource::TextureView(source)));
+    pipeline.bind(device, more)
 }
 
 /// The two directions of a separable filter pass, x then y, as its step uniforms.

@@ -8,7 +8,7 @@
 
 use super::fluid::targets::THICKNESS;
 use super::pipeline::{
-    begin, draw, filter_steps, Cached, Depth, DepthOps, Draw, DrawPipeline, ADD,
+    begin, draw, filter_group, filter_steps, Cached, Depth, DepthOps, Draw, DrawPipeline, ADD,
 };
 use super::shaders;
 use super::uniforms::ViewUniforms;
@@ -146,15 +146,7 @@ impl Shadow {
         let (map, map_view) = texture(device, "shadow map", size, THICKNESS, usage);
         let (temp, temp_view) = texture(device, "shadow map temp", size, THICKNESS, usage);
         let steps = filter_steps(device);
-        let blur = |step: &wgpu::Buffer, src: &wgpu::TextureView| {
-            pipelines.blur.bind(
-                device,
-                vec![
-                    ("pass_step", step.as_entire_binding()),
-                    ("source", R::TextureView(src)),
-                ],
-            )
-        };
+        let blur = |step, src| filter_group(device, &pipelines.blur, (step, src), Vec::new());
         let sampler = linear_sampler(device, "shadow map");
         let floor = pipelines.floor.bind(
             device,

@@ -17,7 +17,7 @@ pub mod whitewater;
 
 use super::method::{Method, MethodFrame, RenderMethod};
 use super::pipeline::{
-    begin, draw, filter_steps, Cached, Depth, DepthOps, Draw, DrawPipeline, ADD,
+    begin, draw, filter_group, filter_steps, Cached, Depth, DepthOps, Draw, DrawPipeline, ADD,
 };
 use super::shaders;
 use super::style::{DebugView, Style};
@@ -200,14 +200,7 @@ impl Bindings {
         let fluid = self.fluid.as_entire_binding();
         let [sx, sy] = &self.steps;
         let pass = |pl: &DrawPipeline, step: &wgpu::Buffer, src: &wgpu::TextureView| {
-            pl.bind(
-                device,
-                vec![
-                    ("fluid", fluid.clone()),
-                    ("pass_step", step.as_entire_binding()),
-                    ("source", R::TextureView(src)),
-                ],
-            )
+            filter_group(device, pl, (step, src), vec![("fluid", fluid.clone())])
         };
         let smooth = |pl| {
             [
@@ -218,15 +211,7 @@ impl Bindings {
                 pass(pl, sx, &t.smoothed.view),
             ]
         };
-        let blur = |step: &wgpu::Buffer, src: &wgpu::TextureView| {
-            p.blur.bind(
-                device,
-                vec![
-                    ("pass_step", step.as_entire_binding()),
-                    ("source", R::TextureView(src)),
-                ],
-            )
-        };
+        let blur = |step, src| filter_group(device, &p.blur, (step, src), Vec::new());
         Groups {
             smooth: [smooth(&p.smooth[0]), smooth(&p.smooth[1])],
             blur: [
