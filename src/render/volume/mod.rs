@@ -14,6 +14,7 @@ pub mod grid;
 
 use super::shaders;
 use super::uniforms::VolumeUniforms;
+use crate::gpu::shader::ComputeEntry;
 use crate::gpu::{groups, linear_sampler, storage, uniform, GpuContext};
 use crate::sim::constants::WORKGROUP_SIZE;
 use grid::{VolumeGrid, VolumeLimits, BLOCK, MIN_CELL_PER_H};
@@ -138,23 +139,27 @@ impl DensityVolume {
         let (texture, view) = texture_3d(device, "volume", grid.dims, VOLUME_FORMAT);
         let (occupancy, occupancy_view) =
             texture_3d(device, "volume occupancy", grid.blocks(), OCCUPANCY_FORMAT);
-        let resolve_group = shaders::VOLUME_RESOLVE_MAIN.bind_resources(
-            device,
+        // The two passes that read the field, each into its own texture.
+        let reading = |entry: &ComputeEntry, pipeline, (out, target)| {
+            entry.bind_resources(
+                device,
+                pipeline,
+                vec![
+                    ("vol", uniforms.as_entire_binding()),
+                    ("field", field.as_entire_binding()),
+                    (out, R::TextureView(target)),
+                ],
+            )
+        };
+        let resolve_group = reading(
+            &shaders::VOLUME_RESOLVE_MAIN,
             &pipelines.resolve,
-            vec![
-                ("vol", uniforms.as_entire_binding()),
-                ("field", field.as_entire_binding()),
-                ("volume_out", R::TextureView(&view)),
-            ],
+            ("volume_out", &view),
         );
-        let occupancy_group = shaders::VOLUME_OCCUPANCY.bind_resources(
-            device,
+        let occupancy_group = reading(
+            &shaders::VOLUME_OCCUPANCY,
             &pipelines.occupancy,
-            vec![
-                ("vol", uniforms.as_entire_binding()),
-                ("field", field.as_entire_binding()),
-                ("occupancy_out", R::TextureView(&occupancy_view)),
-            ],
+            ("occupancy_out", &occupancy_view),
         );
         Self {
             pipelines,
