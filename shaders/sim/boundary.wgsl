@@ -193,7 +193,7 @@ fn boundary(x: vec3<f32>) -> Share {
         out.gamma += 1.0 - g.w;
         out.grad -= g.xyz * inv_h;
     }
-    for (var k = 0u; k < obstacles.count; k++) {
+    for (var k = 0u; k < obstacle_count(x); k++) {
         let o = obstacles.items[k];
         if (o.a.w > 0.5) {
             let d = x - o.a.xyz;

@@ -24,7 +24,7 @@ struct Moved {
 fn collide(x_in: vec3<f32>, u_in: vec3<f32>, lo: vec3<f32>, hi: vec3<f32>) -> Moved {
     var x = clamp(x_in, lo, hi);
     var u = u_in;
-    for (var k = 0u; k < obstacles.count; k++) {
+    for (var k = 0u; k < obstacle_count(x_in); k++) {
         let o = obstacles.items[k];
         var normal = vec3<f32>(0.0);
         if (o.a.w > 0.5) {
@@ -97,7 +97,7 @@ const SPHERE_MARGIN: f32 = 1e-4;
 
 fn sweep(x: vec3<f32>, d: vec3<f32>) -> Hit {
     var hit = Hit(1.0, vec3<f32>(0.0), -1, 0.0);
-    for (var k = 0u; k < obstacles.count; k++) {
+    for (var k = 0u; k < obstacle_count(x); k++) {
         let o = obstacles.items[k];
         if (o.a.w > 0.5) {
             let r = o.b.x;

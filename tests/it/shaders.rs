@@ -224,3 +224,143 @@ fn a_binding_declared_wrong_is_caught() {
     assert_ne!(declared(&wrong), used_bindings(&wrong));
     assert_eq!(declared(&real), used_bindings(&real));
 }
+
+/// What a loop's exit condition reads, as Mesa's lavapipe judges whether to specialise a
+/// pipeline on it: constants, loop counters (local variables), uniforms read at fixed offsets,
+/// or anything else (a storage buffer, an argument, a call's result, a uniform array read at
+/// a varying index).
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Debug)]
+enum Source {
+    Fixed,
+    Uniform,
+    Varying,
+}
+
+fn source(module: &naga::Module, f: &naga::Function, e: naga::Handle<naga::Expression>) -> Source {
+    use naga::Expression as E;
+    let of = |e| source(module, f, e);
+    match f.expressions[e] {
+        E::Literal(_) | E::Constant(_) | E::ZeroValue(_) | E::LocalVariable(_) => Source::Fixed,
+        E::GlobalVariable(g) if module.global_variables[g].space == naga::AddressSpace::Uniform => {
+            Source::Uniform
+        }
+        E::Load { pointer } => of(pointer),
+        E::AccessIndex { base, .. }
+        | E::Swizzle { vector: base, .. }
+        | E::Splat { value: base, .. } => of(base),
+        E::Access { base, index } if of(index) == Source::Fixed => of(base),
+        E::Unary { expr, .. } | E::As { expr, .. } => of(expr),
+        E::Binary { left, right, .. } => of(left).max(of(right)),
+        E::Select {
+            condition,
+            accept,
+            reject,
+        } => of(condition).max(of(accept)).max(of(reject)),
+        E::Compose { ref components, .. } => components
+            .iter()
+            .map(|&c| of(c))
+            .max()
+            .unwrap_or(Source::Fixed),
+        E::Math {
+            arg,
+            arg1,
+            arg2,
+            arg3,
+            ..
+        } => [Some(arg), arg1, arg2, arg3]
+            .into_iter()
+            .flatten()
+            .map(of)
+            .max()
+            .unwrap_or(Source::Fixed),
+        _ => Source::Varying,
+    }
+}
+
+/// The exit conditions of every loop in `block` whose condition reads uniforms and nothing
+/// that varies: a `for`'s or `while`'s test (an `if` at the top of the body that breaks) and
+/// a `break if`.
+fn uniform_exits(
+    module: &naga::Module,
+    f: &naga::Function,
+    block: &naga::Block,
+    out: &mut Vec<String>,
+) {
+    use naga::Statement as S;
+    let breaks = |b: &naga::Block| b.iter().any(|s| matches!(s, S::Break));
+    for statement in block.iter() {
+        match statement {
+            S::Loop {
+                body,
+                continuing,
+                break_if,
+            } => {
+                let exits = body.iter().filter_map(|s| match s {
+                    S::If {
+                        condition,
+                        accept,
+                        reject,
+                    } if breaks(accept) || breaks(reject) => Some(*condition),
+                    _ => None,
+                });
+                for condition in exits.chain(*break_if) {
+                    if source(module, f, condition) == Source::Uniform {
+                        out.push(format!("{} (a loop)", f.name.as_deref().unwrap_or("?")));
+                    }
+                }
+                uniform_exits(module, f, body, out);
+                uniform_exits(module, f, continuing, out);
+            }
+            S::Block(b) => uniform_exits(module, f, b, out),
+            S::If { accept, reject, .. } => {
+                uniform_exits(module, f, accept, out);
+                uniform_exits(module, f, reject, out);
+            }
+            S::Switch { cases, .. } => {
+                for case in cases {
+                    uniform_exits(module, f, &case.body, out);
+                }
+            }
+            _ => {}
+        }
+    }
+}
+
+fn loops_bounded_by_uniforms(source_text: &str) -> Vec<String> {
+    let (module, _) = validate("loops", source_text);
+    let mut out = Vec::new();
+    let functions = module.functions.iter().map(|(_, f)| f);
+    for f in functions.chain(module.entry_points.iter().map(|ep| &ep.function)) {
+        uniform_exits(&module, f, &f.body, &mut out);
+    }
+    out
+}
+
+/// No loop in any shader stops on uniforms alone. Mesa 22's lavapipe (the adapter the tests
+/// and the CLI run on here) specialises a pipeline on the uniforms that bound its loops, and
+/// where that unrolls a loop it compiles the pipeline again every time it is bound: the
+/// obstacles' loop, bounded by `obstacles.count`, made every scene with obstacles ten times
+/// slower there. Such a bound is read through a value that varies (`obstacle_count`).
+#[test]
+fn no_loop_stops_on_uniforms_alone() {
+    let found: Vec<String> = all()
+        .iter()
+        .flat_map(|m| {
+            loops_bounded_by_uniforms(&m.source())
+                .into_iter()
+                .map(move |l| format!("{}: {l}", m.label))
+        })
+        .collect();
+    assert!(found.is_empty(), "{}", found.join("\n"));
+
+    let caught = "struct U { count: u32 }
+        @group(0) @binding(0) var<uniform> u: U;
+        @group(0) @binding(1) var<storage, read_write> out: array<u32>;
+        @compute @workgroup_size(1) fn main() {
+            for (var k = 0u; k < u.count; k++) { out[k] = k; }
+            var n = 0u;
+            loop { n++; continuing { break if n >= u.count + 1u; } }
+            for (var k = 0u; k < u.count + arrayLength(&out); k++) { out[k] = 0u; }
+        }";
+    assert_eq!(loops_bounded_by_uniforms(caught).len(), 2, "{caught}");
+}
