@@ -22,10 +22,17 @@ fn row_range(ci: vec3<i32>, r: i32) -> vec2<u32> {
     return vec2<u32>(offsets[first], offsets[last + 1u]);
 }
 
+// Sorted particle j's position, read a component at a time: lavapipe loads a storage vector
+// one component and one lane at a time, so the id in w that a pass does not use would cost
+// as much as a coordinate. Neighbour passes read their neighbours' vectors so throughout.
+fn position(j: u32) -> vec3<f32> {
+    return vec3<f32>(pred[j].x, pred[j].y, pred[j].z);
+}
+
 // Squared distance from `pi` to sorted particle `j` if it lies within h; else −1. Cells are
 // at least h wide and no two share a key, so the 9 rows hold every neighbour exactly once.
 fn near(j: u32, pi: vec3<f32>) -> f32 {
-    let d = pred[j].xyz - pi;
+    let d = position(j) - pi;
     let r2 = dot(d, d);
     return select(-1.0, r2, r2 < params.h2);
 }

@@ -11,9 +11,9 @@ struct Pair {
 }
 
 fn visit(j: u32) {
-    let r2 = near(j, x_i.xyz);
-    if (r2 < 0.0) { return; }
-    let xj = pred[j];
+    let d = x_i.xyz - position(j);
+    let r2 = dot(d, d);
+    if (!(r2 < params.h2)) { return; }
     let r = sqrt(r2);
-    visit_pair(j, Pair(pair_dir(x_i.xyz - xj.xyz, r, x_i.w, xj.w), r2, 1.0 - r * params.inv_h));
+    visit_pair(j, Pair(pair_dir(d, r, x_i.w, pred[j].w), r2, 1.0 - r * params.inv_h));
 }

@@ -13,7 +13,7 @@ var<private> normal: vec3<f32>;
 fn visit_pair(j: u32, p: Pair) {
     if (j == self_index) { return; }
     let grad = params.density_grad_coeff * p.q * p.dir;
-    omega += (params.mass / density[j].x) * cross(grad, vel[j].xyz - v_i);
+    omega += (params.mass / density[j].x) * cross(grad, vec3<f32>(vel[j].x, vel[j].y, vel[j].z) - v_i);
     normal -= params.mass * params.inv_rest_density * grad;
 }
 

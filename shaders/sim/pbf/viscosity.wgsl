@@ -19,7 +19,7 @@ var<private> pull: vec3<f32>;
 fn visit_pair(j: u32, p: Pair) {
     let vol = params.mass / density[j].x;
     let w = params.h2 - p.r2;
-    blend += vol * (vel[j].xyz - v_i) * (w * w * w);
+    blend += vol * (vec3<f32>(vel[j].x, vel[j].y, vel[j].z) - v_i) * (w * w * w);
     if (j == self_index) { return; }
     if (params.vorticity > 0.0) {
         let grad = params.density_grad_coeff * p.q * p.dir;

@@ -18,7 +18,7 @@ fn visit(j: u32) {
     if (r2 < 0.0) { return; }
     // A particle's own term is zero (u_i − u_i), so it needs no skipping.
     let w = params.h2 - r2;
-    blend += (params.mass / density[j].x) * (vel_in[j].xyz - u_i) * (w * w * w);
+    blend += (params.mass / density[j].x) * (vec3<f32>(vel_in[j].x, vel_in[j].y, vel_in[j].z) - u_i) * (w * w * w);
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)

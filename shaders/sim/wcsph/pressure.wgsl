@@ -35,7 +35,7 @@ var<private> pull: vec3<f32>;
 fn visit_pair(j: u32, p: Pair) {
     if (j == self_index) { return; }
     let q = p.q;
-    let rho_j = density[j];
+    let rho_j = vec2<f32>(density[j].x, density[j].y);
     let inv_j = 1.0 / (rho_j.x * rho_j.x);
     let p_j = pressure_of(rho_j.x) * inv_j;
     let pn_j = near_pressure_of(rho_j.y) * inv_j;
