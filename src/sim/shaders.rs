@@ -51,8 +51,8 @@ shader_modules! {
     ];
     DECIDE = "pbf decide" [COMMON, SOLVE, wgsl!("sim/pbf/decide.wgsl")];
     CORRECT = "pbf correct" [
-        COMMON, NEIGHBOURS, NEIGHBOUR_LIST, PAIRS, OBSTACLES, OBSTACLE_BLOCK, COLLIDE, BOUNDARY,
-        CONSTRAINT, SETTLE, wgsl!("sim/pbf/correct.wgsl"),
+        COMMON, NEIGHBOURS, NEIGHBOUR_LIST, PAIRS, OBSTACLES, OBSTACLE_BLOCK, COLLIDE, CONSTRAINT,
+        SETTLE, wgsl!("sim/pbf/correct.wgsl"),
     ];
     COPY = "pbf copy" [COMMON, wgsl!("sim/pbf/copy.wgsl")];
     VELOCITY = "pbf velocity" [
@@ -104,10 +104,12 @@ compute_entries! {
     WARM_MAIN = WARM.main(
         4 sorted, 5 pos_out, 7 vel_pred, 9 obstacles, 11 boundary_table, ..VISITING
     );
-    LAMBDA_MAIN = LAMBDA.main(4 sorted, 9 obstacles, 11 boundary_table, 12 solve, ..VISITING);
+    LAMBDA_MAIN = LAMBDA.main(
+        4 sorted, 7 wall_out, 9 obstacles, 11 boundary_table, 12 solve, ..VISITING
+    );
     DECIDE_BEGIN = DECIDE.begin(0 params, 12 solve, 13 args);
     DECIDE_MAIN = DECIDE.decide(0 params, 12 solve, 13 args);
-    CORRECT_MAIN = CORRECT.main(4 sorted, 5 pos_out, 9 obstacles, 11 boundary_table, ..VISITING);
+    CORRECT_MAIN = CORRECT.main(4 sorted, 5 pos_out, 7 wall, 9 obstacles, ..VISITING);
     COPY_MAIN = COPY.main(0 params, 2 pos_in, 3 pos_out);
     VELOCITY_MAIN = VELOCITY.main(
         0 params, 1 sorted, 2 vel_pred, 3 pos_io, 4 vel_out, 5 recovered, 6 density,

@@ -7,6 +7,9 @@
 // the decide pass.
 
 @group(0) @binding(3) var<storage, read_write> density: array<vec4<f32>>;
+// The solids' ∇Γ at the current positions, for the correction that follows at the same
+// positions: the boundary costs as much as a neighbour walk near a wall, once is enough.
+@group(0) @binding(7) var<storage, read_write> wall_out: array<vec4<f32>>;
 
 var<private> sum: f32;
 var<private> grad_i: vec3<f32>;
@@ -30,6 +33,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_invocation
     if (start(i)) {
         for_each_neighbour(i);
         let wall = boundary(x_i.xyz);
+        wall_out[i] = vec4<f32>(wall.grad, 0.0);
         grad_i += wall.grad;
         let rho = params.mass * params.density_coeff * sum + params.rest_density * wall.gamma;
         let c = rho * params.inv_rest_density - 1.0;

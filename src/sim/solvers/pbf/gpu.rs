@@ -4,7 +4,8 @@
 //! moves x*₀ into `pos[1−c]`; iteration k then moves [`from`]`(k)` to the other of the two,
 //! and an odd number of corrections is copied back into `pos[1−c]` at the end (the GPU
 //! decides how many ran). `scratch` then holds the vorticities, and the surface normals
-//! after them.
+//! after them. Each λ pass leaves the solids' ∇Γ in `vel[c]`, free until the velocity pass
+//! writes v there, for its correction.
 
 use crate::gpu::dispatch;
 use crate::sim::gpu::solve::COPY_ARGS;
@@ -101,7 +102,7 @@ impl GpuPasses for Pipelines {
                 device,
                 &LAMBDA_MAIN,
                 &p.lambda,
-                &[("pred", at(from)), ("sorted", sorted)],
+                &[("pred", at(from)), ("sorted", sorted), ("wall_out", v_new)],
             )
         };
         let correct = |from: Slot| {
@@ -109,6 +110,7 @@ impl GpuPasses for Pipelines {
                 ("pred", at(from)),
                 ("sorted", sorted),
                 ("pos_out", at(from.other())),
+                ("wall", v_new),
             ];
             b.bind(device, &CORRECT_MAIN, &p.correct, &own)
         };
