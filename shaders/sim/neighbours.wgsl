@@ -29,12 +29,16 @@ fn position(j: u32) -> vec3<f32> {
     return vec3<f32>(pred[j].x, pred[j].y, pred[j].z);
 }
 
+// |d|² if a particle `d` away lies within h; else −1.
+fn reach(d: vec3<f32>) -> f32 {
+    let r2 = dot(d, d);
+    return select(-1.0, r2, r2 < params.h2);
+}
+
 // Squared distance from `pi` to sorted particle `j` if it lies within h; else −1. Cells are
 // at least h wide and no two share a key, so the 9 rows hold every neighbour exactly once.
 fn near(j: u32, pi: vec3<f32>) -> f32 {
-    let d = position(j) - pi;
-    let r2 = dot(d, d);
-    return select(-1.0, r2, r2 < params.h2);
+    return reach(position(j) - pi);
 }
 
 // Unit vector from sorted particle j to i at distance r (d = x_i − x_j). Coincident

@@ -12,8 +12,8 @@ struct Pair {
 
 fn visit(j: u32) {
     let d = x_i.xyz - position(j);
-    let r2 = dot(d, d);
-    if (!(r2 < params.h2)) { return; }
+    let r2 = reach(d);
+    if (r2 < 0.0) { return; }
     let r = sqrt(r2);
     visit_pair(j, Pair(pair_dir(d, r, x_i.w, pred[j].w), r2, 1.0 - r * params.inv_h));
 }

@@ -228,7 +228,8 @@ fn a_binding_declared_wrong_is_caught() {
 /// What a loop's exit condition reads, as Mesa's lavapipe judges whether to specialise a
 /// pipeline on it: constants, loop counters (local variables), uniforms read at fixed offsets,
 /// or anything else (a storage buffer, an argument, a call's result, a uniform array read at
-/// a varying index).
+/// a varying index). Ordered so that `max` combines two. A call is not followed into its
+/// callee, so a helper that returns a uniform alone would pass unseen.
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Debug)]
 enum Source {
     Fixed,
