@@ -19,22 +19,18 @@ cargo clippy --lib --target wasm32-unknown-unknown --locked -- -D warnings
 step "clippy (wasm32, the sim worker's module)"
 cargo clippy --lib --target wasm32-unknown-unknown --locked --no-default-features --features worker -- -D warnings
 step "cargo test (trunk build --release --offline beside it)"
-# The test crate's run leaves about a tenth of two cores idle (tests wait on readbacks), which
-# the web build fills; it starts once the test binaries are built, so the two compiles do not
-# take turns at cargo's lock.
+# Running, the test crate left the two cores 10-13% idle (docs/TESTING.md); the web build
+# starts once the test binaries are built, so it fills that gap rather than slowing their
+# compile. Its log prints after the tests.
 cargo test --locked --no-run
 web_log=$(mktemp)
+trap 'kill "${web:-}" 2>/dev/null || true; rm -f "$web_log"' EXIT
 trunk build --release --offline >"$web_log" 2>&1 &
 web=$!
-tests=0
-cargo test --locked || tests=$?
-web_ok=0
-wait "$web" || web_ok=$?
+cargo test --locked
 step "trunk build's output"
+wait "$web" || { cat "$web_log"; echo "trunk build failed"; exit 1; }
 cat "$web_log"
-rm -f "$web_log"
-[ "$tests" -eq 0 ] || { echo "cargo test failed"; exit "$tests"; }
-[ "$web_ok" -eq 0 ] || { echo "trunk build failed"; exit "$web_ok"; }
 step "browser tests (headless Chromium, two test files at a time)"
 npm test
 printf "\\n==> done in %d s\\n" "$SECONDS"
