@@ -9,8 +9,9 @@ pub struct Solve {
     pub iterations: u32,
     /// Substeps that stopped at the iteration cap rather than the tolerance.
     pub capped: u32,
-    /// The mean and largest compression (ρ/ρ0 − 1, never below 0) the last substep
-    /// measured last.
+    /// The mean and largest density residual the last substep measured last: a pushed
+    /// particle's compression ρ/ρ0 − 1, or, expanded, the part of it that its push still
+    /// accounts for (`residual` in `lambda.wgsl`).
     pub error: [f32; 2],
 }
 

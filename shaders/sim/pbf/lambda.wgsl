@@ -3,8 +3,8 @@
 //   Δλ_i = −C_i / (Σ_k |∇_k C_i|² + ε),  C_i = ρ_i/ρ0 − 1,
 // projected so that the multiplier the particle has taken so far (the warm start's and every
 // earlier iteration's, density.z + density.y) never passes zero: the water pushes, never
-// pulls. Each particle's error (|C| while it is pushed) is summed and maxed into `solve` for
-// the decide pass.
+// pulls. Each pushed particle's residual (see `residual`) is summed and maxed into `solve`
+// for the decide pass.
 
 @group(0) @binding(3) var<storage, read_write> density: array<vec4<f32>>;
 // The solids' ∇Γ at the current positions, for the correction that follows at the same
@@ -17,6 +17,16 @@ var<private> grad_sq: f32;
 
 var<workgroup> group_sum: atomic<u32>;
 var<workgroup> group_max: atomic<u32>;
+
+// The inequality constraint's residual C ≥ 0 while the particle is pushed (λ < 0): its
+// compression, or, expanded, the share of the expansion that its own push still accounts for
+// (|λ|·(Σ|∇C|² + ε), what releasing it would take back). An expanded particle whose push has
+// all but gone is done: counting its whole |C| kept the iterations going for particles that a
+// wall holds in a thin sheet (half the dam break's substeps at the cap).
+fn residual(c: f32, total: f32, stiffness: f32) -> f32 {
+    if (c >= 0.0) { return c; }
+    return min(-c, -total * stiffness);
+}
 
 fn visit_pair(j: u32, p: Pair) {
     sum += p.q * p.q;
@@ -39,10 +49,11 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_invocation
         let c = rho * params.inv_rest_density - 1.0;
         let d = density[i];
         let applied = d.z + d.y;
-        let total = min(applied - c / (grad_sq + dot(grad_i, grad_i) + params.pbf_epsilon), 0.0);
+        let stiffness = grad_sq + dot(grad_i, grad_i) + params.pbf_epsilon;
+        let total = min(applied - c / stiffness, 0.0);
         density[i] = vec4<f32>(rho, total - applied, applied, 0.0);
         if (total < 0.0) {
-            units = u32(min(abs(c), 1.0) * ERROR_SCALE);
+            units = u32(min(residual(c, total, stiffness), 1.0) * ERROR_SCALE);
         }
     }
     atomicAdd(&group_sum, units);

@@ -99,14 +99,20 @@ pub(super) fn step(nb: &Neighbours, ids: &[u32], vstar: &[Vec3], pressure: &[f32
     }
 }
 
-/// A particle's density error in whole units of 1/[`ERROR_SCALE`] (at most 1), as
-/// `error_units` in `lambda.wgsl`: |C| while the water pushes on it (its multiplier is
-/// below zero), else nothing.
-fn error_units(c: f32, active: bool) -> u32 {
-    if !active {
+/// A particle's density residual in whole units of 1/[`ERROR_SCALE`] (at most 1), as
+/// `lambda.wgsl` counts it: nothing unless the water pushes on it (its multiplier `total` is
+/// below zero); then its compression C, or, expanded, the share of the expansion its push
+/// still accounts for, |λ|·`stiffness` (`residual` in `lambda.wgsl` says why).
+fn error_units(c: f32, total: f32, stiffness: f32) -> u32 {
+    if total >= 0.0 {
         return 0;
     }
-    (c.abs().min(1.0) * ERROR_SCALE) as u32
+    let residual = if c >= 0.0 {
+        c
+    } else {
+        (-c).min(-total * stiffness)
+    };
+    (residual.min(1.0) * ERROR_SCALE) as u32
 }
 
 /// Whether the iterations may stop, as `decide.wgsl` judges it.
@@ -170,8 +176,9 @@ impl Walk<'_> {
         grad_i += wall.grad;
         let rho = u.mass * u.density_coeff * sum + u.rest_density * wall.gamma;
         let c = rho * u.inv_rest_density - 1.0;
-        let total = (applied - c / (grad_sq + grad_i.dot(grad_i) + u.pbf_epsilon)).min(0.0);
-        ([rho, total - applied], error_units(c, total < 0.0))
+        let stiffness = grad_sq + grad_i.dot(grad_i) + u.pbf_epsilon;
+        let total = (applied - c / stiffness).min(0.0);
+        ([rho, total - applied], error_units(c, total, stiffness))
     }
 
     /// The corrected, collided position, as `correct.wgsl`: x + Σ_j (λ_i + λ_j + s_corr)
