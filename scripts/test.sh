@@ -30,6 +30,7 @@ web=$!
 cargo test --locked
 step "trunk build's output"
 wait "$web" || { cat "$web_log"; echo "trunk build failed"; exit 1; }
+web=
 cat "$web_log"
 step "browser tests (headless Chromium, two test files at a time)"
 npm test

@@ -303,3 +303,28 @@ fn velocity(nb: &Neighbours, x0: Vec3, x: Vec3, vstar: Vec3) -> (Vec3, Vec3, boo
     let back = if x0.is_finite() { x0 } else { 0.5 * (lo + hi) };
     (back.clamp(lo, hi), Vec3::ZERO, true)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const UNIT: f32 = 1.0 / ERROR_SCALE;
+
+    #[test]
+    fn the_residual_counts_compression_and_only_the_expansion_a_push_explains() {
+        // Not pushed: nothing, compressed or not.
+        assert_eq!(error_units(0.05, 0.0, 1e3), 0);
+        // Compressed and pushed: its whole compression.
+        assert_eq!(error_units(0.05, -1e-4, 1e3), (0.05 * ERROR_SCALE) as u32);
+        // Expanded by 7% under a push that would take back 10%: the whole 7%.
+        assert_eq!(error_units(-0.07, -1e-4, 1e3), (0.07 * ERROR_SCALE) as u32);
+        // Expanded by 7% with its push all but released (it would take back 0.1%): 0.1%.
+        let released = error_units(-0.07, -1e-6, 1e3);
+        assert!(
+            (released as f32 * UNIT - 1e-3).abs() <= UNIT,
+            "{released} units"
+        );
+        // Never more than one whole unit of error.
+        assert_eq!(error_units(3.0, -1.0, 1e3), ERROR_SCALE as u32);
+    }
+}
